@@ -1,0 +1,214 @@
+# amplan: one entry point to build, test, run and install.
+#
+#   make          build ./amplan, the core library and every plugin
+#   make run      install missing packages, build, plan the default task
+#   make test     install missing packages, build under ASan+UBSan, run every test
+#   make deps     install the Debian 12 packages that are missing
+#   make bench    measure speed (see README, "Performance")
+#   make clean    remove build outputs
+#
+# Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
+# with C or C++ sources becomes $(BUILD)/<folder>/<name>.so. Tests are
+# discovered: every tests/test_*.c becomes one cmocka executable.
+
+BUILD ?= build
+SAN ?= 0
+PREFIX ?= /usr/local
+DESTDIR ?=
+DEFAULT_TASK ?= modified_ladder.yaml
+DEFAULT_ROBOT ?= libra
+
+CC ?= cc
+CXX ?= c++
+# Override the make defaults (cc / g++ are fine, but be explicit).
+ifeq ($(origin CC),default)
+CC := cc
+endif
+ifeq ($(origin CXX),default)
+CXX := c++
+endif
+
+ROOT := $(CURDIR)
+VERSION := 0.1.0
+PLUGIN_INSTALL_DIR := $(PREFIX)/lib/amplan/plugins
+
+OPT := -O2
+SANFLAGS :=
+ifeq ($(SAN),1)
+OPT := -O1
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+endif
+
+WARN := -Wall -Wextra -Wpedantic -Werror
+DEFS := -D_GNU_SOURCE -DAM_BUILD_DIR='"$(ROOT)/$(BUILD)"' -DAM_SRC_DIR='"$(ROOT)"' \
+        -DAM_PLUGIN_INSTALL_DIR='"$(PLUGIN_INSTALL_DIR)"' -DAM_VERSION='"$(VERSION)"'
+
+# Lazily expanded: pkg-config is only asked when a recipe needs it, so
+# `make deps` works before the packages exist.
+YAML_CFLAGS = $(shell pkg-config --cflags yaml-0.1)
+YAML_LIBS = $(shell pkg-config --libs yaml-0.1)
+BOX2D_CFLAGS = $(shell pkg-config --cflags box2d)
+BOX2D_LIBS = $(shell pkg-config --libs box2d)
+CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka)
+CMOCKA_LIBS = $(shell pkg-config --libs cmocka)
+
+CFLAGS_ALL = -std=c17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
+CXXFLAGS_ALL = -std=c++17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
+PLUGIN_FLAGS = -fvisibility=hidden
+PLUGIN_LDFLAGS = -shared $(SANFLAGS) -Wl,--version-script=$(ROOT)/core/plugin.map
+# -z defs proves a plugin links against nothing of the core; sanitizer builds
+# leave the sanitizer runtime undefined in shared objects, so only release.
+ifeq ($(SAN),0)
+PLUGIN_LDFLAGS += -Wl,-z,defs
+endif
+LDFLAGS_ALL = $(SANFLAGS)
+
+# ---- Debian packages ------------------------------------------------------
+PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
+PKGS_TEST := libcmocka-dev libglpk-dev binutils
+PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
+
+# ---- sources ----------------------------------------------------------------
+CORE_SRCS := $(filter-out core/src/main.c,$(wildcard core/src/*.c))
+CORE_OBJS := $(CORE_SRCS:%.c=$(BUILD)/%.o)
+CORE_LIB := $(BUILD)/libamplan_core.a
+CORE_LIBS = $(YAML_LIBS) -ldl -lm -lpthread
+
+PLUGIN_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard plugins/*/*.c plugins/*/*.cpp robots/*/*.c robots/*/*.cpp))))
+plugin_so = $(BUILD)/$(1)/$(notdir $(1)).so
+PLUGINS := $(foreach d,$(PLUGIN_DIRS),$(call plugin_so,$(d)))
+
+# Extra compile flags and libraries per plugin folder name.
+CFLAGS_sim_box2d = $(BOX2D_CFLAGS)
+LIBS_sim_box2d = $(BOX2D_LIBS)
+
+FIXTURE_SRCS := $(wildcard tests/fixtures/plugins/*.c)
+FIXTURES := $(FIXTURE_SRCS:tests/fixtures/plugins/%.c=$(BUILD)/tests/fixtures/plugins/%.so)
+
+TEST_SRCS := $(wildcard tests/test_*.c)
+TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
+TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
+TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
+
+.PHONY: all run test check deps deps-run deps-test deps-spy bench clean install tests-build
+.DEFAULT_GOAL := all
+
+all: $(BUILD)/amplan $(PLUGINS) amplan-link
+
+# ./amplan at the top level is the release build.
+amplan-link: $(BUILD)/amplan
+	@if [ "$(BUILD)" = "build" ]; then ln -sf $(BUILD)/amplan amplan; fi
+
+$(BUILD)/%.o: %.c Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) -c $< -o $@
+
+$(CORE_LIB): $(CORE_OBJS)
+	@mkdir -p $(dir $@)
+	rm -f $@ && ar rcs $@ $^
+
+$(BUILD)/amplan: $(BUILD)/core/src/main.o $(CORE_LIB)
+	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
+# One rule set per plugin folder.
+define PLUGIN_RULES
+$(1)_NAME := $(notdir $(1))
+$(1)_CSRCS := $(wildcard $(1)/*.c)
+$(1)_CXXSRCS := $(wildcard $(1)/*.cpp)
+$(1)_OBJS := $$($(1)_CSRCS:%.c=$(BUILD)/%.pic.o) $$($(1)_CXXSRCS:%.cpp=$(BUILD)/%.pic.o)
+$(BUILD)/$(1)/%.pic.o: $(1)/%.c Makefile
+	@mkdir -p $$(dir $$@)
+	$$(CC) $$(CFLAGS_ALL) $$(PLUGIN_FLAGS) -I$(1) $$(CFLAGS_$(notdir $(1))) -c $$< -o $$@
+$(BUILD)/$(1)/%.pic.o: $(1)/%.cpp Makefile
+	@mkdir -p $$(dir $$@)
+	$$(CXX) $$(CXXFLAGS_ALL) $$(PLUGIN_FLAGS) -fvisibility-inlines-hidden -I$(1) $$(CFLAGS_$(notdir $(1))) -c $$< -o $$@
+$(call plugin_so,$(1)): $$($(1)_OBJS) core/plugin.map
+	$(if $(wildcard $(1)/*.cpp),$$(CXX),$$(CC)) $$(PLUGIN_LDFLAGS) -o $$@ $$($(1)_OBJS) $$(LIBS_$(notdir $(1))) -lm
+# The plugin's objects as an archive, for tests of its internals.
+$(BUILD)/$(1)/lib$(notdir $(1)).a: $$($(1)_OBJS)
+	rm -f $$@ && ar rcs $$@ $$^
+endef
+$(foreach d,$(PLUGIN_DIRS),$(eval $(call PLUGIN_RULES,$(d))))
+
+$(BUILD)/tests/fixtures/plugins/%.so: tests/fixtures/plugins/%.c Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(PLUGIN_FLAGS) -shared $(SANFLAGS) -o $@ $< -lm
+
+# Per-test extras (objects, libraries) live in tests/tests.mk:
+#   TEST_DEPS_test_foo := build-relative archives or objects
+#   TEST_LIBS_test_foo := -lglpk
+-include tests/tests.mk
+
+$(BUILD)/tests/support/%.o: tests/support/%.c Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -c $< -o $@
+
+$(BUILD)/tests/%.o: tests/%.c Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -Itests -c $< -o $@
+
+.SECONDEXPANSION:
+$(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJS) $$(TEST_DEPS_test_$$*) $(CORE_LIB)
+	$(CXX) $(LDFLAGS_ALL) -rdynamic -o $@ $< $(TEST_SUPPORT_OBJS) $(TEST_DEPS_test_$*) $(CORE_LIB) \
+	    $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) $(CORE_LIBS)
+
+tests-build: all $(FIXTURES) $(TESTS)
+
+# ---- what users type ----------------------------------------------------------
+
+run: deps-run
+	$(MAKE) all
+	./amplan -r $(DEFAULT_ROBOT) -t $(DEFAULT_TASK)
+
+# Tests run on a separate sanitizer build (build/san) so ./amplan stays fast.
+test: deps
+	$(MAKE) BUILD=build/san SAN=1 tests-build
+	$(MAKE) all
+	AM_BUILD=build/san tests/run_tests.sh build/san/tests
+
+check: test
+
+bench: deps-run
+	$(MAKE) all
+	@echo "make bench: no benchmarks yet (the simulation and planner issues add them)"
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
+	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
+	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
+	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
+
+clean:
+	rm -rf build amplan
+
+# ---- Debian packages ----------------------------------------------------------
+# Install what is missing with apt-get when root; otherwise print the exact
+# command and stop.
+define INSTALL_PKGS
+@missing=""; for p in $(1); do \
+    dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q 'install ok installed' || missing="$$missing $$p"; \
+done; \
+if [ -n "$$missing" ]; then \
+    if [ "$$(id -u)" = 0 ]; then \
+        echo "amplan: installing$$missing"; \
+        apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q $$missing; \
+    else \
+        echo "amplan: missing Debian packages; run:"; \
+        echo "  sudo apt-get install -y$$missing"; \
+        exit 1; \
+    fi; \
+fi
+endef
+
+deps-run:
+	$(call INSTALL_PKGS,$(PKGS_RUN))
+
+deps-test: deps-run
+	$(call INSTALL_PKGS,$(PKGS_TEST))
+
+deps: deps-run deps-test
+
+deps-spy: deps-run
+	$(call INSTALL_PKGS,$(PKGS_SPY))
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,177 @@
+/* Command-line parsing with getopt_long. */
+#include "cli.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tree.h"
+
+enum {
+    OPT_SEED = 256,
+    OPT_JOBS,
+    OPT_TIME_LIMIT,
+    OPT_OUT,
+    OPT_REPORT,
+    OPT_REPLAY,
+    OPT_PARAM,
+    OPT_LCM_URL,
+    OPT_NO_LCM,
+    OPT_QUIET,
+    OPT_LIST_PLUGINS,
+    OPT_LIST_MODULES,
+    OPT_VERSION
+};
+
+static const struct option long_options[] = {
+    {"robot", required_argument, NULL, 'r'},
+    {"task", required_argument, NULL, 't'},
+    {"seed", required_argument, NULL, OPT_SEED},
+    {"jobs", required_argument, NULL, OPT_JOBS},
+    {"time-limit", required_argument, NULL, OPT_TIME_LIMIT},
+    {"out", required_argument, NULL, OPT_OUT},
+    {"report", required_argument, NULL, OPT_REPORT},
+    {"replay", required_argument, NULL, OPT_REPLAY},
+    {"param", required_argument, NULL, OPT_PARAM},
+    {"lcm-url", required_argument, NULL, OPT_LCM_URL},
+    {"no-lcm", no_argument, NULL, OPT_NO_LCM},
+    {"quiet", no_argument, NULL, OPT_QUIET},
+    {"list-plugins", no_argument, NULL, OPT_LIST_PLUGINS},
+    {"list-modules", no_argument, NULL, OPT_LIST_MODULES},
+    {"help", no_argument, NULL, 'h'},
+    {"version", no_argument, NULL, OPT_VERSION},
+    {NULL, 0, NULL, 0},
+};
+
+void am_cli_help(FILE *f)
+{
+    fputs("usage: amplan -r ROBOT -t TASK [options]\n"
+          "       amplan --list-plugins\n"
+          "       amplan -r ROBOT -t TASK --list-modules\n"
+          "       amplan -r ROBOT -t TASK --replay PLAN.yaml\n"
+          "\n"
+          "Plan a task for a multi-limbed robot by assembling action modules.\n"
+          "\n"
+          "  -r, --robot ROBOT     robot plugin by name (e.g. libra), or an explicit\n"
+          "                        path to a .so; default: the task's robot\n"
+          "  -t, --task TASK       task file; found as given, then under tasks/\n"
+          "      --seed N          random seed (default: the task's planner.seed, else 1)\n"
+          "      --jobs N          evaluation threads (default: the number of cores)\n"
+          "      --time-limit S    stop searching after S seconds (default: no limit)\n"
+          "      --out FILE        plan file (default: <task>.plan.yaml here)\n"
+          "      --report DIR      write an HTML/SVG report to DIR (default: none)\n"
+          "      --replay PLAN     evaluate a plan file instead of planning\n"
+          "      --param P.N=V     set parameter N of plugin P (repeatable;\n"
+          "                        default: the task's value, else the plugin's)\n"
+          "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
+          "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
+          "      --quiet           no progress display (default: shown on a terminal)\n"
+          "      --list-plugins    list every plugin on the search path and exit\n"
+          "      --list-modules    list the task's inventory and what filters removed\n"
+          "  -h, --help            this text\n"
+          "      --version         amplan and ABI versions\n"
+          "\n"
+          "Plugin search path: $AMPLAN_PLUGIN_PATH, then the build tree, then the\n"
+          "installed plugin folder.\n"
+          "Exit status: 0 a plan reaching the goal; 1 no such plan within the budget;\n"
+          "2 usage or input error; 3 plugin error.\n",
+          f);
+}
+
+static am_status parse_long(const char *opt, const char *text, long min, long max, long *out,
+                            am_error *err)
+{
+    char *end;
+    errno = 0;
+    long v = strtol(text, &end, 10);
+    if (!*text || *end || errno || v < min || v > max)
+        return am_fail(err, AM_ERR_INPUT, "%s must be an integer between %ld and %ld, got '%s'",
+                       opt, min, max, text);
+    *out = v;
+    return AM_OK;
+}
+
+am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
+{
+    memset(o, 0, sizeof *o);
+    o->seed = -1;
+    optind = 1;
+    opterr = 0;
+    for (;;) {
+        int c = getopt_long(argc, argv, ":r:t:h", long_options, NULL);
+        if (c == -1)
+            break;
+        long v;
+        am_status st = AM_OK;
+        switch (c) {
+        case 'r': o->robot = optarg; break;
+        case 't': o->task = optarg; break;
+        case OPT_SEED:
+            st = parse_long("--seed", optarg, 0, 4294967295L, &v, err);
+            o->seed = v;
+            break;
+        case OPT_JOBS:
+            st = parse_long("--jobs", optarg, 1, 256, &v, err);
+            o->jobs = (int)v;
+            break;
+        case OPT_TIME_LIMIT: {
+            char *end;
+            errno = 0;
+            double t = strtod(optarg, &end);
+            if (!*optarg || *end || errno || !isfinite(t) || t <= 0)
+                return am_fail(err, AM_ERR_INPUT,
+                               "--time-limit must be a number of seconds > 0, got '%s'", optarg);
+            o->time_limit = t;
+            break;
+        }
+        case OPT_OUT: o->out = optarg; break;
+        case OPT_REPORT: o->report = optarg; break;
+        case OPT_REPLAY: o->replay = optarg; break;
+        case OPT_PARAM:
+            if (o->n_params == AM_CLI_MAX_PARAMS)
+                return am_fail(err, AM_ERR_INPUT, "too many --param options (at most %d)",
+                               AM_CLI_MAX_PARAMS);
+            o->params[o->n_params++] = optarg;
+            break;
+        case OPT_LCM_URL: o->lcm_url = optarg; break;
+        case OPT_NO_LCM: o->no_lcm = 1; break;
+        case OPT_QUIET: o->quiet = 1; break;
+        case OPT_LIST_PLUGINS: o->list_plugins = 1; break;
+        case OPT_LIST_MODULES: o->list_modules = 1; break;
+        case 'h': o->help = 1; break;
+        case OPT_VERSION: o->version = 1; break;
+        case ':':
+            return am_fail(err, AM_ERR_INPUT, "option '%s' needs a value (see --help)",
+                           argv[optind - 1]);
+        default:
+            return am_fail(err, AM_ERR_INPUT, "unknown option '%s' (see --help)",
+                           argv[optind - 1]);
+        }
+        if (st != AM_OK)
+            return st;
+    }
+    if (optind < argc)
+        return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
+    return AM_OK;
+}
+
+am_status am_cli_split_param(const char *arg, char *buf, size_t size, const char **plugin,
+                             const char **name, const char **value, am_error *err)
+{
+    if (strlen(arg) + 1 > size)
+        return am_fail(err, AM_ERR_INPUT, "--param %s: too long", arg);
+    memcpy(buf, arg, strlen(arg) + 1);
+    char *eq = strchr(buf, '=');
+    char *dot = eq ? memchr(buf, '.', (size_t)(eq - buf)) : NULL;
+    if (!eq || !dot || dot == buf || dot + 1 == eq)
+        return am_fail(err, AM_ERR_INPUT,
+                       "--param %s: expected PLUGIN.NAME=VALUE, e.g. --param ga.seed=3", arg);
+    *dot = '\0';
+    *eq = '\0';
+    *plugin = buf;
+    *name = dot + 1;
+    *value = eq + 1;
+    return AM_OK;
+}

@@ -1,0 +1,42 @@
+/* The amplan command line: options, their defaults, and the help text. */
+#ifndef AMPLAN_CORE_CLI_H
+#define AMPLAN_CORE_CLI_H
+
+#include <amplan/plugin.h>
+#include <stdio.h>
+
+#define AM_CLI_MAX_PARAMS 64
+
+typedef struct am_options {
+    const char *robot;       /* -r: a name, or a path to a .so (contains '/') */
+    const char *task;        /* -t */
+    long seed;               /* --seed; -1: the task's or the planner's default */
+    int jobs;                /* --jobs; 0: the number of cores */
+    double time_limit;       /* --time-limit s; 0: none */
+    const char *out;         /* --out FILE */
+    const char *report;      /* --report DIR */
+    const char *replay;      /* --replay PLAN */
+    const char *lcm_url;     /* --lcm-url; NULL: LCM's default */
+    int no_lcm;              /* --no-lcm */
+    int quiet;               /* --quiet */
+    int list_plugins;        /* --list-plugins */
+    int list_modules;        /* --list-modules */
+    int help;                /* --help */
+    int version;             /* --version */
+    size_t n_params;
+    const char *params[AM_CLI_MAX_PARAMS]; /* --param PLUGIN.NAME=VALUE, as given */
+} am_options;
+
+/* Parse argv into opts (strings borrowed from argv). On a usage error returns
+ * AM_ERR_INPUT with a one-line message. */
+am_status am_cli_parse(int argc, char **argv, am_options *opts, am_error *err);
+
+/* Print the help text (every option with its default) to f. */
+void am_cli_help(FILE *f);
+
+/* Split "PLUGIN.NAME=VALUE" into its three parts (written into buf, which
+ * holds size bytes). Returns AM_ERR_INPUT with a message if malformed. */
+am_status am_cli_split_param(const char *arg, char *buf, size_t size, const char **plugin,
+                             const char **name, const char **value, am_error *err);
+
+#endif /* AMPLAN_CORE_CLI_H */

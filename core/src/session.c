@@ -1,0 +1,262 @@
+/* Opening a run: task, plugins, parameters, robot instance, excludes. */
+#include "session.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "tree.h"
+
+void am_host_log(void *vctx, am_log_level level, const char *fmt, ...)
+{
+    const am_host_ctx *ctx = vctx;
+    if (level < AM_LOG_WARN && (ctx->quiet || level < AM_LOG_INFO))
+        return;
+    char line[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "amplan: %s: %s%s\n", ctx->plugin, level == AM_LOG_WARN ? "warning: " : "",
+            line);
+}
+
+int am_find_task_file(const char *name, char *buf, size_t size)
+{
+    const char *fmts[] = {"%s", "tasks/%s", AM_SRC_DIR "/tasks/%s"};
+    for (size_t i = 0; i < sizeof fmts / sizeof fmts[0]; i++) {
+        if (i > 0 && name[0] == '/')
+            break;
+        snprintf(buf, size, fmts[i], name);
+        if (access(buf, R_OK) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+/* Set every key of section (but `name`) as a parameter of p, at its node. */
+static am_status params_from_task(am_plugin *p, const am_node *section, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    for (size_t i = 0; i < t->length(section); i++) {
+        const am_node *k = t->key(section, i), *v = t->item(section, i);
+        const char *key = t->text(k);
+        if (!key || strcmp(key, "name") == 0)
+            continue;
+        if (t->type(v) != AM_NODE_SCALAR)
+            return t->fail(v, err, "parameter '%s' must be a scalar", key);
+        char where[AM_ERROR_FILE_MAX + 32];
+        snprintf(where, sizeof where, "%s:%d:%d", t->file(v), t->line(v), t->col(v));
+        am_status st = am_plugin_set_param(p, key, t->text(v), where, err);
+        if (st != AM_OK)
+            return st;
+    }
+    return AM_OK;
+}
+
+/* Apply the --param options addressed to p. */
+static am_status params_from_cli(am_plugin *p, const am_options *o, am_error *err)
+{
+    for (size_t i = 0; i < o->n_params; i++) {
+        char buf[1024];
+        const char *plugin, *name, *value;
+        am_status st = am_cli_split_param(o->params[i], buf, sizeof buf, &plugin, &name, &value,
+                                          err);
+        if (st != AM_OK)
+            return st;
+        if (strcmp(plugin, p->header->name) != 0)
+            continue;
+        char where[1100];
+        snprintf(where, sizeof where, "--param %s", o->params[i]);
+        st = am_plugin_set_param(p, name, value, where, err);
+        if (st != AM_OK)
+            return st;
+    }
+    return AM_OK;
+}
+
+/* Every --param must address a plugin of this run. */
+am_status am_session_check_params(const am_session *s, const am_options *o, am_error *err)
+{
+    const am_plugin *run[] = {s->robot_plugin, s->sim_plugin, s->planner_plugin,
+                              s->fitness_plugin};
+    for (size_t i = 0; i < o->n_params; i++) {
+        char buf[1024];
+        const char *plugin, *name, *value;
+        am_status st = am_cli_split_param(o->params[i], buf, sizeof buf, &plugin, &name, &value,
+                                          err);
+        if (st != AM_OK)
+            return st;
+        int found = 0;
+        char names[512] = "";
+        for (size_t k = 0; k < sizeof run / sizeof run[0]; k++) {
+            if (!run[k])
+                continue;
+            found |= strcmp(run[k]->header->name, plugin) == 0;
+            size_t used = strlen(names);
+            snprintf(names + used, sizeof names - used, "%s%s %s", used ? ", " : "",
+                     am_kind_name(run[k]->header->kind), run[k]->header->name);
+        }
+        if (!found)
+            return am_fail(err, AM_ERR_INPUT, "--param %s: no plugin '%s' in this run (%s)",
+                           o->params[i], plugin, names);
+    }
+    return AM_OK;
+}
+
+static void host_init(am_host *h, am_host_ctx *ctx, const char *plugin, int quiet,
+                      const am_sim_api *sim)
+{
+    ctx->plugin = plugin;
+    ctx->quiet = quiet;
+    memset(h, 0, sizeof *h);
+    h->size = sizeof *h;
+    h->abi_major = AM_ABI_MAJOR;
+    h->abi_minor = AM_ABI_MINOR;
+    h->ctx = ctx;
+    h->log = am_host_log;
+    h->tree = am_tree_reader();
+    h->sim = sim;
+}
+
+/* The task's excludes: each must name a module of the inventory. */
+static am_status apply_excludes(am_session *s, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    for (size_t e = 0; e < s->task->n_exclude; e++) {
+        const char *id = s->task->exclude[e];
+        size_t hit = s->n_modules;
+        for (size_t m = 0; m < s->n_modules; m++)
+            if (strcmp(s->modules[m].id, id) == 0)
+                hit = m;
+        /* Module ids are codes, not words: edit distance would suggest
+         * nonsense ('007' -> '001'), so point at the listing instead. */
+        if (hit == s->n_modules)
+            return t->fail(s->task->exclude_node[e], err,
+                           "unknown module id '%s' for robot '%s' (see --list-modules)", id,
+                           s->robot_plugin->header->name);
+        s->keep[hit] = 0;
+        snprintf(s->why[hit], sizeof s->why[hit], "excluded by the task (%s:%d)",
+                 t->file(s->task->exclude_node[e]), t->line(s->task->exclude_node[e]));
+    }
+    return AM_OK;
+}
+
+am_status am_session_open(am_session *s, const am_options *o, am_error *err)
+{
+    memset(s, 0, sizeof *s);
+    am_status st = am_loader_new(getenv("AMPLAN_PLUGIN_PATH"), &s->loader, err);
+    if (st != AM_OK)
+        return st;
+
+    char path[4096];
+    if (!o->task)
+        return am_fail(err, AM_ERR_INPUT, "no task given: use -t TASK (see --help)");
+    if (!am_find_task_file(o->task, path, sizeof path))
+        return am_fail(err, AM_ERR_INPUT, "%s: no such task file (looked here and under tasks/)",
+                       o->task);
+    st = am_task_load(path, &s->task, err);
+    if (st != AM_OK)
+        return st;
+
+    /* The robot: by name, or by an explicit path given on the command line. */
+    const char *robot = o->robot ? o->robot : s->task->robot;
+    if (!strchr(robot, '/') && strcmp(robot, s->task->robot) != 0)
+        return am_tree_reader()->fail(s->task->robot_node, err,
+                                      "the task is for robot '%s', but -r gives robot '%s'",
+                                      s->task->robot, robot);
+    if (strchr(robot, '/'))
+        st = am_loader_open(s->loader, robot, AM_KIND_ROBOT, &s->robot_plugin, err);
+    else
+        st = am_loader_find(s->loader, AM_KIND_ROBOT, robot, &s->robot_plugin, err);
+    if (st != AM_OK)
+        return st;
+    s->robot_def = (const am_robot_def *)s->robot_plugin->header;
+    if (strcmp(s->robot_def->header.name, s->task->robot) != 0)
+        return am_tree_reader()->fail(s->task->robot_node, err,
+                                      "the task is for robot '%s', but -r gives robot '%s'",
+                                      s->task->robot, s->robot_def->header.name);
+
+    if (s->task->sim_node && !s->robot_def->sim)
+        return am_tree_reader()->fail(s->task->sim_node, err,
+                                      "robot '%s' uses no simulation plugin; remove 'sim:'",
+                                      s->robot_def->header.name);
+    if (s->robot_def->sim) {
+        st = am_loader_find(s->loader, AM_KIND_SIM, s->robot_def->sim, &s->sim_plugin, err);
+        if (st != AM_OK)
+            return st;
+        if ((st = params_from_task(s->sim_plugin, s->task->sim_node, err)) != AM_OK ||
+            (st = params_from_cli(s->sim_plugin, o, err)) != AM_OK)
+            return st;
+        s->sim_params = am_plugin_params(s->sim_plugin);
+        s->sim_api.def = (const am_sim_def *)s->sim_plugin->header;
+        s->sim_api.params = &s->sim_params;
+    }
+
+    if ((st = params_from_cli(s->robot_plugin, o, err)) != AM_OK)
+        return st;
+    host_init(&s->robot_host, &s->robot_host_ctx, s->robot_def->header.name, o->quiet,
+              s->sim_plugin ? &s->sim_api : NULL);
+    am_params rp = am_plugin_params(s->robot_plugin);
+    am_error cerr = {0};
+    st = s->robot_def->create(&s->robot_host, &rp, &s->task->view, &s->robot, &cerr);
+    if (st != AM_OK) {
+        s->robot = NULL;
+        /* Input errors keep their position; anything else is the plugin's. */
+        if (st == AM_ERR_INPUT) {
+            *err = cerr;
+            return st;
+        }
+        return am_fail(err, AM_ERR_PLUGIN, "%s: robot plugin '%s' could not start: %s",
+                       s->robot_plugin->path, s->robot_def->header.name, cerr.msg);
+    }
+
+    s->n_modules = s->robot_def->n_modules(s->robot);
+    s->modules = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->modules);
+    s->keep = malloc(s->n_modules ? s->n_modules : 1);
+    s->why = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->why);
+    if (!s->modules || !s->keep || !s->why)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    for (size_t m = 0; m < s->n_modules; m++) {
+        s->robot_def->module_info(s->robot, m, &s->modules[m]);
+        s->keep[m] = 1;
+    }
+    return apply_excludes(s, err);
+}
+
+am_status am_session_planner(am_session *s, const am_options *o, am_error *err)
+{
+    const char *planner = s->task->planner ? s->task->planner : "ga";
+    const char *fitness = s->task->fitness ? s->task->fitness : "weighted";
+    am_status st = am_loader_find(s->loader, AM_KIND_PLANNER, planner, &s->planner_plugin, err);
+    if (st != AM_OK)
+        return st;
+    if ((st = params_from_task(s->planner_plugin, s->task->planner_node, err)) != AM_OK ||
+        (st = params_from_cli(s->planner_plugin, o, err)) != AM_OK)
+        return st;
+    st = am_loader_find(s->loader, AM_KIND_FITNESS, fitness, &s->fitness_plugin, err);
+    if (st != AM_OK)
+        return st;
+    if ((st = params_from_task(s->fitness_plugin, s->task->fitness_node, err)) != AM_OK ||
+        (st = params_from_cli(s->fitness_plugin, o, err)) != AM_OK)
+        return st;
+    return AM_OK;
+}
+
+void am_session_close(am_session *s)
+{
+    if (s->robot)
+        s->robot_def->destroy(s->robot);
+    free(s->modules);
+    free(s->keep);
+    free(s->why);
+    am_plugin_release(s->fitness_plugin);
+    am_plugin_release(s->planner_plugin);
+    am_plugin_release(s->sim_plugin);
+    am_plugin_release(s->robot_plugin);
+    am_task_free(s->task);
+    am_loader_free(s->loader);
+    memset(s, 0, sizeof *s);
+}

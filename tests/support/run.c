@@ -1,0 +1,70 @@
+/* Run a child process, capturing stdout and stderr through pipes. */
+#include "run.h"
+
+#include <errno.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+const char *am_test_amplan(void) { return AM_BUILD_DIR "/amplan"; }
+
+static void drain(int fd, char *buf, size_t cap, size_t *used, int *open_)
+{
+    char tmp[4096];
+    ssize_t n = read(fd, tmp, sizeof tmp);
+    if (n <= 0) {
+        if (n == 0 || errno != EINTR)
+            *open_ = 0;
+        return;
+    }
+    size_t take = (size_t)n;
+    if (*used + take > cap - 1)
+        take = cap - 1 - *used;
+    memcpy(buf + *used, tmp, take);
+    *used += take;
+}
+
+int am_test_run(const char *const *argv, const char *plugin_path, am_test_result *r)
+{
+    int po[2], pe[2];
+    if (pipe(po) || pipe(pe))
+        return -1;
+    pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        dup2(po[1], 1);
+        dup2(pe[1], 2);
+        close(po[0]), close(po[1]), close(pe[0]), close(pe[1]);
+        if (chdir(AM_SRC_DIR) != 0)
+            _exit(126);
+        if (plugin_path)
+            setenv("AMPLAN_PLUGIN_PATH", plugin_path, 1);
+        else
+            unsetenv("AMPLAN_PLUGIN_PATH");
+        execv(argv[0], (char *const *)argv);
+        _exit(127);
+    }
+    close(po[1]), close(pe[1]);
+    size_t no = 0, ne = 0;
+    int oo = 1, oe = 1;
+    while (oo || oe) {
+        struct pollfd fds[2] = {{po[0], POLLIN, 0}, {pe[0], POLLIN, 0}};
+        if (poll(fds, 2, -1) < 0 && errno != EINTR)
+            break;
+        if (oo && (fds[0].revents & (POLLIN | POLLHUP)))
+            drain(po[0], r->out, sizeof r->out, &no, &oo);
+        if (oe && (fds[1].revents & (POLLIN | POLLHUP)))
+            drain(pe[0], r->err, sizeof r->err, &ne, &oe);
+    }
+    r->out[no] = r->err[ne] = '\0';
+    close(po[0]), close(pe[0]);
+    int ws;
+    while (waitpid(pid, &ws, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    return 0;
+}

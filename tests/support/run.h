@@ -1,0 +1,21 @@
+/* Test support: run a program and capture what it prints and how it ends. */
+#ifndef AMPLAN_TEST_RUN_H
+#define AMPLAN_TEST_RUN_H
+
+#include <stddef.h>
+
+typedef struct am_test_result {
+    int status;      /* exit code, or 128 + signal */
+    char out[65536]; /* stdout, NUL-terminated, truncated if longer */
+    char err[65536]; /* stderr, likewise */
+} am_test_result;
+
+/* Run argv[0] (a path) with argv, in the source tree as working folder, with
+ * AMPLAN_PLUGIN_PATH set to plugin_path (or unset when NULL). Returns 0, or
+ * -1 if the program could not be started. */
+int am_test_run(const char *const *argv, const char *plugin_path, am_test_result *r);
+
+/* The path of the amplan binary under test. */
+const char *am_test_amplan(void);
+
+#endif
