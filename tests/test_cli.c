@@ -169,6 +169,21 @@ static void test_params_from_command_line(void **state)
     assert_non_null(strstr(r.err, "amplan: toy: start at (0, 0.0762) m\n"));
 }
 
+static void test_params_from_task_file(void **state)
+{
+    (void)state;
+    assert_int_equal(RUN("-t", TASKS "toy_planner_params.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "toy_planner_params.yaml:16:13: parameter "
+                               "'mutation' of planner 'fixplan' must be in [0, 1], got 1.5\n");
+    assert_int_equal(RUN("-t", TASKS "toy_planner_typo.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "toy_planner_typo.yaml:11:26: planner 'fixplan' "
+                               "has no parameter 'sede' (did you mean 'seed'?)\n");
+    /* Good task values pass; a command-line value is then checked too. */
+    assert_int_equal(RUN("-t", TASKS "toy_planner_good.yaml", "--param", "fixfit.w_body=-1"), 2);
+    assert_string_equal(r.err, "amplan: --param fixfit.w_body=-1: parameter 'w_body' of fitness "
+                               "'fixfit' must be in [0, 1000] 1/m, got -1\n");
+}
+
 static void test_list_modules(void **state)
 {
     (void)state;
@@ -211,6 +226,7 @@ int main(void)
         cmocka_unit_test(test_robot_mismatch_and_missing),
         cmocka_unit_test(test_refused_plugins_by_path),
         cmocka_unit_test(test_params_from_command_line),
+        cmocka_unit_test(test_params_from_task_file),
         cmocka_unit_test(test_list_modules),
         cmocka_unit_test(test_list_plugins),
         cmocka_unit_test(test_no_planner),

@@ -142,9 +142,9 @@ static void test_find_by_name(void **state)
     assert_non_null(strstr(err.msg, "toy"));
     assert_int_equal(am_loader_find(l, AM_KIND_PLANNER, "nosuch", &p, &err), AM_ERR_PLUGIN);
     char want[256];
-    snprintf(want, sizeof want, "no planner plugin named 'nosuch' (no planner plugin found; "
-                                "search path: %s:", FIXTURES);
+    snprintf(want, sizeof want, "no planner plugin named 'nosuch' (found: fixplan");
     assert_memory_equal(err.msg, want, strlen(want));
+    assert_non_null(strstr(err.msg, "; search path: " FIXTURES ":"));
     am_loader_free(l);
 }
 
@@ -257,7 +257,7 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 2);       /* toy, failing */
+    assert_int_equal(c.good - base.good, 4); /* toy, failing, fixplan, fixfit */
     assert_int_equal(c.refused - base.refused, 5); /* the five broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);

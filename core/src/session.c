@@ -47,8 +47,10 @@ static am_status params_from_task(am_plugin *p, const am_node *section, am_error
             continue;
         if (t->type(v) != AM_NODE_SCALAR)
             return t->fail(v, err, "parameter '%s' must be a scalar", key);
+        /* An unknown name is wrong at its key; a bad value at the value. */
+        const am_node *at = am_plugin_param_index(p, key) < 0 ? k : v;
         char where[AM_ERROR_FILE_MAX + 32];
-        snprintf(where, sizeof where, "%s:%d:%d", t->file(v), t->line(v), t->col(v));
+        snprintf(where, sizeof where, "%s:%d:%d", t->file(at), t->line(at), t->col(at));
         am_status st = am_plugin_set_param(p, key, t->text(v), where, err);
         if (st != AM_OK)
             return st;
