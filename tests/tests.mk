@@ -6,5 +6,8 @@
 # --- core (loader, task files, command) ---
 
 # --- robots/libra ---
+TEST_DEPS_test_libra_kinematics := $(BUILD)/robots/libra/liblibra.a
+TEST_DEPS_test_libra_statics := $(BUILD)/robots/libra/liblibra.a
+TEST_LIBS_test_libra_statics := -lglpk
 
 # --- plugins/sim_box2d ---

@@ -215,6 +215,15 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
                        s->robot_plugin->path, s->robot_def->header.name, cerr.msg);
     }
 
+    /* A start the robot cannot stand in is the task's error, found now. */
+    void *start = calloc(1, s->robot_def->state_size(s->robot));
+    if (!start)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    st = s->robot_def->start_state(s->robot, start, err);
+    free(start);
+    if (st != AM_OK)
+        return st;
+
     s->n_modules = s->robot_def->n_modules(s->robot);
     s->modules = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->modules);
     s->keep = malloc(s->n_modules ? s->n_modules : 1);

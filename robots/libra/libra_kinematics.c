@@ -1,0 +1,104 @@
+/* LIBRA leg kinematics (see libra_kinematics.h). */
+#include "libra_kinematics.h"
+
+#include <assert.h>
+#include <math.h>
+#include <stdio.h>
+
+#define REACH_EPS 1e-12 /* m: a target this close to a reach limit is on it */
+
+void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2])
+{
+    assert(leg >= 0 && leg < LIBRA_N_LEGS);
+    const double *h = m->leg[leg].hip;
+    double c = cos(body->theta), s = sin(body->theta);
+    out[0] = body->x + c * h[0] - s * h[1];
+    out[1] = body->y + s * h[0] + c * h[1];
+}
+
+void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
+              libra_leg_points *out)
+{
+    libra_hip_point(m, leg, body, out->hip);
+    double a1 = body->theta + m->leg[leg].hip_direction + q1;
+    double a2 = a1 + q2;
+    out->knee[0] = out->hip[0] + m->link_length[0] * cos(a1);
+    out->knee[1] = out->hip[1] + m->link_length[0] * sin(a1);
+    out->foot[0] = out->knee[0] + m->link_length[1] * cos(a2);
+    out->foot[1] = out->knee[1] + m->link_length[1] * sin(a2);
+}
+
+libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
+                       const double foot[2], libra_ik_result *out)
+{
+    assert(leg >= 0 && leg < LIBRA_N_LEGS);
+    const libra_leg_model *g = &m->leg[leg];
+    const double l1 = m->link_length[0], l2 = m->link_length[1];
+    double hip[2];
+    libra_hip_point(m, leg, body, hip);
+    double dx = foot[0] - hip[0], dy = foot[1] - hip[1];
+    double d = hypot(dx, dy);
+    *out = (libra_ik_result){.code = LIBRA_IK_OK, .value = d, .lo = m->min_reach,
+                             .hi = m->max_reach};
+    if (d > m->max_reach + REACH_EPS)
+        return out->code = LIBRA_IK_TOO_FAR;
+    if (d < m->min_reach - REACH_EPS)
+        return out->code = LIBRA_IK_TOO_CLOSE;
+
+    /* Law of cosines for the bend; the leg's side gives its sign. */
+    double c = (d * d - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    c = c > 1.0 ? 1.0 : (c < -1.0 ? -1.0 : c);
+    double q2 = g->bend * acos(c);
+    double q1 = libra_wrap(atan2(dy, dx) - atan2(l2 * sin(q2), l1 + l2 * cos(q2)) -
+                           (body->theta + g->hip_direction));
+    out->q2 = q2;
+    const libra_range *rk = &g->range[LIBRA_KNEE], *rh = &g->range[LIBRA_HIP];
+    if (!libra_in_range(rk, q2)) {
+        out->q1 = q1;
+        out->value = q2;
+        out->lo = rk->lo;
+        out->hi = rk->hi;
+        return out->code = LIBRA_IK_KNEE_RANGE;
+    }
+    out->q1 = q1;
+    if (!libra_in_range(rh, q1)) {
+        out->value = q1;
+        out->lo = rh->lo;
+        out->hi = rh->hi;
+        return out->code = LIBRA_IK_HIP_RANGE;
+    }
+    out->value = 0;
+    out->lo = out->hi = 0;
+    return LIBRA_IK_OK;
+}
+
+const char *libra_ik_describe(const libra_ik_result *r, int leg, char *buf, size_t size)
+{
+    const double deg = 180.0 / M_PI;
+    if (size == 0)
+        return buf;
+    switch (r->code) {
+    case LIBRA_IK_OK:
+        snprintf(buf, size, "leg %d reaches (q1 %.1f deg, q2 %.1f deg)", leg + 1, r->q1 * deg,
+                 r->q2 * deg);
+        break;
+    case LIBRA_IK_TOO_FAR:
+        snprintf(buf, size, "leg %d cannot reach: foot target %.3f m from the hip, reach %.3f m",
+                 leg + 1, r->value, r->hi);
+        break;
+    case LIBRA_IK_TOO_CLOSE:
+        snprintf(buf, size,
+                 "leg %d cannot fold that far: foot target %.3f m from the hip, minimum %.3f m",
+                 leg + 1, r->value, r->lo);
+        break;
+    case LIBRA_IK_KNEE_RANGE:
+        snprintf(buf, size, "leg %d knee out of range: needs %.1f deg, range [%.1f, %.1f] deg",
+                 leg + 1, r->value * deg, r->lo * deg, r->hi * deg);
+        break;
+    case LIBRA_IK_HIP_RANGE:
+        snprintf(buf, size, "leg %d hip out of range: needs %.1f deg, range [%.1f, %.1f] deg",
+                 leg + 1, r->value * deg, r->lo * deg, r->hi * deg);
+        break;
+    }
+    return buf;
+}

@@ -1,0 +1,67 @@
+/* LIBRA leg kinematics: forward (joint angles to hip, knee and foot points)
+ * and inverse (a foot target to joint angles, with the leg's one knee bend
+ * side), in world coordinates (m, rad). Angle convention in libra_model.h.
+ *
+ * All functions are pure: no allocation, no state, safe on any thread.
+ */
+#ifndef LIBRA_KINEMATICS_H
+#define LIBRA_KINEMATICS_H
+
+#include <amplan/sim.h> /* am_pose */
+#include <stddef.h>
+
+#include "libra_model.h"
+
+/* The points of one leg, world frame, m. */
+typedef struct libra_leg_points {
+    double hip[2];
+    double knee[2];
+    double foot[2];
+} libra_leg_points;
+
+/* Hip of leg (0-based) for the body at pose: world point in out. */
+void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2]);
+
+/* Forward kinematics of leg (0-based) at body pose and joint angles q1, q2
+ * (rad). Fills *out. Joint ranges are not checked. */
+void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
+              libra_leg_points *out);
+
+/* Why inverse kinematics failed. */
+typedef enum libra_ik_code {
+    LIBRA_IK_OK = 0,
+    LIBRA_IK_TOO_FAR = 1,    /* hip-foot distance > max reach (value: distance; hi: reach) */
+    LIBRA_IK_TOO_CLOSE = 2,  /* distance < min reach (value: distance; lo: reach) */
+    LIBRA_IK_KNEE_RANGE = 3, /* the bend the distance needs is outside the knee range
+                                (value: q2; lo, hi: the range) */
+    LIBRA_IK_HIP_RANGE = 4   /* the knee fits, q1 does not (value: q1; lo, hi: range) */
+} libra_ik_code;
+
+/* The outcome of libra_ik. Checks run in the order reach, knee, hip; the
+ * first failure is reported. q1 and q2 hold the solution for LIBRA_IK_OK and
+ * the out-of-range angles for the range failures (q2 also for the hip
+ * failure); they are 0 for reach failures. */
+typedef struct libra_ik_result {
+    libra_ik_code code;
+    double q1;       /* rad, wrapped to (-pi, pi] */
+    double q2;       /* rad */
+    double value;    /* the offending number: m (reach) or rad (range) */
+    double lo;       /* the allowed interval, same unit as value */
+    double hi;
+} libra_ik_result;
+
+/* Inverse kinematics: the joint angles putting leg's foot at the world point
+ * foot for the body at pose, bending the knee to the leg's side (the model's
+ * bend). Returns out->code. A distance within 1e-12 m of a reach limit is
+ * treated as on it. */
+libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
+                       const double foot[2], libra_ik_result *out);
+
+/* A person-readable reason for a failed IK, e.g. "leg 2 cannot reach: foot
+ * target 0.341 m from the hip, reach 0.320 m" or "leg 1 knee out of range:
+ * needs -135.2 deg, range [-120.0, -10.0] deg". Writes at most size bytes to
+ * buf (always NUL-terminated when size > 0) and returns buf. leg is 0-based
+ * (printed 1-based). */
+const char *libra_ik_describe(const libra_ik_result *r, int leg, char *buf, size_t size);
+
+#endif /* LIBRA_KINEMATICS_H */

@@ -1,0 +1,596 @@
+/* The LIBRA robot plugin: the paper's Table 1 inventory (21 + 3p modules),
+ * what each module does to a state, and the checks every module runs:
+ * inverse kinematics within the joint ranges, interference (through the
+ * simulation plugin's overlap query, also along a leg's swing), static
+ * support on at least two legs, and joint torques within the task's limit.
+ */
+#include <amplan/robot.h>
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "libra_geometry.h"
+#include "libra_kinematics.h"
+#include "libra_model.h"
+#include "libra_statics.h"
+#include "libra_task.h"
+
+#define LIBRA_MAX_MODULES (21 + 3 * LIBRA_MAX_PEGS)
+#define LIBRA_MAX_PAIRS 64
+
+typedef enum libra_module_kind {
+    LIBRA_MOVE,          /* 001..004 */
+    LIBRA_ROTATE,        /* 005, 006 */
+    LIBRA_RELEASE,       /* N00 */
+    LIBRA_GRAB_NEAREST,  /* N91..N93: arg = 0, 1, 2 (k-th nearest) */
+    LIBRA_GRAB_RANDOM,   /* N99 */
+    LIBRA_GRAB_PEG       /* NXX: arg = peg index */
+} libra_module_kind;
+
+typedef struct libra_module {
+    libra_module_kind kind;
+    int leg;     /* 0-based, for leg modules */
+    int arg;
+    double dx, dy, dtheta;
+    am_module_info info;
+} libra_module;
+
+/* A state: the body pose, which peg each leg holds, every joint angle. */
+typedef struct libra_state {
+    am_pose body;
+    int32_t peg[LIBRA_N_LEGS]; /* index into the task's pegs, -1: free */
+    double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
+} libra_state;
+
+typedef struct libra {
+    const am_host *host;
+    libra_model model; /* torque limits already lowered to the task's */
+    libra_task task;
+    libra_geometry geom;
+    const am_sim_def *sim;
+    void *sim_inst;
+    int swing_samples;
+    size_t n_modules;
+    libra_module module[LIBRA_MAX_MODULES];
+} libra;
+
+enum { PARAM_MODEL, PARAM_SWING_SAMPLES, N_PARAMS };
+
+static const am_param_spec libra_params[N_PARAMS] = {
+    {"model", AM_PARAM_STRING, 0, AM_SRC_DIR "/robots/libra/libra.yaml", 0, 0, "",
+     "the robot model file (every number of the model)"},
+    {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
+     "configurations checked for interference along a leg's swing to a peg"},
+};
+
+/* ---- inventory ------------------------------------------------------------ */
+
+static void add_module(libra *r, libra_module_kind kind, int leg, int arg, const char *id,
+                       const char *name)
+{
+    libra_module *m = &r->module[r->n_modules++];
+    memset(m, 0, sizeof *m);
+    m->kind = kind;
+    m->leg = leg;
+    m->arg = arg;
+    snprintf(m->info.id, sizeof m->info.id, "%.15s", id);
+    snprintf(m->info.name, sizeof m->info.name, "%.63s", name);
+}
+
+static void build_inventory(libra *r)
+{
+    static const char *const move_names[] = {"move body +x", "move body -x", "move body +y",
+                                             "move body -y"};
+    static const double dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    /* Generous buffers: ids and names are short, but the compiler cannot
+     * see the bounds on leg and peg numbers. */
+    char id[32], name[96];
+    for (int i = 0; i < 4; i++) {
+        snprintf(id, sizeof id, "%03d", i + 1);
+        add_module(r, LIBRA_MOVE, -1, 0, id, move_names[i]);
+        r->module[r->n_modules - 1].dx = dir[i][0] * r->task.body_step;
+        r->module[r->n_modules - 1].dy = dir[i][1] * r->task.body_step;
+    }
+    add_module(r, LIBRA_ROTATE, -1, 0, "005", "rotate body +");
+    r->module[r->n_modules - 1].dtheta = r->task.rotate_step;
+    add_module(r, LIBRA_ROTATE, -1, 0, "006", "rotate body -");
+    r->module[r->n_modules - 1].dtheta = -r->task.rotate_step;
+    static const char *const nth[] = {"nearest", "2nd nearest", "3rd nearest"};
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        snprintf(id, sizeof id, "%d00", leg + 1);
+        snprintf(name, sizeof name, "leg %d release peg", leg + 1);
+        add_module(r, LIBRA_RELEASE, leg, 0, id, name);
+        for (int k = 0; k < 3; k++) {
+            snprintf(id, sizeof id, "%d9%d", leg + 1, k + 1);
+            snprintf(name, sizeof name, "leg %d grab %s open peg", leg + 1, nth[k]);
+            add_module(r, LIBRA_GRAB_NEAREST, leg, k, id, name);
+        }
+        snprintf(id, sizeof id, "%d99", leg + 1);
+        snprintf(name, sizeof name, "leg %d grab a random open peg", leg + 1);
+        add_module(r, LIBRA_GRAB_RANDOM, leg, 0, id, name);
+    }
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        for (size_t p = 0; p < r->task.n_pegs; p++) {
+            snprintf(id, sizeof id, "%d%02d", leg + 1, r->task.peg[p].id);
+            snprintf(name, sizeof name, "leg %d grab peg %d", leg + 1, r->task.peg[p].id);
+            add_module(r, LIBRA_GRAB_PEG, leg, (int)p, id, name);
+        }
+}
+
+/* ---- checks ------------------------------------------------------------------ */
+
+static libra_stance stance_of(const libra_state *s)
+{
+    libra_stance st;
+    st.body = s->body;
+    memcpy(st.q, s->q, sizeof st.q);
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        st.grasp[leg] = s->peg[leg] >= 0;
+    return st;
+}
+
+static int fail(am_step *step, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+static int fail(am_step *step, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(step->reason, sizeof step->reason, fmt, ap);
+    va_end(ap);
+    step->ok = 0;
+    return 0;
+}
+
+/* Interference at configuration (body, q) with the legs' held pegs; the
+ * swinging leg (or -1) may touch peg_near while its foot is on it. */
+static int check_interference(libra *r, const am_pose *body,
+                              double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
+                              const int32_t peg[LIBRA_N_LEGS], int swing_leg,
+                              const int32_t near[2], am_step *step, const char *when)
+{
+    am_pose poses[LIBRA_N_BODIES];
+    libra_geometry_poses(&r->model, body, q, poses);
+    am_sim_pair ignore[LIBRA_N_LEGS + 2];
+    size_t n_ignore = 0;
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        if (peg[leg] >= 0)
+            ignore[n_ignore++] = (am_sim_pair){LIBRA_LINK_ITEM(leg, 1),
+                                               LIBRA_N_BODIES + (uint32_t)peg[leg]};
+    if (swing_leg >= 0) {
+        /* A foot leaving or reaching a peg touches it; that is the grasp,
+         * not a collision, while the foot is within the peg's clearance. */
+        libra_leg_points p;
+        libra_fk(&r->model, swing_leg, body, q[swing_leg][0], q[swing_leg][1], &p);
+        double clear = r->model.peg_radius + r->model.link_radius;
+        for (int k = 0; k < 2; k++)
+            if (near[k] >= 0 && hypot(p.foot[0] - r->task.peg[near[k]].at[0],
+                                      p.foot[1] - r->task.peg[near[k]].at[1]) <= clear)
+                ignore[n_ignore++] = (am_sim_pair){LIBRA_LINK_ITEM(swing_leg, 1),
+                                                   LIBRA_N_BODIES + (uint32_t)near[k]};
+    }
+    am_sim_pair hit[LIBRA_MAX_PAIRS];
+    size_t n_hit = 0;
+    if (r->sim->overlaps(r->sim_inst, poses, ignore, n_ignore, hit, LIBRA_MAX_PAIRS, &n_hit) !=
+        AM_OK)
+        return fail(step, "the simulation's interference query failed");
+    if (n_hit == 0)
+        return 1;
+    char a[32], b[32];
+    return fail(step, "%s%s hits %s", when, libra_item_name(&r->task, hit[0].a, a, sizeof a),
+                libra_item_name(&r->task, hit[0].b, b, sizeof b));
+}
+
+/* Static support and torque limits of state s; fills the step's terms. */
+static int check_statics(libra *r, const libra_state *s, am_step *step, const char *when)
+{
+    libra_stance st = stance_of(s);
+    libra_statics out;
+    if (libra_statics_solve(&r->model, &st, &out) != AM_OK)
+        return fail(step, "%sthe statics solver failed", when);
+    if (!out.supported)
+        return fail(step, "%sonly %d leg%s on pegs; at least two must hold the robot", when,
+                    out.n_grasp, out.n_grasp == 1 ? "" : "s");
+    if (!out.within_limits) {
+        int leg = out.ratio_leg, j = out.ratio_joint;
+        return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m", when,
+                    leg + 1, j == 0 ? "hip" : "knee", fabs(out.torque[leg][j]),
+                    r->model.actuator[j].torque_limit);
+    }
+    step->peak_torque = out.peak_torque;
+    step->torque_ratio = out.ratio;
+    step->power = out.power;
+    step->stability = out.ratio;
+    return 1;
+}
+
+/* Solve leg's joint angles to hold peg p with the body at pose. */
+static int reach_peg(libra *r, int leg, const am_pose *body, int p, double q[2], am_step *step)
+{
+    libra_ik_result ik;
+    if (libra_ik(&r->model, leg, body, r->task.peg[p].at, &ik) == LIBRA_IK_OK) {
+        q[0] = ik.q1;
+        q[1] = ik.q2;
+        return 1;
+    }
+    int id = r->task.peg[p].id;
+    switch (ik.code) {
+    case LIBRA_IK_TOO_FAR:
+        return fail(step, "leg %d cannot reach peg %d: %.3f m > %.3f m", leg + 1, id, ik.value,
+                    ik.hi);
+    case LIBRA_IK_TOO_CLOSE:
+        return fail(step, "leg %d cannot reach peg %d: %.3f m < %.3f m (too close)", leg + 1, id,
+                    ik.value, ik.lo);
+    case LIBRA_IK_KNEE_RANGE:
+        return fail(step, "leg %d knee would be at %.1f deg for peg %d, outside [%.1f, %.1f] deg",
+                    leg + 1, ik.value * 180 / M_PI, id, ik.lo * 180 / M_PI, ik.hi * 180 / M_PI);
+    default:
+        return fail(step, "leg %d hip would be at %.1f deg for peg %d, outside [%.1f, %.1f] deg",
+                    leg + 1, ik.value * 180 / M_PI, id, ik.lo * 180 / M_PI, ik.hi * 180 / M_PI);
+    }
+}
+
+/* Is peg p open for leg: held by no leg (its own peg is not a target). */
+static int peg_open(const libra_state *s, int p)
+{
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        if (s->peg[leg] == p)
+            return 0;
+    return 1;
+}
+
+/* The k-th nearest open peg to leg's hip, or -1. */
+static int nth_nearest(libra *r, const libra_state *s, int leg, int k)
+{
+    double hip[2];
+    libra_hip_point(&r->model, leg, &s->body, hip);
+    int best[3] = {-1, -1, -1};
+    double d[3] = {INFINITY, INFINITY, INFINITY};
+    for (size_t p = 0; p < r->task.n_pegs; p++) {
+        if (!peg_open(s, (int)p))
+            continue;
+        double dp = hypot(r->task.peg[p].at[0] - hip[0], r->task.peg[p].at[1] - hip[1]);
+        for (int i = 0; i < 3; i++)
+            if (dp < d[i]) {
+                for (int j = 2; j > i; j--)
+                    d[j] = d[j - 1], best[j] = best[j - 1];
+                d[i] = dp;
+                best[i] = (int)p;
+                break;
+            }
+    }
+    return best[k];
+}
+
+/* N99: a "random" open peg that is a fixed function of the state, so a plan
+ * evaluates the same way every time (LIBRA.md). */
+static int random_open(libra *r, const libra_state *s, int leg)
+{
+    uint64_t h = 0x9E3779B97F4A7C15ull * (uint64_t)(leg + 1);
+    int32_t cell[3] = {(int32_t)lround(s->body.x / r->task.body_step),
+                       (int32_t)lround(s->body.y / r->task.body_step),
+                       (int32_t)lround(s->body.theta / r->task.rotate_step)};
+    for (int i = 0; i < 3; i++) {
+        h ^= (uint64_t)(uint32_t)cell[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+        h ^= (uint64_t)(uint32_t)s->peg[i] * 0xBF58476D1CE4E5B9ull;
+    }
+    int open[LIBRA_MAX_PEGS], n = 0;
+    for (size_t p = 0; p < r->task.n_pegs; p++)
+        if (peg_open(s, (int)p))
+            open[n++] = (int)p;
+    return n ? open[h % (uint64_t)n] : -1;
+}
+
+/* Leg swings from its current joint angles to q_to at the fixed body. */
+static int check_swing(libra *r, const libra_state *from, int leg, int target,
+                       const double q_to[2], am_step *step)
+{
+    double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
+    memcpy(q, from->q, sizeof q);
+    int32_t held[LIBRA_N_LEGS];
+    memcpy(held, from->peg, sizeof held);
+    held[leg] = -1;
+    int32_t near[2] = {from->peg[leg], target};
+    char when[64];
+    snprintf(when, sizeof when, "during leg %d's swing to peg %d, ", leg + 1,
+             r->task.peg[target].id);
+    for (int i = 1; i < r->swing_samples; i++) {
+        double s = (double)i / r->swing_samples;
+        q[leg][0] = from->q[leg][0] + s * (q_to[0] - from->q[leg][0]);
+        q[leg][1] = from->q[leg][1] + s * (q_to[1] - from->q[leg][1]);
+        if (!check_interference(r, &from->body, q, held, leg, near, step, when))
+            return 0;
+    }
+    return 1;
+}
+
+static int do_grab(libra *r, const libra_state *s, int leg, int target, libra_state *n,
+                   am_step *step)
+{
+    double q_to[2];
+    if (!reach_peg(r, leg, &s->body, target, q_to, step))
+        return 0;
+    if (s->peg[leg] >= 0) {
+        /* The leg lets go first: the others hold the robot while it swings. */
+        libra_state mid = *s;
+        mid.peg[leg] = -1;
+        char when[64];
+        snprintf(when, sizeof when, "while leg %d swings, ", leg + 1);
+        if (!check_statics(r, &mid, step, when))
+            return 0;
+    }
+    if (!check_swing(r, s, leg, target, q_to, step))
+        return 0;
+    n->peg[leg] = target;
+    n->q[leg][0] = q_to[0];
+    n->q[leg][1] = q_to[1];
+    return 1;
+}
+
+static int apply_module(libra *r, const libra_state *s, const libra_module *m, libra_state *n,
+                        am_step *step)
+{
+    *n = *s;
+    switch (m->kind) {
+    case LIBRA_MOVE:
+    case LIBRA_ROTATE:
+        n->body.x += m->dx;
+        n->body.y += m->dy;
+        n->body.theta = libra_wrap(n->body.theta + m->dtheta);
+        for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+            if (n->peg[leg] >= 0 && !reach_peg(r, leg, &n->body, n->peg[leg], n->q[leg], step))
+                return 0;
+        return 1;
+    case LIBRA_RELEASE:
+        if (s->peg[m->leg] < 0)
+            return fail(step, "leg %d holds no peg to release", m->leg + 1);
+        n->peg[m->leg] = -1;
+        n->q[m->leg][0] = r->model.leg[m->leg].stowed[0];
+        n->q[m->leg][1] = r->model.leg[m->leg].stowed[1];
+        return 1;
+    case LIBRA_GRAB_NEAREST: {
+        int p = nth_nearest(r, s, m->leg, m->arg);
+        if (p < 0)
+            return fail(step, "leg %d has no %s open peg", m->leg + 1,
+                        m->arg == 0 ? "nearest" : m->arg == 1 ? "2nd nearest" : "3rd nearest");
+        return do_grab(r, s, m->leg, p, n, step);
+    }
+    case LIBRA_GRAB_RANDOM: {
+        int p = random_open(r, s, m->leg);
+        if (p < 0)
+            return fail(step, "leg %d has no open peg", m->leg + 1);
+        return do_grab(r, s, m->leg, p, n, step);
+    }
+    case LIBRA_GRAB_PEG:
+        if (s->peg[m->leg] == m->arg)
+            return fail(step, "leg %d already holds peg %d", m->leg + 1,
+                        r->task.peg[m->arg].id);
+        if (!peg_open(s, m->arg))
+            return fail(step, "peg %d is held by another leg", r->task.peg[m->arg].id);
+        return do_grab(r, s, m->leg, m->arg, n, step);
+    }
+    return fail(step, "unknown module");
+}
+
+/* The checks every resulting state passes. */
+static int check_state(libra *r, const libra_state *n, am_step *step)
+{
+    static const int32_t none[2] = {-1, -1};
+    double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
+    memcpy(q, n->q, sizeof q);
+    if (!check_interference(r, &n->body, q, n->peg, -1, none, step, ""))
+        return 0;
+    return check_statics(r, n, step, "");
+}
+
+/* ---- the robot ABI ---------------------------------------------------------------- */
+
+static void libra_destroy(void *inst)
+{
+    libra *r = inst;
+    if (!r)
+        return;
+    if (r->sim_inst)
+        r->sim->destroy(r->sim_inst);
+    free(r);
+}
+
+static am_status libra_create(const am_host *host, const am_params *params,
+                              const am_task_view *task, void **out, am_error *err)
+{
+    *out = NULL;
+    if (!host->sim || !host->sim->def) {
+        snprintf(err->msg, sizeof err->msg, "libra needs a simulation plugin (box2d)");
+        return err->code = AM_ERR_PLUGIN;
+    }
+    libra *r = calloc(1, sizeof *r);
+    if (!r)
+        return AM_ERR_NOMEM;
+    r->host = host;
+    r->swing_samples = (int)params->value[PARAM_SWING_SAMPLES].num;
+    const am_tree *t = host->tree;
+    const am_node *root = NULL;
+    am_status st = t->load(params->value[PARAM_MODEL].str, &root, err);
+    if (st == AM_OK)
+        st = libra_model_load(t, root, &r->model, err);
+    t->release(root);
+    if (st == AM_OK)
+        st = libra_task_read(t, task, &r->task, err);
+    if (st != AM_OK) {
+        free(r);
+        return st;
+    }
+    /* The task's limit lowers the actuators' saturation, never raises it. */
+    for (int j = 0; j < LIBRA_N_JOINTS; j++)
+        if (r->task.joint_torque > 0 && r->task.joint_torque < r->model.actuator[j].torque_limit)
+            r->model.actuator[j].torque_limit = r->task.joint_torque;
+    build_inventory(r);
+    libra_geometry_init(&r->geom, &r->model, &r->task);
+    r->sim = host->sim->def;
+    am_error serr = {0};
+    st = r->sim->create(host, host->sim->params, &r->geom.model, &r->sim_inst, &serr);
+    if (st != AM_OK) {
+        r->sim_inst = NULL;
+        libra_destroy(r);
+        snprintf(err->msg, sizeof err->msg, "the simulation could not start: %.900s", serr.msg);
+        return err->code = AM_ERR_PLUGIN;
+    }
+    *out = r;
+    return AM_OK;
+}
+
+static size_t libra_n_modules(void *inst) { return ((libra *)inst)->n_modules; }
+
+static void libra_module_info(void *inst, size_t m, am_module_info *out)
+{
+    *out = ((libra *)inst)->module[m].info;
+}
+
+static size_t libra_state_size(void *inst)
+{
+    (void)inst;
+    return sizeof(libra_state);
+}
+
+static am_status libra_start_state(void *inst, void *state, am_error *err)
+{
+    libra *r = inst;
+    libra_state s;
+    memset(&s, 0, sizeof s);
+    s.body = r->task.start;
+    am_step step = {0};
+    step.ok = 1;
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        s.peg[leg] = r->task.start_peg[leg];
+        s.q[leg][0] = r->model.leg[leg].stowed[0];
+        s.q[leg][1] = r->model.leg[leg].stowed[1];
+        if (s.peg[leg] >= 0 && !reach_peg(r, leg, &s.body, s.peg[leg], s.q[leg], &step))
+            break;
+    }
+    if (step.ok)
+        check_state(r, &s, &step);
+    if (!step.ok)
+        return r->host->tree->fail(r->task.start_node, err, "the start state is not valid: %s",
+                                   step.reason);
+    memcpy(state, &s, sizeof s);
+    return AM_OK;
+}
+
+static am_status libra_apply(void *inst, const void *state, size_t module, void *next,
+                             am_step *step)
+{
+    libra *r = inst;
+    if (module >= r->n_modules)
+        return AM_ERR_INTERNAL;
+    libra_state s, n;
+    memcpy(&s, state, sizeof s);
+    memset(step, 0, sizeof *step);
+    step->ok = 1;
+    if (apply_module(r, &s, &r->module[module], &n, step))
+        check_state(r, &n, step);
+    if (!step->ok)
+        n = s; /* a failed module leaves the state as it was */
+    memcpy(next, &n, sizeof n);
+    return AM_OK;
+}
+
+static size_t libra_n_stages(void *inst) { return ((libra *)inst)->task.n_stages; }
+
+static void libra_progress(void *inst, const void *state, size_t stage, am_progress *out)
+{
+    libra *r = inst;
+    libra_state s;
+    memcpy(&s, state, sizeof s);
+    const libra_goal *g = &r->task.stage[stage < r->task.n_stages ? stage : r->task.n_stages - 1];
+    out->body = hypot(s.body.x - g->at[0], s.body.y - g->at[1]);
+    out->limbs = 0;
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        libra_leg_points p;
+        libra_fk(&r->model, leg, &s.body, s.q[leg][0], s.q[leg][1], &p);
+        out->limbs += hypot(p.foot[0] - g->at[0], p.foot[1] - g->at[1]);
+    }
+    out->reached = out->body <= g->tolerance;
+}
+
+typedef struct libra_key {
+    int32_t x, y, theta;
+    int32_t peg[LIBRA_N_LEGS];
+} libra_key;
+
+static size_t libra_key_size(void *inst)
+{
+    (void)inst;
+    return sizeof(libra_key);
+}
+
+/* Free legs are always stowed and held legs' angles follow from the body
+ * and the peg, so the body's grid cell and the pegs identify a state. */
+static void libra_state_key(void *inst, const void *state, void *key)
+{
+    libra *r = inst;
+    libra_state s;
+    memcpy(&s, state, sizeof s);
+    libra_key k;
+    memset(&k, 0, sizeof k);
+    k.x = (int32_t)lround((s.body.x - r->task.start.x) / r->task.body_step);
+    k.y = (int32_t)lround((s.body.y - r->task.start.y) / r->task.body_step);
+    k.theta = (int32_t)lround((s.body.theta - r->task.start.theta) / r->task.rotate_step);
+    memcpy(k.peg, s.peg, sizeof k.peg);
+    memcpy(key, &k, sizeof k);
+}
+
+static void libra_describe(void *inst, const void *state, am_state_desc *out)
+{
+    libra *r = inst;
+    libra_state s;
+    memcpy(&s, state, sizeof s);
+    memset(out, 0, sizeof *out);
+    out->body = s.body;
+    out->n_limbs = LIBRA_N_LEGS;
+    libra_stance st = stance_of(&s);
+    libra_statics sx;
+    libra_statics_solve(&r->model, &st, &sx);
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        libra_leg_points p;
+        libra_fk(&r->model, leg, &s.body, s.q[leg][0], s.q[leg][1], &p);
+        am_limb_desc *l = &out->limb[leg];
+        l->contact = s.peg[leg] >= 0 ? r->task.peg[s.peg[leg]].id : -1;
+        l->n_points = 3;
+        memcpy(l->point[0], p.hip, sizeof p.hip);
+        memcpy(l->point[1], p.knee, sizeof p.knee);
+        memcpy(l->point[2], p.foot, sizeof p.foot);
+        l->n_joints = LIBRA_N_JOINTS;
+        for (int j = 0; j < LIBRA_N_JOINTS; j++) {
+            l->q[j] = s.q[leg][j];
+            l->torque[j] = sx.supported ? sx.torque[leg][j] : 0;
+        }
+    }
+    out->peak_torque = sx.supported ? sx.peak_torque : 0;
+}
+
+static const am_robot_def libra_def = {
+    AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
+                     "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
+                     libra_params, N_PARAMS),
+    "box2d",
+    libra_create,
+    libra_destroy,
+    libra_n_modules,
+    libra_module_info,
+    libra_state_size,
+    libra_start_state,
+    libra_apply,
+    libra_n_stages,
+    libra_progress,
+    libra_key_size,
+    libra_state_key,
+    libra_describe,
+};
+
+AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
+{
+    return index == 0 ? &libra_def.header : NULL;
+}

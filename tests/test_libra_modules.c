@@ -1,0 +1,248 @@
+/* The LIBRA plugin's modules on the real simulation plugin: the inventory,
+ * what each module does to a hand-built state, and the failures each check
+ * reports (reach, joint limit, interference, saturation, support). */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "session.h"
+#include "tree.h"
+
+#define IN 0.0254
+
+typedef struct fx {
+    am_session s;
+    const am_robot_def *d;
+    void *r;
+    size_t size;
+} fx;
+
+static void open_task(fx *f, const char *task)
+{
+    am_options o;
+    memset(&o, 0, sizeof o);
+    o.task = task;
+    o.quiet = 1;
+    am_error err = {0};
+    am_status st = am_session_open(&f->s, &o, &err);
+    if (st != AM_OK) {
+        char line[2048];
+        print_error("%s\n", am_error_format(&err, line, sizeof line));
+    }
+    assert_int_equal(st, AM_OK);
+    f->d = f->s.robot_def;
+    f->r = f->s.robot;
+    f->size = f->d->state_size(f->r);
+}
+
+static size_t module(fx *f, const char *id)
+{
+    for (size_t m = 0; m < f->s.n_modules; m++)
+        if (strcmp(f->s.modules[m].id, id) == 0)
+            return m;
+    fail_msg("no module %s", id);
+    return 0;
+}
+
+/* Apply ids in order from the start; returns the 0-based index of the first
+ * failing step (or n), the final state in out, the last step in step. */
+static size_t run_plan(fx *f, const char *const *ids, size_t n, void *out, am_step *step)
+{
+    void *a = calloc(1, f->size), *b = calloc(1, f->size);
+    am_error err;
+    assert_int_equal(f->d->start_state(f->r, a, &err), AM_OK);
+    size_t i = 0;
+    for (; i < n; i++) {
+        assert_int_equal(f->d->apply(f->r, a, module(f, ids[i]), b, step), AM_OK);
+        if (!step->ok)
+            break;
+        memcpy(a, b, f->size);
+    }
+    memcpy(out, a, f->size);
+    free(a);
+    free(b);
+    return i;
+}
+
+static void test_inventory(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tasks/ladder.yaml");
+    /* 18 pegs: 21 + 3 * 18 modules, in the paper's order and ids. */
+    assert_int_equal(f.s.n_modules, 21 + 3 * 18);
+    const char *first[] = {"001", "002", "003", "004", "005", "006", "100", "191", "192",
+                           "193", "199", "200", "291", "292", "293", "299", "300", "391",
+                           "392", "393", "399", "101", "102"};
+    for (size_t i = 0; i < sizeof first / sizeof first[0]; i++)
+        assert_string_equal(f.s.modules[i].id, first[i]);
+    assert_string_equal(f.s.modules[f.s.n_modules - 1].id, "318");
+    assert_string_equal(f.s.modules[f.s.n_modules - 1].name, "leg 3 grab peg 18");
+    am_session_close(&f.s);
+}
+
+static void test_move_keeps_feet_on_pegs(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tasks/ladder.yaml");
+    am_state_desc before, after;
+    void *s = calloc(1, f.size);
+    am_step step;
+    const char *plan[] = {"003", "003", "001"};
+    assert_int_equal(run_plan(&f, plan, 0, s, &step), 0);
+    f.d->describe(f.r, s, &before);
+    assert_int_equal(run_plan(&f, plan, 3, s, &step), 3);
+    f.d->describe(f.r, s, &after);
+    assert_true(fabs(after.body.x - (before.body.x + 1 * IN)) < 1e-12);
+    assert_true(fabs(after.body.y - (before.body.y + 2 * IN)) < 1e-12);
+    for (int leg = 0; leg < 3; leg++) {
+        assert_int_equal(after.limb[leg].contact, before.limb[leg].contact);
+        if (after.limb[leg].contact >= 0)
+            for (int k = 0; k < 2; k++)
+                assert_true(fabs(after.limb[leg].point[2][k] - before.limb[leg].point[2][k]) <
+                            1e-9);
+    }
+    assert_true(step.peak_torque > 0);
+    assert_true(step.torque_ratio > 0 && step.torque_ratio <= 1);
+    assert_true(step.power > 0);
+    free(s);
+    am_session_close(&f.s);
+}
+
+/* One plan, the step where it must stop (its length if none) and why. */
+typedef struct plan_case {
+    const char *ids[4];
+    size_t repeat;     /* >0: ids[0] repeated this many times */
+    size_t stops_at;   /* 0-based failing step */
+    const char *reason;
+} plan_case;
+
+static void check_cases(const char *task, const plan_case *cases, size_t n)
+{
+    fx f;
+    open_task(&f, task);
+    void *s = calloc(1, f.size);
+    for (size_t c = 0; c < n; c++) {
+        const char *plan[64];
+        size_t len = 0;
+        if (cases[c].repeat)
+            for (; len < cases[c].repeat; len++)
+                plan[len] = cases[c].ids[0];
+        else
+            for (; len < 4 && cases[c].ids[len]; len++)
+                plan[len] = cases[c].ids[len];
+        am_step step;
+        size_t at = run_plan(&f, plan, len, s, &step);
+        if (at != cases[c].stops_at || (at < len && strcmp(step.reason, cases[c].reason)))
+            print_error("case %zu (%s...): stopped at %zu: %s\n", c, plan[0], at,
+                        at < len ? step.reason : "ok");
+        assert_int_equal(at, cases[c].stops_at);
+        if (at < len)
+            assert_string_equal(step.reason, cases[c].reason);
+    }
+    free(s);
+    am_session_close(&f.s);
+}
+
+/* Start: body at (0, 6) in, legs 1, 2, 3 on pegs 7 (-6, 18), 8 (6, 18) and
+ * 2 (6, 0). Leg 3's hip is 0.161 m from peg 2, just past the 0.160 m that
+ * its knee's 120 deg fold allows, so moving the body sideways or down folds
+ * it past the limit at once. */
+static void test_joint_limit_failures(void **state)
+{
+    (void)state;
+    const plan_case cases[] = {
+        {{"004"}, 1, 0, "leg 3 knee would be at 122.1 deg for peg 2, outside [10.0, 120.0] deg"},
+        {{"001"}, 1, 0, "leg 3 knee would be at 129.1 deg for peg 2, outside [10.0, 120.0] deg"},
+        {{"006"}, 40, 5, "leg 2 hip would be at 65.4 deg for peg 8, outside [-55.0, 55.0] deg"},
+        {{"191"}, 1, 0, "leg 1 knee would be at -150.1 deg for peg 3, outside [-120.0, -10.0] deg"},
+        {{"393"}, 1, 0, "leg 3 hip would be at 68.0 deg for peg 4, outside [-55.0, 55.0] deg"},
+    };
+    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+}
+
+static void test_reach_failure(void **state)
+{
+    (void)state;
+    /* N99's peg is a fixed function of the state: here peg 16 (6, 42) in. */
+    const plan_case cases[] = {
+        {{"399"}, 1, 0, "leg 3 cannot reach peg 16: 1.026 m > 0.320 m"},
+    };
+    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+}
+
+static void test_interference_failures(void **state)
+{
+    (void)state;
+    const plan_case cases[] = {
+        /* Climbing with every foot fixed drags leg 1's thigh over peg 5. */
+        {{"003"}, 40, 2, "leg 1 link 1 hits peg 5"},
+        {{"002"}, 40, 1, "leg 2 link 1 hits peg 6"},
+    };
+    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+}
+
+static void test_release_grab_and_support(void **state)
+{
+    (void)state;
+    const plan_case cases[] = {
+        {{"300", "392", NULL}, 0, 2, NULL}, /* let go of peg 2, take it again */
+        {{"300", "300", NULL}, 0, 1, "leg 3 holds no peg to release"},
+        {{"300", "200", NULL}, 0, 1, "only 1 leg on pegs; at least two must hold the robot"},
+        {{"300", "302", NULL}, 0, 2, NULL},
+        {{"302", NULL}, 0, 0, "leg 3 already holds peg 2"},
+        {{"307", NULL}, 0, 0, "peg 7 is held by another leg"},
+    };
+    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+
+    fx f;
+    open_task(&f, "tasks/ladder.yaml");
+    void *s = calloc(1, f.size);
+    am_step step;
+    am_state_desc d;
+    const char *plan[] = {"300", "302"};
+    assert_int_equal(run_plan(&f, plan, 1, s, &step), 1);
+    f.d->describe(f.r, s, &d);
+    assert_int_equal(d.limb[2].contact, -1);
+    assert_int_equal(run_plan(&f, plan, 2, s, &step), 2);
+    f.d->describe(f.r, s, &d);
+    assert_int_equal(d.limb[2].contact, 2);
+    assert_true(fabs(d.limb[2].point[2][0] - 6 * IN) < 1e-9); /* the foot on peg 2 */
+    assert_true(fabs(d.limb[2].point[2][1]) < 1e-9);
+    free(s);
+    am_session_close(&f.s);
+}
+
+/* With a 130 oz-in (0.918 N*m) limit the start holds (peak 0.860 N*m), but
+ * hanging from legs 1 and 2 alone does not. */
+static void test_saturation_failure(void **state)
+{
+    (void)state;
+    const plan_case cases[] = {
+        {{"300", NULL}, 0, 0, "leg 2 hip torque 1.03 N*m exceeds the limit 0.92 N*m"},
+    };
+    check_cases("tests/fixtures/tasks/libra_ladder_weak.yaml", cases,
+                sizeof cases / sizeof cases[0]);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_inventory),
+        cmocka_unit_test(test_move_keeps_feet_on_pegs),
+        cmocka_unit_test(test_joint_limit_failures),
+        cmocka_unit_test(test_reach_failure),
+        cmocka_unit_test(test_interference_failures),
+        cmocka_unit_test(test_release_grab_and_support),
+        cmocka_unit_test(test_saturation_failure),
+    };
+    return cmocka_run_group_tests_name("libra_modules", tests, NULL, NULL);
+}
