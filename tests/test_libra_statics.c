@@ -25,52 +25,8 @@
 #define L 0.16
 #define LIM 21.18
 
-/* ---- a small fixed-seed PRNG (splitmix64) ----------------------------------- */
+#include "libra_fixture.h"
 
-static uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-static double uniform(uint64_t *s, double lo, double hi)
-{
-    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
-}
-
-/* The libra.yaml numbers, built in code (test_libra_kinematics checks that
- * the file says the same). */
-static void build_model(libra_model *m)
-{
-    memset(m, 0, sizeof(*m));
-    m->gravity = G;
-    m->total_weight = 40;
-    m->circumradius = 0.10;
-    for (int j = 0; j < LIBRA_N_JOINTS; j++) {
-        m->link_length[j] = L;
-        m->link_mass[j] = LINK_M;
-        m->link_com[j] = 0.5;
-        m->actuator[j] = (libra_actuator){LIM, 0.03, 200, 2.0};
-    }
-    m->link_radius = 0.01;
-    m->peg_radius = 0.00635;
-    const double dir[LIBRA_N_LEGS] = {150, 30, 270};
-    const int bend[LIBRA_N_LEGS] = {-1, 1, 1};
-    for (int i = 0; i < LIBRA_N_LEGS; i++) {
-        libra_leg_model *g = &m->leg[i];
-        g->hip_direction = dir[i] * DEG;
-        g->bend = bend[i];
-        g->range[LIBRA_HIP] = (libra_range){-55 * DEG, 55 * DEG};
-        g->range[LIBRA_KNEE] = bend[i] > 0 ? (libra_range){10 * DEG, 120 * DEG}
-                                           : (libra_range){-120 * DEG, -10 * DEG};
-        g->stowed[LIBRA_HIP] = 0;
-        g->stowed[LIBRA_KNEE] = bend[i] * 120 * DEG;
-    }
-    am_error err;
-    assert_int_equal(libra_model_finish(m, &err), AM_OK);
-}
 
 static void solve_ok(const libra_model *m, const libra_stance *s, libra_statics *st)
 {

@@ -69,7 +69,10 @@ typedef struct libra_model {
 am_status libra_model_finish(libra_model *m, am_error *err);
 
 /* Read a libra.yaml tree (root is its top-level map) through the reader t
- * into *m, converting with the file's units, and finish it. Unknown keys,
+ * into *m and finish it. Numbers are converted by t->number(), so the file's
+ * own `units:` map applies when root came from t->load(). gravity,
+ * torque_constant (N*m/A), gear_ratio, winding_resistance (ohm) and com are
+ * read as plain SI numbers. Unknown keys,
  * missing keys and bad values (a non-positive length, an empty or inverted
  * joint range, a knee range on the wrong side, a stowed pose outside the
  * ranges, links heavier than the whole robot) fail with AM_ERR_INPUT and the
