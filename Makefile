@@ -168,9 +168,16 @@ test: deps
 
 check: test
 
+# Benchmarks are release builds; they print figures and assert nothing.
+BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
+BENCHES := $(BENCH_SRCS:tests/bench/%.c=$(BUILD)/tests/bench/%)
+
+$(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
+	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
 bench: deps-run
-	$(MAKE) all
-	@echo "make bench: no benchmarks yet (the simulation and planner issues add them)"
+	$(MAKE) all $(BENCHES)
+	@for b in $(BENCHES); do $$b || exit 1; done
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
