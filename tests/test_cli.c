@@ -115,6 +115,18 @@ static void test_robot_errors_have_positions(void **state)
                                "id '007' for robot 'toy' (see --list-modules)\n");
 }
 
+/* The same checks in the real robot plugin, on its own fixtures. */
+static void test_libra_task_errors(void **state)
+{
+    (void)state;
+    assert_int_equal(RUN_BARE("-t", TASKS "bad_duplicate_peg.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "bad_duplicate_peg.yaml:8:12: duplicate peg id 1 "
+                               "(first at line 7)\n");
+    assert_int_equal(RUN_BARE("-t", TASKS "bad_start_unknown_peg.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "bad_start_unknown_peg.yaml:12:19: start leg 2 is "
+                               "on peg 7, which the world does not have\n");
+}
+
 static void test_robot_mismatch_and_missing(void **state)
 {
     (void)state;
@@ -223,6 +235,7 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_bad_task_files),
         cmocka_unit_test(test_robot_errors_have_positions),
+        cmocka_unit_test(test_libra_task_errors),
         cmocka_unit_test(test_robot_mismatch_and_missing),
         cmocka_unit_test(test_refused_plugins_by_path),
         cmocka_unit_test(test_params_from_command_line),
