@@ -96,7 +96,8 @@ static void test_fk_ik_round_trip(void **state)
         libra_ik_code code = libra_ik(&m, leg, &body, p.foot, &r);
         if (code != LIBRA_IK_OK) {
             char buf[256];
-            fail_msg("sample %d: %s", n, libra_ik_describe(&r, leg, buf, sizeof(buf)));
+            fail_msg("sample %d: %s", n,
+                     libra_ik_describe(&r, leg, "its own foot", buf, sizeof(buf)));
         }
         libra_fk(&m, leg, &body, r.q1, r.q2, &back);
         double e = dist(back.foot, p.foot);
@@ -156,8 +157,8 @@ static void test_ik_too_far(void **state)
     assert_true(fabs(r.value - 0.33) < 1e-12);
     assert_true(fabs(r.hi - 0.32) < 1e-12);
     char buf[256];
-    assert_string_equal(libra_ik_describe(&r, 1, buf, sizeof(buf)),
-                        "leg 2 cannot reach: foot target 0.330 m from the hip, reach 0.320 m");
+    assert_string_equal(libra_ik_describe(&r, 1, "the target", buf, sizeof(buf)),
+                        "leg 2 cannot reach the target: 0.330 m > 0.320 m");
 }
 
 static void test_ik_too_close(void **state)
@@ -179,8 +180,8 @@ static void test_ik_too_close(void **state)
     assert_true(fabs(r.lo - 0.06) < 1e-12);
     char buf[256];
     assert_string_equal(
-        libra_ik_describe(&r, 2, buf, sizeof(buf)),
-        "leg 3 cannot fold that far: foot target 0.030 m from the hip, minimum 0.060 m");
+        libra_ik_describe(&r, 2, "the target", buf, sizeof(buf)),
+        "leg 3 cannot reach the target: 0.030 m < 0.060 m (too close)");
 }
 
 static void test_ik_knee_range(void **state)
@@ -198,8 +199,9 @@ static void test_ik_knee_range(void **state)
     assert_true(fabs(r.value + 130 * DEG) < 1e-9);
     assert_true(fabs(r.lo + 120 * DEG) < 1e-12 && fabs(r.hi + 10 * DEG) < 1e-12);
     char buf[256];
-    assert_string_equal(libra_ik_describe(&r, 0, buf, sizeof(buf)),
-                        "leg 1 knee out of range: needs -130.0 deg, range [-120.0, -10.0] deg");
+    assert_string_equal(libra_ik_describe(&r, 0, "the target", buf, sizeof(buf)),
+                        "leg 1 knee would be at -130.0 deg for the target, outside [-120.0, "
+                        "-10.0] deg");
     /* Nearly straight: 6 deg of bend is short of the 10 deg minimum. */
     target(&m, 1, &body, 0.32 * cos(3 * DEG), 30 * DEG, t);
     assert_int_equal(libra_ik(&m, 1, &body, t, &r), LIBRA_IK_KNEE_RANGE);
@@ -231,9 +233,10 @@ static void test_ik_hip_range(void **state)
     assert_true(fabs(r.q2 - b) < 1e-12);
     assert_true(fabs(r.lo + 55 * DEG) < 1e-12 && fabs(r.hi - 55 * DEG) < 1e-12);
     char buf[256], want[256];
-    snprintf(want, sizeof(want), "leg 2 hip out of range: needs %.1f deg, range [-55.0, 55.0] deg",
+    snprintf(want, sizeof(want),
+             "leg 2 hip would be at %.1f deg for the target, outside [-55.0, 55.0] deg",
              libra_wrap(-120 * DEG - b / 2) / DEG);
-    assert_string_equal(libra_ik_describe(&r, 1, buf, sizeof(buf)), want);
+    assert_string_equal(libra_ik_describe(&r, 1, "the target", buf, sizeof(buf)), want);
 }
 
 /* ---- checking models built in code ------------------------------------------ */

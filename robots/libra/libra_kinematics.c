@@ -72,32 +72,30 @@ libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
     return LIBRA_IK_OK;
 }
 
-const char *libra_ik_describe(const libra_ik_result *r, int leg, char *buf, size_t size)
+const char *libra_ik_describe(const libra_ik_result *r, int leg, const char *target, char *buf,
+                              size_t size)
 {
     const double deg = 180.0 / M_PI;
     if (size == 0)
         return buf;
     switch (r->code) {
     case LIBRA_IK_OK:
-        snprintf(buf, size, "leg %d reaches (q1 %.1f deg, q2 %.1f deg)", leg + 1, r->q1 * deg,
-                 r->q2 * deg);
+        snprintf(buf, size, "leg %d reaches %s (q1 %.1f deg, q2 %.1f deg)", leg + 1, target,
+                 r->q1 * deg, r->q2 * deg);
         break;
     case LIBRA_IK_TOO_FAR:
-        snprintf(buf, size, "leg %d cannot reach: foot target %.3f m from the hip, reach %.3f m",
-                 leg + 1, r->value, r->hi);
+        snprintf(buf, size, "leg %d cannot reach %s: %.3f m > %.3f m", leg + 1, target, r->value,
+                 r->hi);
         break;
     case LIBRA_IK_TOO_CLOSE:
-        snprintf(buf, size,
-                 "leg %d cannot fold that far: foot target %.3f m from the hip, minimum %.3f m",
-                 leg + 1, r->value, r->lo);
+        snprintf(buf, size, "leg %d cannot reach %s: %.3f m < %.3f m (too close)", leg + 1,
+                 target, r->value, r->lo);
         break;
     case LIBRA_IK_KNEE_RANGE:
-        snprintf(buf, size, "leg %d knee out of range: needs %.1f deg, range [%.1f, %.1f] deg",
-                 leg + 1, r->value * deg, r->lo * deg, r->hi * deg);
-        break;
     case LIBRA_IK_HIP_RANGE:
-        snprintf(buf, size, "leg %d hip out of range: needs %.1f deg, range [%.1f, %.1f] deg",
-                 leg + 1, r->value * deg, r->lo * deg, r->hi * deg);
+        snprintf(buf, size, "leg %d %s would be at %.1f deg for %s, outside [%.1f, %.1f] deg",
+                 leg + 1, r->code == LIBRA_IK_KNEE_RANGE ? "knee" : "hip", r->value * deg,
+                 target, r->lo * deg, r->hi * deg);
         break;
     }
     return buf;

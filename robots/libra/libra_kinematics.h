@@ -57,11 +57,12 @@ typedef struct libra_ik_result {
 libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
                        const double foot[2], libra_ik_result *out);
 
-/* A person-readable reason for a failed IK, e.g. "leg 2 cannot reach: foot
- * target 0.341 m from the hip, reach 0.320 m" or "leg 1 knee out of range:
- * needs -135.2 deg, range [-120.0, -10.0] deg". Writes at most size bytes to
- * buf (always NUL-terminated when size > 0) and returns buf. leg is 0-based
- * (printed 1-based). */
-const char *libra_ik_describe(const libra_ik_result *r, int leg, char *buf, size_t size);
+/* A person-readable reason for a failed IK, naming the foot's target (e.g.
+ * "peg 17"): "leg 2 cannot reach peg 17: 0.341 m > 0.320 m" or "leg 1 knee
+ * would be at -135.2 deg for peg 3, outside [-120.0, -10.0] deg". Writes at
+ * most size bytes to buf (always NUL-terminated when size > 0) and returns
+ * buf. leg is 0-based (printed 1-based). */
+const char *libra_ik_describe(const libra_ik_result *r, int leg, const char *target, char *buf,
+                              size_t size);
 
 #endif /* LIBRA_KINEMATICS_H */

@@ -216,21 +216,11 @@ static int reach_peg(libra *r, int leg, const am_pose *body, int p, double q[2],
         q[1] = ik.q2;
         return 1;
     }
-    int id = r->task.peg[p].id;
-    switch (ik.code) {
-    case LIBRA_IK_TOO_FAR:
-        return fail(step, "leg %d cannot reach peg %d: %.3f m > %.3f m", leg + 1, id, ik.value,
-                    ik.hi);
-    case LIBRA_IK_TOO_CLOSE:
-        return fail(step, "leg %d cannot reach peg %d: %.3f m < %.3f m (too close)", leg + 1, id,
-                    ik.value, ik.lo);
-    case LIBRA_IK_KNEE_RANGE:
-        return fail(step, "leg %d knee would be at %.1f deg for peg %d, outside [%.1f, %.1f] deg",
-                    leg + 1, ik.value * 180 / M_PI, id, ik.lo * 180 / M_PI, ik.hi * 180 / M_PI);
-    default:
-        return fail(step, "leg %d hip would be at %.1f deg for peg %d, outside [%.1f, %.1f] deg",
-                    leg + 1, ik.value * 180 / M_PI, id, ik.lo * 180 / M_PI, ik.hi * 180 / M_PI);
-    }
+    char target[16];
+    snprintf(target, sizeof target, "peg %d", r->task.peg[p].id);
+    libra_ik_describe(&ik, leg, target, step->reason, sizeof step->reason);
+    step->ok = 0;
+    return 0;
 }
 
 /* Is peg p open for leg: held by no leg (its own peg is not a target). */
