@@ -1,5 +1,4 @@
-/* Test support for the LIBRA tests: a fixed-seed PRNG and the libra.yaml
- * model built in code (test_libra_kinematics checks the file says the same).
+/* Test support for the LIBRA tests: the libra.yaml model built in code.
  * Header-only: the functions are static, used by each LIBRA test. */
 #ifndef AMPLAN_TEST_LIBRA_FIXTURE_H
 #define AMPLAN_TEST_LIBRA_FIXTURE_H
@@ -9,21 +8,7 @@
 #include <string.h>
 
 #include "../robots/libra/libra_model.h"
-
-/* ---- a small fixed-seed PRNG (splitmix64) ----------------------------------- */
-
-static inline uint64_t splitmix64(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-static inline double uniform(uint64_t *s, double lo, double hi)
-{
-    return lo + (hi - lo) * ((double)(splitmix64(s) >> 11) * 0x1.0p-53);
-}
+#include "support/rng.h"
 
 /* The libra.yaml numbers, built in code (test_model_file_matches checks that
  * the file says the same). */

@@ -10,6 +10,7 @@
 
 #include "../../robots/libra/libra_geometry.h"
 #include "../../robots/libra/libra_statics.h"
+#include "support/rng.h"
 #include "session.h"
 #include "tree.h"
 
@@ -18,14 +19,6 @@ static double now(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static uint64_t next(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
 }
 
 int main(int argc, char **argv)
@@ -59,7 +52,7 @@ int main(int argc, char **argv)
     for (long i = 0; i < n; i++) {
         if (i % 64 == 0)
             memcpy(a, start, size);
-        d->apply(s.robot, a, next(&rng) % s.n_modules, b, &step);
+        d->apply(s.robot, a, splitmix64(&rng) % s.n_modules, b, &step);
         if (step.ok) {
             memcpy(a, b, size);
             ok++;
@@ -76,7 +69,7 @@ int main(int argc, char **argv)
     for (long i = 0; nf < NF && i < 50 * (long)NF; i++) {
         if (i % 64 == 0)
             memcpy(a, start, size);
-        size_t mod = next(&rng) % s.n_modules;
+        size_t mod = splitmix64(&rng) % s.n_modules;
         d->apply(s.robot, a, mod, b, &step);
         if (step.ok) {
             memcpy(fs + nf * size, a, size);
