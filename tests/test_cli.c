@@ -174,7 +174,7 @@ static void test_params_from_command_line(void **state)
     assert_int_equal(RUN("-t", TASKS "toy_good.yaml", "--param", "nosuch.x=1", "--list-modules"),
                      2);
     assert_string_equal(r.err, "amplan: --param nosuch.x=1: no plugin 'nosuch' in this run "
-                               "(robot toy)\n");
+                               "(robot toy, filter workspace, filter reach, filter support)\n");
     /* A good value is taken: the toy logs its start when verbose. */
     assert_int_equal(RUN("-t", TASKS "toy_good.yaml", "--param", "toy.verbose=true", "--list-modules"),
                      0);
@@ -219,13 +219,12 @@ static void test_list_plugins(void **state)
     assert_non_null(strstr(r.out, "refused  " FIXTURES "/bad_default.so: robot plugin 'baddefault'"));
 }
 
-/* With a robot and no planner plugin, the run stops there with exit 3. */
+/* A planner that no plugin provides stops the run with exit 3. */
 static void test_no_planner(void **state)
 {
     (void)state;
-    assert_int_equal(RUN("-t", TASKS "toy_good.yaml"), 3);
-    if (strstr(r.err, "no planner plugin named 'ga'") == NULL)
-        assert_non_null(strstr(r.err, "planner 'ga'")); /* found: a later stage */
+    assert_int_equal(RUN("-t", TASKS "toy_good.yaml", "--planner", "nosuch"), 3);
+    assert_non_null(strstr(r.err, "no planner plugin named 'nosuch'"));
 }
 
 int main(void)

@@ -75,7 +75,7 @@ static void test_inventory(void **state)
 {
     (void)state;
     fx f;
-    open_task(&f, "tasks/ladder.yaml");
+    open_task(&f, "tests/fixtures/tasks/libra_ladder12.yaml");
     /* 18 pegs: 21 + 3 * 18 modules, in the paper's order and ids. */
     assert_int_equal(f.s.n_modules, 21 + 3 * 18);
     const char *first[] = {"001", "002", "003", "004", "005", "006", "100", "191", "192",
@@ -92,7 +92,7 @@ static void test_move_keeps_feet_on_pegs(void **state)
 {
     (void)state;
     fx f;
-    open_task(&f, "tasks/ladder.yaml");
+    open_task(&f, "tests/fixtures/tasks/libra_ladder12.yaml");
     am_state_desc before, after;
     void *s = calloc(1, f.size);
     am_step step;
@@ -166,7 +166,7 @@ static void test_joint_limit_failures(void **state)
         {{"191"}, 1, 0, "leg 1 knee would be at -150.1 deg for peg 3, outside [-120.0, -10.0] deg"},
         {{"393"}, 1, 0, "leg 3 hip would be at 68.0 deg for peg 4, outside [-55.0, 55.0] deg"},
     };
-    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+    check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
 }
 
 static void test_reach_failure(void **state)
@@ -176,7 +176,7 @@ static void test_reach_failure(void **state)
     const plan_case cases[] = {
         {{"399"}, 1, 0, "leg 3 cannot reach peg 16: 1.026 m > 0.320 m"},
     };
-    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+    check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
 }
 
 static void test_interference_failures(void **state)
@@ -187,7 +187,7 @@ static void test_interference_failures(void **state)
         {{"003"}, 40, 2, "leg 1 link 1 hits peg 5"},
         {{"002"}, 40, 1, "leg 2 link 1 hits peg 6"},
     };
-    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+    check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
 }
 
 static void test_release_grab_and_support(void **state)
@@ -201,10 +201,10 @@ static void test_release_grab_and_support(void **state)
         {{"302", NULL}, 0, 0, "leg 3 already holds peg 2"},
         {{"307", NULL}, 0, 0, "peg 7 is held by another leg"},
     };
-    check_cases("tasks/ladder.yaml", cases, sizeof cases / sizeof cases[0]);
+    check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
 
     fx f;
-    open_task(&f, "tasks/ladder.yaml");
+    open_task(&f, "tests/fixtures/tasks/libra_ladder12.yaml");
     void *s = calloc(1, f.size);
     am_step step;
     am_state_desc d;
@@ -212,9 +212,11 @@ static void test_release_grab_and_support(void **state)
     assert_int_equal(run_plan(&f, plan, 1, s, &step), 1);
     f.d->describe(f.r, s, &d);
     assert_int_equal(d.limb[2].contact, -1);
+    assert_int_equal(d.limb[2].contact_id, -1);
     assert_int_equal(run_plan(&f, plan, 2, s, &step), 2);
     f.d->describe(f.r, s, &d);
-    assert_int_equal(d.limb[2].contact, 2);
+    assert_int_equal(d.limb[2].contact_id, 2);
+    assert_int_equal(d.limb[2].contact, 1); /* peg 2 is the task's second peg */
     assert_true(fabs(d.limb[2].point[2][0] - 6 * IN) < 1e-9); /* the foot on peg 2 */
     assert_true(fabs(d.limb[2].point[2][1]) < 1e-9);
     free(s);

@@ -22,7 +22,11 @@ enum {
     OPT_QUIET,
     OPT_LIST_PLUGINS,
     OPT_LIST_MODULES,
-    OPT_VERSION
+    OPT_VERSION,
+    OPT_DYNAMIC,
+    OPT_LEARN,
+    OPT_MODULES,
+    OPT_PLANNER
 };
 
 static const struct option long_options[] = {
@@ -42,6 +46,10 @@ static const struct option long_options[] = {
     {"list-modules", no_argument, NULL, OPT_LIST_MODULES},
     {"help", no_argument, NULL, 'h'},
     {"version", no_argument, NULL, OPT_VERSION},
+    {"dynamic", no_argument, NULL, OPT_DYNAMIC},
+    {"learn", required_argument, NULL, OPT_LEARN},
+    {"modules", required_argument, NULL, OPT_MODULES},
+    {"planner", required_argument, NULL, OPT_PLANNER},
     {NULL, 0, NULL, 0},
 };
 
@@ -57,12 +65,20 @@ void am_cli_help(FILE *f)
           "  -r, --robot ROBOT     robot plugin by name (e.g. libra), or an explicit\n"
           "                        path to a .so; default: the task's robot\n"
           "  -t, --task TASK       task file; found as given, then under tasks/\n"
+          "      --planner NAME    planner plugin (default: the task's planner.name,\n"
+          "                        else ga; bfs is the complete search)\n"
           "      --seed N          random seed (default: the task's planner.seed, else 1)\n"
           "      --jobs N          evaluation threads (default: the number of cores)\n"
           "      --time-limit S    stop searching after S seconds (default: no limit)\n"
           "      --out FILE        plan file (default: <task>.plan.yaml here)\n"
           "      --report DIR      write an HTML/SVG report to DIR (default: none)\n"
           "      --replay PLAN     evaluate a plan file instead of planning\n"
+          "      --dynamic         with --replay: also replay it in the dynamic\n"
+          "                        simulation and compare joint torques\n"
+          "      --learn FILE      append the found plan's repeated sequences to the\n"
+          "                        macro-module library FILE (created if missing)\n"
+          "      --modules FILE    add the macro modules of library FILE to the\n"
+          "                        inventory (repeatable)\n"
           "      --param P.N=V     set parameter N of plugin P (repeatable;\n"
           "                        default: the task's value, else the plugin's)\n"
           "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
@@ -142,6 +158,15 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         case OPT_LIST_MODULES: o->list_modules = 1; break;
         case 'h': o->help = 1; break;
         case OPT_VERSION: o->version = 1; break;
+        case OPT_DYNAMIC: o->dynamic = 1; break;
+        case OPT_PLANNER: o->planner = optarg; break;
+        case OPT_LEARN: o->learn = optarg; break;
+        case OPT_MODULES:
+            if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
+                return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
+                               AM_CLI_MAX_LIBRARIES);
+            o->libraries[o->n_libraries++] = optarg;
+            break;
         case ':':
             return am_fail(err, AM_ERR_INPUT, "option '%s' needs a value (see --help)",
                            argv[optind - 1]);
@@ -154,6 +179,10 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     }
     if (optind < argc)
         return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
+    if (o->dynamic && !o->replay)
+        return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
+    if (o->learn && o->replay)
+        return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;
 }
 

@@ -6,10 +6,12 @@
 #include <stdio.h>
 
 #define AM_CLI_MAX_PARAMS 64
+#define AM_CLI_MAX_LIBRARIES 16
 
 typedef struct am_options {
     const char *robot;       /* -r: a name, or a path to a .so (contains '/') */
     const char *task;        /* -t */
+    const char *planner;     /* --planner NAME; NULL: the task's, else "ga" */
     long seed;               /* --seed; -1: the task's or the planner's default */
     int jobs;                /* --jobs; 0: the number of cores */
     double time_limit;       /* --time-limit s; 0: none */
@@ -23,6 +25,10 @@ typedef struct am_options {
     int list_modules;        /* --list-modules */
     int help;                /* --help */
     int version;             /* --version */
+    int dynamic;             /* --dynamic (with --replay) */
+    const char *learn;       /* --learn FILE */
+    size_t n_libraries;
+    const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;
     const char *params[AM_CLI_MAX_PARAMS]; /* --param PLUGIN.NAME=VALUE, as given */
 } am_options;

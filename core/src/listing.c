@@ -68,7 +68,7 @@ void am_list_modules(const am_session *s, FILE *f)
         if (s->keep[m])
             fprintf(f, "  %-6s %s\n", s->modules[m].id, s->modules[m].name);
         else
-            fprintf(f, "  %-6s %-32s removed by filter 'exclude': %s\n", s->modules[m].id,
-                    s->modules[m].name, s->why[m]);
+            fprintf(f, "  %-6s %-32s removed by filter '%s': %s\n", s->modules[m].id,
+                    s->modules[m].name, s->removed_by[m] ? s->removed_by[m] : "?", s->why[m]);
     }
 }

@@ -288,7 +288,7 @@ static const char *missing_function(const am_plugin_header *h)
         if (!d->create) return "create";
         if (!d->destroy) return "destroy";
         if (d->stage == AM_FILTER_TASK && !d->task) return "task";
-        if (d->stage == AM_FILTER_CONFIG && !d->admits) return "admits";
+        if (d->stage == AM_FILTER_CONFIG && !d->configure) return "configure";
         if (d->stage != AM_FILTER_TASK && d->stage != AM_FILTER_CONFIG) return "stage";
         return NULL;
     }

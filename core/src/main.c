@@ -1,11 +1,33 @@
 /* The amplan command. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli.h"
 #include "listing.h"
+#include "run.h"
 #include "session.h"
 #include "tree.h"
+
+/* The one mutable global: a signal handler can only talk through one. The
+ * search polls it and stops with its best plan, which is then written. */
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+static void catch_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
 
 /* DESIGN.md's exit codes: 2 usage or input error, 3 plugin (or internal). */
 static int exit_code(am_status st)
@@ -56,10 +78,16 @@ int main(int argc, char **argv)
         st = am_session_planner(&s, &o, &err);
     if (st == AM_OK)
         st = am_session_check_params(&s, &o, &err);
-    if (st == AM_OK)
-        st = am_fail(&err, AM_ERR_PLUGIN,
-                     "planner '%s' loaded, but this amplan cannot run planners yet",
-                     s.planner_plugin->header->name);
+    if (st == AM_OK && o.replay)
+        st = am_run_replay(&s, &o, &err);
+    else if (st == AM_OK) {
+        catch_signals();
+        st = am_run_search(&s, &o, &stop_requested, &err);
+    }
     am_session_close(&s);
+    if (st == AM_NO_PLAN) {
+        fprintf(stderr, "amplan: %s\n", err.msg);
+        return exit_code(st);
+    }
     return st == AM_OK ? 0 : fail(&err);
 }

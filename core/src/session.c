@@ -43,7 +43,7 @@ static am_status params_from_task(am_plugin *p, const am_node *section, am_error
     for (size_t i = 0; i < t->length(section); i++) {
         const am_node *k = t->key(section, i), *v = t->item(section, i);
         const char *key = t->text(k);
-        if (!key || strcmp(key, "name") == 0)
+        if (!key || strcmp(key, "name") == 0 || strcmp(key, "seed") == 0)
             continue;
         if (t->type(v) != AM_NODE_SCALAR)
             return t->fail(v, err, "parameter '%s' must be a scalar", key);
@@ -82,8 +82,10 @@ static am_status params_from_cli(am_plugin *p, const am_options *o, am_error *er
 /* Every --param must address a plugin of this run. */
 am_status am_session_check_params(const am_session *s, const am_options *o, am_error *err)
 {
-    const am_plugin *run[] = {s->robot_plugin, s->sim_plugin, s->planner_plugin,
-                              s->fitness_plugin};
+    const am_plugin *run[4 + AM_TASK_MAX_FILTERS] = {s->robot_plugin, s->sim_plugin,
+                                                      s->planner_plugin, s->fitness_plugin};
+    for (size_t f = 0; f < s->n_filters; f++)
+        run[4 + f] = s->filter_plugin[f];
     for (size_t i = 0; i < o->n_params; i++) {
         char buf[1024];
         const char *plugin, *name, *value;
@@ -140,8 +142,95 @@ static am_status apply_excludes(am_session *s, am_error *err)
                            "unknown module id '%s' for robot '%s' (see --list-modules)", id,
                            s->robot_plugin->header->name);
         s->keep[hit] = 0;
+        s->removed_by[hit] = "exclude";
         snprintf(s->why[hit], sizeof s->why[hit], "excluded by the task (%s:%d)",
                  t->file(s->task->exclude_node[e]), t->line(s->task->exclude_node[e]));
+    }
+    return AM_OK;
+}
+
+static size_t count_kept(const am_session *s)
+{
+    size_t n = 0;
+    for (size_t m = 0; m < s->n_modules; m++)
+        n += s->keep[m];
+    return n;
+}
+
+am_robot_view am_session_robot_view(const am_session *s)
+{
+    return (am_robot_view){s->robot_def, s->robot, s->start};
+}
+
+am_status am_session_robot_create(am_session *s, void **robot, am_error *err)
+{
+    am_params rp = am_plugin_params(s->robot_plugin);
+    am_error cerr = {0};
+    am_status st = s->robot_def->create(&s->robot_host, &rp, &s->task->view, robot, &cerr);
+    if (st != AM_OK) {
+        *robot = NULL;
+        return am_fail(err, AM_ERR_PLUGIN, "robot plugin '%s' could not start: %s",
+                       s->robot_def->header.name, cerr.msg);
+    }
+    return AM_OK;
+}
+
+/* The filter chain: load each filter, set its parameters, run the task
+ * filters on the inventory in order. */
+static am_status open_filters(am_session *s, const am_options *o, am_error *err)
+{
+    static const char *const default_chain[] = {"workspace", "reach", "support"};
+    const am_tree *t = am_tree_reader();
+    const am_task *task = s->task;
+    size_t n = task->filters_given ? task->n_filters : sizeof default_chain / sizeof *default_chain;
+    am_robot_view view = am_session_robot_view(s);
+    for (size_t f = 0; f < n; f++) {
+        const char *name = task->filters_given ? task->filter[f] : default_chain[f];
+        am_status st = am_loader_find(s->loader, AM_KIND_FILTER, name, &s->filter_plugin[f], err);
+        if (st != AM_OK) {
+            if (task->filters_given) {
+                am_error e2 = *err;
+                return t->fail(task->filter_name_node[f], err, "%s", e2.msg);
+            }
+            return st;
+        }
+        s->n_filters = f + 1;
+        if (task->filters_given && task->filter_node[f] &&
+            (st = params_from_task(s->filter_plugin[f], task->filter_node[f], err)) != AM_OK)
+            return st;
+        if ((st = params_from_cli(s->filter_plugin[f], o, err)) != AM_OK)
+            return st;
+        const am_filter_def *d = (const am_filter_def *)s->filter_plugin[f]->header;
+        s->filter_def[f] = d;
+        host_init(&s->filter_host[f], &s->filter_host_ctx[f], d->header.name, o->quiet,
+                  s->sim_plugin ? &s->sim_api : NULL);
+        am_params fp = am_plugin_params(s->filter_plugin[f]);
+        am_error cerr = {0};
+        st = d->create(&s->filter_host[f], &fp, &task->view, &s->filter[f], &cerr);
+        if (st != AM_OK) {
+            s->filter[f] = NULL;
+            return am_fail(err, st == AM_ERR_INPUT ? AM_ERR_INPUT : AM_ERR_PLUGIN,
+                           "filter '%s' could not start: %s", d->header.name, cerr.msg);
+        }
+        if (d->stage != AM_FILTER_TASK)
+            continue;
+        uint8_t *keep = malloc(s->n_modules ? s->n_modules : 1);
+        if (!keep)
+            return am_fail(err, AM_ERR_NOMEM, "out of memory");
+        memcpy(keep, s->keep, s->n_modules);
+        st = d->task(s->filter[f], &view, keep, s->why, &cerr);
+        if (st != AM_OK) {
+            free(keep);
+            return am_fail(err, AM_ERR_PLUGIN, "filter '%s' failed: %s", d->header.name,
+                           cerr.msg);
+        }
+        for (size_t m = 0; m < s->n_modules; m++)
+            if (s->keep[m] && !keep[m]) {
+                s->keep[m] = 0;
+                s->removed_by[m] = d->header.name;
+            }
+        free(keep);
+        s->kept_after[f] = count_kept(s);
     }
     return AM_OK;
 }
@@ -216,11 +305,10 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
     }
 
     /* A start the robot cannot stand in is the task's error, found now. */
-    void *start = calloc(1, s->robot_def->state_size(s->robot));
-    if (!start)
+    s->start = calloc(1, s->robot_def->state_size(s->robot));
+    if (!s->start)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    st = s->robot_def->start_state(s->robot, start, err);
-    free(start);
+    st = s->robot_def->start_state(s->robot, s->start, err);
     if (st != AM_OK)
         return st;
 
@@ -228,23 +316,30 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
     s->modules = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->modules);
     s->keep = malloc(s->n_modules ? s->n_modules : 1);
     s->why = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->why);
-    if (!s->modules || !s->keep || !s->why)
+    s->removed_by = calloc(s->n_modules ? s->n_modules : 1, sizeof *s->removed_by);
+    if (!s->modules || !s->keep || !s->why || !s->removed_by)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
     for (size_t m = 0; m < s->n_modules; m++) {
         s->robot_def->module_info(s->robot, m, &s->modules[m]);
         s->keep[m] = 1;
     }
-    return apply_excludes(s, err);
+    if ((st = apply_excludes(s, err)) != AM_OK)
+        return st;
+    s->kept_after_excludes = count_kept(s);
+    return open_filters(s, o, err);
 }
 
 am_status am_session_planner(am_session *s, const am_options *o, am_error *err)
 {
-    const char *planner = s->task->planner ? s->task->planner : "ga";
+    const char *planner = o->planner ? o->planner : s->task->planner ? s->task->planner : "ga";
     const char *fitness = s->task->fitness ? s->task->fitness : "weighted";
     am_status st = am_loader_find(s->loader, AM_KIND_PLANNER, planner, &s->planner_plugin, err);
     if (st != AM_OK)
         return st;
-    if ((st = params_from_task(s->planner_plugin, s->task->planner_node, err)) != AM_OK ||
+    /* The task's planner section belongs to the planner it names. */
+    const am_node *section =
+        s->task->planner && strcmp(s->task->planner, planner) == 0 ? s->task->planner_node : NULL;
+    if ((st = params_from_task(s->planner_plugin, section, err)) != AM_OK ||
         (st = params_from_cli(s->planner_plugin, o, err)) != AM_OK)
         return st;
     st = am_loader_find(s->loader, AM_KIND_FITNESS, fitness, &s->fitness_plugin, err);
@@ -258,11 +353,18 @@ am_status am_session_planner(am_session *s, const am_options *o, am_error *err)
 
 void am_session_close(am_session *s)
 {
+    for (size_t f = s->n_filters; f-- > 0;) {
+        if (s->filter[f])
+            s->filter_def[f]->destroy(s->filter[f]);
+        am_plugin_release(s->filter_plugin[f]);
+    }
     if (s->robot)
         s->robot_def->destroy(s->robot);
+    free(s->start);
     free(s->modules);
     free(s->keep);
     free(s->why);
+    free(s->removed_by);
     am_plugin_release(s->fitness_plugin);
     am_plugin_release(s->planner_plugin);
     am_plugin_release(s->sim_plugin);

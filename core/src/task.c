@@ -9,7 +9,7 @@
 
 static const char *const top_keys[] = {"task",     "description", "robot",   "units",  "world",
                                        "start",    "goal",        "subgoals", "inventory",
-                                       "limits",   "planner",     "fitness", "sim",    NULL};
+                                       "limits",   "planner",     "fitness", "sim",    "filters", NULL};
 
 /* A required key must be there; its position is the root's, where it is missing. */
 static am_status required(const am_node *root, const char *key, const am_node **out,
@@ -71,6 +71,38 @@ static am_status plugin_section(const am_node *root, const char *key, const char
     if (t->type(n) != AM_NODE_SCALAR || !t->text(n)[0])
         return t->fail(n, err, "'%s.name' must be a non-empty scalar", key);
     *name = t->text(n);
+    return AM_OK;
+}
+
+/* filters: a sequence; each item a filter's name, or a map with `name` and
+ * the filter's parameters. */
+static am_status read_filters(am_task *task, const am_node *root, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    const am_node *seq;
+    am_status st = optional(root, "filters", "filters", AM_NODE_SEQ, &seq, err);
+    if (st != AM_OK || !seq)
+        return st;
+    task->filters_given = 1;
+    size_t n = t->length(seq);
+    if (n > AM_TASK_MAX_FILTERS)
+        return t->fail(seq, err, "'filters' has %zu entries, at most %d are allowed", n,
+                       AM_TASK_MAX_FILTERS);
+    for (size_t i = 0; i < n; i++) {
+        const am_node *f = t->item(seq, i);
+        const am_node *name = f;
+        if (t->type(f) == AM_NODE_MAP) {
+            name = t->get(f, "name");
+            if (!name)
+                return t->fail(f, err, "missing required key 'name' in a filter");
+            task->filter_node[i] = f;
+        }
+        if (t->type(name) != AM_NODE_SCALAR || !t->text(name)[0])
+            return t->fail(name, err, "a filter is a name or a map with 'name' and parameters");
+        task->filter[i] = t->text(name);
+        task->filter_name_node[i] = name;
+    }
+    task->n_filters = n;
     return AM_OK;
 }
 
@@ -172,8 +204,14 @@ static am_status check(am_task *task, am_error *err)
     if ((st = plugin_section(root, "planner", &task->planner, &task->planner_node, err)) !=
         AM_OK)
         return st;
+    task->seed = -1;
+    const am_node *seed = task->planner_node ? am_tree_reader()->get(task->planner_node, "seed") : NULL;
+    if (seed && (st = am_tree_reader()->integer(seed, 0, 4294967295L, &task->seed, err)) != AM_OK)
+        return st;
     if ((st = plugin_section(root, "fitness", &task->fitness, &task->fitness_node, err)) !=
         AM_OK)
+        return st;
+    if ((st = read_filters(task, root, err)) != AM_OK)
         return st;
     return optional(root, "sim", "sim", AM_NODE_MAP, &task->sim_node, err);
 }

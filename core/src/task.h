@@ -12,6 +12,7 @@
 #include "tree.h"
 
 #define AM_TASK_MAX_EXCLUDE 256
+#define AM_TASK_MAX_FILTERS 16
 
 typedef struct am_task {
     am_doc *doc;               /* owns every node and string below */
@@ -37,8 +38,16 @@ typedef struct am_task {
      * core can set the plugin's parameters from the other keys. */
     const char *planner;
     const am_node *planner_node;
+    long seed; /* planner.seed, or -1 */
     const char *fitness;
     const am_node *fitness_node;
+    /* filters: the filter chain in order, if the task gives one (else the
+     * core's default chain); a filter's map (for its parameters) or NULL. */
+    int filters_given;
+    size_t n_filters;
+    const char *filter[AM_TASK_MAX_FILTERS];
+    const am_node *filter_name_node[AM_TASK_MAX_FILTERS];
+    const am_node *filter_node[AM_TASK_MAX_FILTERS];
     /* sim: optional section naming the simulation plugin's parameters. */
     const am_node *sim_node;
 } am_task;

@@ -547,7 +547,8 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
         libra_leg_points p;
         libra_fk(&r->model, leg, &s.body, s.q[leg][0], s.q[leg][1], &p);
         am_limb_desc *l = &out->limb[leg];
-        l->contact = s.peg[leg] >= 0 ? r->task.peg[s.peg[leg]].id : -1;
+        l->contact = s.peg[leg];
+        l->contact_id = s.peg[leg] >= 0 ? r->task.peg[s.peg[leg]].id : -1;
         l->n_points = 3;
         memcpy(l->point[0], p.hip, sizeof p.hip);
         memcpy(l->point[1], p.knee, sizeof p.knee);
@@ -559,6 +560,83 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
         }
     }
     out->peak_torque = sx.supported ? sx.peak_torque : 0;
+}
+
+/* ---- queries for filters ------------------------------------------------------ */
+
+static void libra_module_action(void *inst, size_t module, am_module_action *out)
+{
+    const libra_module *m = &((libra *)inst)->module[module];
+    out->limb = m->leg;
+    out->contact = -1;
+    switch (m->kind) {
+    case LIBRA_MOVE:
+    case LIBRA_ROTATE:
+        out->kind = AM_ACTION_BODY;
+        break;
+    case LIBRA_RELEASE:
+        out->kind = AM_ACTION_RELEASE;
+        break;
+    case LIBRA_GRAB_NEAREST:
+    case LIBRA_GRAB_RANDOM:
+        out->kind = AM_ACTION_GRASP; /* the peg is chosen when applied */
+        break;
+    case LIBRA_GRAB_PEG:
+        out->kind = AM_ACTION_GRASP;
+        out->contact = m->arg;
+        break;
+    }
+}
+
+static size_t libra_n_contacts(void *inst) { return ((libra *)inst)->task.n_pegs; }
+
+static void libra_contact_at(void *inst, size_t contact, double xy[2])
+{
+    const libra *r = inst;
+    xy[0] = r->task.peg[contact].at[0];
+    xy[1] = r->task.peg[contact].at[1];
+}
+
+/* Hip-foot distance at knee bend b (rad, |q2|): law of cosines. */
+static double libra_span(const libra_model *m, double b)
+{
+    const double l1 = m->link_length[0], l2 = m->link_length[1];
+    double d2 = l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * cos(b);
+    return sqrt(d2 > 0 ? d2 : 0);
+}
+
+/* The hip-foot distances libra_ik can accept: the knee's range (on its bend
+ * side, so |q2| runs over [lo, hi] or [-hi, -lo]) maps monotonically onto
+ * distances, cut by the links' reach. Widened by the IK's own tolerances and
+ * a rounding slack, so a peg the IK reaches is never outside. */
+static void libra_reach(void *inst, am_robot_reach *out)
+{
+    const libra_model *m = &((libra *)inst)->model;
+    /* tol: libra_ik's reach eps and libra_in_range's angle eps; slack: rounding. */
+    const double tol = 1e-12, slack = 1e-9;
+    memset(out, 0, sizeof *out);
+    out->n_limbs = LIBRA_N_LEGS;
+    out->min_support = 2; /* check_statics: at least two legs hold the robot */
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        const libra_leg_model *g = &m->leg[leg];
+        const libra_range *k = &g->range[LIBRA_KNEE];
+        double bmin = g->bend > 0 ? k->lo : -k->hi, bmax = g->bend > 0 ? k->hi : -k->lo;
+        bmin = fmax(bmin - tol, 0.0);
+        bmax = fmin(bmax + tol, M_PI);
+        am_limb_reach *l = &out->limb[leg];
+        l->root_radius = hypot(g->hip[0], g->hip[1]);
+        l->min = fmax(libra_span(m, bmax), m->min_reach - tol) - slack;
+        l->max = fmin(libra_span(m, bmin), m->max_reach + tol) + slack;
+        if (l->min < 0)
+            l->min = 0;
+    }
+}
+
+static void libra_stage_target(void *inst, size_t stage, double xy[2])
+{
+    const libra *r = inst;
+    xy[0] = r->task.stage[stage].at[0];
+    xy[1] = r->task.stage[stage].at[1];
 }
 
 static const am_robot_def libra_def = {
@@ -578,6 +656,11 @@ static const am_robot_def libra_def = {
     libra_key_size,
     libra_state_key,
     libra_describe,
+    libra_module_action,
+    libra_n_contacts,
+    libra_contact_at,
+    libra_reach,
+    libra_stage_target,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

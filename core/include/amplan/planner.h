@@ -1,17 +1,21 @@
 /* amplan planner plugins: assemble a plan from the filtered inventory.
  *
- * A planner knows nothing of the robot, of LCM or of files. It asks the core
- * (through am_search_api) how many modules there are, to evaluate candidate
- * plans, and whether it should stop; it reports progress, which the core
- * prints and broadcasts.
+ * A planner knows nothing of the robot, of LCM or of files. It sees the
+ * search modules 0..n_modules()-1 (the robot's inventory after the task
+ * filters, then any macro modules a --modules library adds) and asks the
+ * core (through am_search_api) to evaluate candidate plans, to step search
+ * states, for the configuration-filtered modules of a state, and whether it
+ * should stop. It reports progress, which the core prints and broadcasts.
  *
- * Status: the descriptor below is the ABI 1.0 draft; the planners issue fills
- * in its use.
+ * A plan is an array of search-module indices (uint32_t). The core expands
+ * macros, simulates, scores with the fitness plugin, and writes the plan file.
  */
 #ifndef AMPLAN_PLANNER_H
 #define AMPLAN_PLANNER_H
 
+#include "fitness.h"
 #include "plugin.h"
+#include "robot.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -22,33 +26,62 @@ typedef struct am_search am_search;
 
 /* The result of evaluating one plan. */
 typedef struct am_eval {
-    double fitness;
-    size_t failed_step; /* index of the first infeasible module, or length */
-    int reached;        /* the final goal is reached */
-    double peak_torque; /* N*m */
+    double fitness;      /* the fitness plugin's score, larger is better */
+    size_t used;         /* plan entries simulated: up to and including the
+                            failing one or the one that reached the goal;
+                            the plan's length otherwise */
+    int failed;          /* entry used-1 was infeasible */
+    int reached;         /* entry used-1 reached the final goal */
+    double peak_torque;  /* N*m, over the simulated steps */
+    am_fitness_terms terms;
 } am_eval;
 
 typedef struct am_progress_report {
-    uint64_t generation;
-    uint64_t evaluations;
-    double best;
-    double mean;
-    double worst;
-    const uint32_t *best_plan; /* module indices, borrowed for the call */
+    uint64_t generation;       /* a GA's generation, a search's depth */
+    double best, mean, worst;  /* fitness over the generation */
+    const uint32_t *best_plan; /* borrowed for the call */
     size_t best_length;
     am_eval best_eval;
 } am_progress_report;
 
 typedef struct am_search_api {
-    uint32_t size;
-    /* Modules left after the task filters, and the inventory index of each. */
+    uint32_t size; /* sizeof(am_search_api); grows only at the end */
+
+    /* The search modules, and how each is printed. */
     size_t (*n_modules)(am_search *s);
-    /* Evaluate plan (module indices into the full inventory). */
-    am_status (*evaluate)(am_search *s, const uint32_t *plan, size_t length,
-                          am_eval *out);
+    void (*module_info)(am_search *s, uint32_t module, am_module_info *out);
+    /* The run's seed (--seed): the planner's only source of randomness. */
+    uint64_t (*seed)(am_search *s);
+
+    /* Evaluate n plans: plans[i] has lengths[i] entries, its result goes to
+     * out[i]. Runs on the run's --jobs threads and reuses the simulated
+     * states of prefixes evaluated before, so a plan's cost follows its new
+     * tail. The results are a function of the plans only. Fails on an
+     * internal error or a plugin failure (err says which). */
+    am_status (*evaluate)(am_search *s, size_t n, const uint32_t *const *plans,
+                          const size_t *lengths, am_eval *out, am_error *err);
+
+    /* Search states: the robot's state and the goal stage reached, in
+     * state_size() bytes, copyable with memcpy; key() writes key_size() bytes
+     * that identify the state within the task's discretisation. */
+    size_t (*state_size)(am_search *s);
+    size_t (*key_size)(am_search *s);
+    am_status (*start)(am_search *s, void *state, am_error *err);
+    /* Apply module to state into next (no aliasing). *ok: it was feasible
+     * (else next is state); *goal: every stage is reached in next. */
+    am_status (*step)(am_search *s, const void *state, uint32_t module, void *next,
+                      int *ok, int *goal, am_error *err);
+    void (*key)(am_search *s, const void *state, void *key);
+    /* The modules the configuration filters admit in state, ascending, into
+     * out (n_modules() entries, caller-owned); returns how many. */
+    size_t (*admitted)(am_search *s, const void *state, uint32_t *out);
+
+    /* Progress: printed on a terminal, broadcast over LCM. */
     void (*report)(am_search *s, const am_progress_report *r);
-    /* Nonzero once the budget is spent or a signal asked to stop. */
+    /* Nonzero once --time-limit is spent or SIGINT/SIGTERM asked to stop. */
     int (*should_stop)(am_search *s);
+    /* Evaluations and steps so far (the core counts them). */
+    uint64_t (*evaluations)(am_search *s);
 } am_search_api;
 
 typedef struct am_planner_def {
@@ -56,11 +89,15 @@ typedef struct am_planner_def {
 
     am_status (*create)(const am_host *host, const am_params *params, void **out,
                         am_error *err);
-    void (*destroy)(void *inst);
-    /* Search; write the best plan found (module indices, caller-owned
-     * buffer of cap entries) and its length. */
-    am_status (*run)(void *inst, const am_search_api *api, am_search *s,
-                     uint32_t *plan, size_t cap, size_t *length, am_error *err);
+    void (*destroy)(void *inst); /* NULL is a no-op */
+    /* Search. Writes the best plan found (search-module indices, into the
+     * caller-owned plan[cap]) and its length, whatever the outcome: also
+     * when stopped early. Returns AM_OK if the plan reaches the goal,
+     * AM_NO_PLAN if it does not (err says why in one line, e.g.
+     * "no plan: 812344 states explored, none reaches the goal" or "budget
+     * spent: 500 generations"), another status on an error. */
+    am_status (*run)(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
+                     size_t cap, size_t *length, am_error *err);
 } am_planner_def;
 
 #ifdef __cplusplus

@@ -65,7 +65,8 @@ typedef struct am_progress {
 /* A state described for people and for re-checking: plan-file traces, LCM
  * messages, reports. Angles in rad, torques in N*m, points in m (world). */
 typedef struct am_limb_desc {
-    int contact;         /* id of the held contact (peg), or -1 if free */
+    int contact;         /* index of the held contact (0..n_contacts-1), -1 if free */
+    int contact_id;      /* the contact's id as the task names it (peg 17), -1 if free */
     uint32_t n_points;   /* e.g. hip, knee, foot */
     double point[AM_LIMB_MAX_POINTS][2];
     uint32_t n_joints;
@@ -79,6 +80,38 @@ typedef struct am_state_desc {
     am_limb_desc limb[AM_ROBOT_MAX_LIMBS];
     double peak_torque;
 } am_state_desc;
+
+/* What a module does, in robot-neutral words, so filters can reason about
+ * modules without knowing the robot. */
+typedef enum am_action_kind {
+    AM_ACTION_OTHER = 0,   /* nothing a filter can say anything about */
+    AM_ACTION_BODY = 1,    /* moves the body; contacts stay held */
+    AM_ACTION_RELEASE = 2, /* limb lets go of its contact */
+    AM_ACTION_GRASP = 3    /* limb takes a contact */
+} am_action_kind;
+
+typedef struct am_module_action {
+    am_action_kind kind;
+    int32_t limb;    /* for RELEASE and GRASP, else -1 */
+    int32_t contact; /* GRASP of a named contact: its index; -1 if the robot
+                        chooses it when applying (nearest, random) */
+} am_module_action;
+
+/* Necessary conditions of reach, for filters: a limb can hold a contact only
+ * if the contact lies between min and max from the limb's root (describe's
+ * point[0]), and the root lies root_radius from the body's reference point
+ * (am_state_desc.body) whatever the body's orientation. */
+typedef struct am_limb_reach {
+    double root_radius; /* m */
+    double min, max;    /* m */
+} am_limb_reach;
+
+typedef struct am_robot_reach {
+    uint32_t n_limbs;
+    uint32_t min_support; /* contacts that must stay held; a release that
+                             would leave fewer is infeasible */
+    am_limb_reach limb[AM_ROBOT_MAX_LIMBS];
+} am_robot_reach;
 
 typedef struct am_robot_def {
     am_plugin_header header; /* kind AM_KIND_ROBOT */
@@ -115,6 +148,19 @@ typedef struct am_robot_def {
     void (*state_key)(void *inst, const void *state, void *key);
 
     void (*describe)(void *inst, const void *state, am_state_desc *out);
+
+    /* ---- queries for filters; each may be NULL (filters then remove
+     * nothing and say so). ---- */
+
+    /* What module does (see am_module_action). */
+    void (*module_action)(void *inst, size_t module, am_module_action *out);
+    /* The task's contacts (pegs) and where each one is, in m (world). */
+    size_t (*n_contacts)(void *inst);
+    void (*contact_at)(void *inst, size_t contact, double xy[2]);
+    /* The robot's reach limits. */
+    void (*reach)(void *inst, am_robot_reach *out);
+    /* Stage's target point for the body, in m (world); stage < n_stages(). */
+    void (*stage_target)(void *inst, size_t stage, double xy[2]);
 } am_robot_def;
 
 #ifdef __cplusplus

@@ -1,0 +1,349 @@
+/* The plan evaluator: simulate plans on --jobs threads and score them, with
+ * a cache of the simulated states of every prefix evaluated recently.
+ *
+ * Tail crossover keeps a parent's head, so most of a child was simulated
+ * when its parent was: the evaluator finds the longest cached prefix of each
+ * plan and simulates only the rest. A cached prefix holds the state and the
+ * running sums (am_acc) after it, so continuing from it gives bit for bit
+ * the result of simulating from the start: the cache changes speed, never
+ * results. Records live while they are used: those of the last two batches
+ * and any hit in the current one.
+ */
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "search_internal.h"
+
+#define AM_CACHE_KEEP_BATCHES 2
+
+typedef struct cache_rec {
+    uint32_t *plan;     /* the plan's first n entries */
+    size_t n;           /* checkpoints for positions 1..n */
+    unsigned char *cps; /* n checkpoints of cp_size bytes */
+    atomic_uint_fast64_t last_batch;
+} cache_rec;
+
+typedef struct cache_entry {
+    uint64_t hash; /* of the prefix of length pos; 0: empty */
+    uint32_t rec, pos;
+} cache_entry;
+
+struct am_cache {
+    cache_rec **rec;
+    size_t n_rec, cap_rec;
+    cache_entry *table;
+    size_t table_mask; /* capacity - 1, a power of two minus one; table NULL when empty */
+};
+
+am_status am_cache_new(am_cache **out)
+{
+    *out = calloc(1, sizeof **out);
+    return *out ? AM_OK : AM_ERR_NOMEM;
+}
+
+static void rec_free(cache_rec *r)
+{
+    if (!r)
+        return;
+    free(r->plan);
+    free(r->cps);
+    free(r);
+}
+
+void am_cache_free(am_cache *c)
+{
+    if (!c)
+        return;
+    for (size_t i = 0; i < c->n_rec; i++)
+        rec_free(c->rec[i]);
+    free(c->rec);
+    free(c->table);
+    free(c);
+}
+
+static uint64_t mix(uint64_t h, uint32_t v)
+{
+    uint64_t z = h ^ ((uint64_t)v + 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return z ? z : 1; /* 0 marks an empty entry */
+}
+
+static size_t cp_size(const am_search *s)
+{
+    return (sizeof(am_acc) + s->robot_size + 7) / 8 * 8;
+}
+
+/* Rebuild the table from the records still in use. Single-threaded. */
+static void cache_commit(am_cache *c, cache_rec **fresh, size_t n_fresh, uint64_t batch)
+{
+    size_t kept = 0;
+    for (size_t i = 0; i < c->n_rec; i++) {
+        if (atomic_load(&c->rec[i]->last_batch) + AM_CACHE_KEEP_BATCHES > batch)
+            c->rec[kept++] = c->rec[i];
+        else
+            rec_free(c->rec[i]);
+    }
+    c->n_rec = kept;
+    if (c->n_rec + n_fresh > c->cap_rec) {
+        size_t cap = (c->n_rec + n_fresh) * 2;
+        cache_rec **r = realloc(c->rec, cap * sizeof *r);
+        if (!r) {
+            for (size_t i = 0; i < n_fresh; i++)
+                rec_free(fresh[i]);
+            n_fresh = 0;
+        } else {
+            c->rec = r;
+            c->cap_rec = cap;
+        }
+    }
+    for (size_t i = 0; i < n_fresh; i++)
+        if (fresh[i])
+            c->rec[c->n_rec++] = fresh[i];
+
+    size_t entries = 0;
+    for (size_t i = 0; i < c->n_rec; i++)
+        entries += c->rec[i]->n;
+    free(c->table);
+    c->table = NULL;
+    if (entries == 0)
+        return;
+    size_t cap = 16;
+    while (cap < 2 * entries)
+        cap *= 2;
+    c->table = calloc(cap, sizeof *c->table);
+    if (!c->table)
+        return; /* an empty cache is still correct */
+    c->table_mask = cap - 1;
+    for (size_t i = 0; i < c->n_rec; i++) {
+        const cache_rec *r = c->rec[i];
+        uint64_t h = 0;
+        for (size_t p = 1; p <= r->n; p++) {
+            h = mix(h, r->plan[p - 1]);
+            size_t k = h & c->table_mask;
+            while (c->table[k].hash)
+                k = (k + 1) & c->table_mask;
+            c->table[k] = (cache_entry){h, (uint32_t)i, (uint32_t)p};
+        }
+    }
+}
+
+/* The longest cached prefix of plan: its record and length (0 if none).
+ * hash[p] receives the hash of the prefix of length p, for p = 1..len. */
+static size_t cache_find(const am_cache *c, const uint32_t *plan, size_t len, uint64_t *hash,
+                         const cache_rec **rec)
+{
+    uint64_t h = 0;
+    for (size_t p = 1; p <= len; p++)
+        hash[p] = h = mix(h, plan[p - 1]);
+    *rec = NULL;
+    if (!c->table)
+        return 0;
+    for (size_t p = len; p >= 1; p--) {
+        for (size_t k = hash[p] & c->table_mask; c->table[k].hash;
+             k = (k + 1) & c->table_mask) {
+            const cache_entry *e = &c->table[k];
+            if (e->hash != hash[p] || e->pos != p)
+                continue;
+            const cache_rec *r = c->rec[e->rec];
+            if (memcmp(r->plan, plan, p * sizeof *plan) == 0) {
+                *rec = r;
+                return p;
+            }
+        }
+    }
+    return 0;
+}
+
+/* ---- one plan ---------------------------------------------------------------- */
+
+typedef struct worker_scratch {
+    uint64_t *hash;        /* max_len + 1 */
+    unsigned char *a, *b;  /* robot states */
+    uint32_t mods[256];
+} worker_scratch;
+
+static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t len,
+                          worker_scratch *ws, am_eval *out, cache_rec **rec_out, uint64_t batch,
+                          am_error *err)
+{
+    void *robot = s->robot[w];
+    size_t cps = cp_size(s);
+    const cache_rec *hit = NULL;
+    size_t from = cache_find(s->cache, plan, len, ws->hash, &hit);
+    am_acc acc;
+    if (hit) {
+        atomic_store(&((cache_rec *)hit)->last_batch, batch);
+        const unsigned char *cp = hit->cps + (from - 1) * cps;
+        memcpy(&acc, cp, sizeof acc);
+        memcpy(ws->a, cp + sizeof(am_acc), s->robot_size);
+        atomic_fetch_add(&s->cached_steps, acc.steps);
+    } else {
+        acc = s->start_acc;
+        memcpy(ws->a, s->start, s->robot_size);
+    }
+
+    /* The new record holds a checkpoint for every feasible position. */
+    cache_rec *rec = calloc(1, sizeof *rec);
+    if (rec) {
+        rec->plan = malloc((len ? len : 1) * sizeof *rec->plan);
+        rec->cps = malloc((len ? len : 1) * cps);
+        if (!rec->plan || !rec->cps) {
+            rec_free(rec);
+            rec = NULL;
+        } else {
+            memcpy(rec->plan, plan, len * sizeof *plan);
+            if (hit)
+                memcpy(rec->cps, hit->cps, from * cps);
+            rec->n = from;
+            atomic_store(&rec->last_batch, batch);
+        }
+    }
+
+    int failed = 0;
+    size_t used = from, applied = 0;
+    am_status st = AM_OK;
+    for (size_t i = from; i < len && !acc.goal && !failed; i++) {
+        size_t n = am_search_slot_expand(s, plan[i], ws->mods, 256);
+        for (size_t k = 0; k < n && !acc.goal; k++) {
+            am_step step;
+            st = s->def->apply(robot, ws->a, ws->mods[k], ws->b, &step);
+            applied++;
+            if (st != AM_OK) {
+                st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
+                             s->def->header.name, s->ses->modules[ws->mods[k]].id);
+                goto done;
+            }
+            if (!step.ok) {
+                failed = 1;
+                break;
+            }
+            memcpy(ws->a, ws->b, s->robot_size);
+            am_search_add_step(s, robot, ws->a, &step, &acc);
+        }
+        used = i + 1;
+        if (!failed && rec) {
+            unsigned char *cp = rec->cps + i * cps;
+            memcpy(cp, &acc, sizeof acc);
+            memcpy(cp + sizeof(am_acc), ws->a, s->robot_size);
+            rec->n = i + 1;
+        }
+    }
+    if (from == len && hit)
+        used = len;
+
+    memset(out, 0, sizeof *out);
+    am_search_terms(s, robot, ws->a, &acc, failed, &out->terms);
+    out->fitness = s->fitness_def->score(s->fitness, &out->terms);
+    out->used = acc.goal && !failed ? used : failed ? used : len;
+    out->failed = failed;
+    out->reached = (int)acc.goal;
+    out->peak_torque = acc.peak;
+done:
+    atomic_fetch_add(&s->steps, applied);
+    if (rec && rec->n == 0) {
+        rec_free(rec);
+        rec = NULL;
+    }
+    *rec_out = rec;
+    return st;
+}
+
+/* ---- a batch on threads --------------------------------------------------------- */
+
+typedef struct batch {
+    am_search *s;
+    size_t n;
+    const uint32_t *const *plans;
+    const size_t *lengths;
+    am_eval *out;
+    cache_rec **recs;
+    uint64_t batch;
+    size_t max_len;
+    atomic_size_t next;
+    am_status *status; /* per plan */
+    am_error *errors;  /* per plan, only where status != AM_OK */
+} batch;
+
+typedef struct worker_arg {
+    batch *b;
+    unsigned w;
+} worker_arg;
+
+static void *worker(void *varg)
+{
+    worker_arg *wa = varg;
+    batch *b = wa->b;
+    am_search *s = b->s;
+    worker_scratch ws;
+    ws.hash = malloc((b->max_len + 1) * sizeof *ws.hash);
+    ws.a = malloc(s->robot_size);
+    ws.b = malloc(s->robot_size);
+    for (;;) {
+        size_t i = atomic_fetch_add(&b->next, 1);
+        if (i >= b->n)
+            break;
+        if (!ws.hash || !ws.a || !ws.b) {
+            b->status[i] = am_fail(&b->errors[i], AM_ERR_NOMEM, "out of memory");
+            continue;
+        }
+        b->status[i] = eval_one(s, wa->w, b->plans[i], b->lengths[i], &ws, &b->out[i],
+                                &b->recs[i], b->batch, &b->errors[i]);
+    }
+    free(ws.hash);
+    free(ws.a);
+    free(ws.b);
+    return NULL;
+}
+
+am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plans,
+                             const size_t *lengths, am_eval *out, am_error *err)
+{
+    size_t max_len = 0;
+    for (size_t i = 0; i < n; i++) {
+        for (size_t k = 0; k < lengths[i]; k++)
+            if (plans[i][k] >= s->n_slots)
+                return am_fail(err, AM_ERR_INTERNAL,
+                               "the planner asked to evaluate module %u of %zu", plans[i][k],
+                               s->n_slots);
+        if (lengths[i] > max_len)
+            max_len = lengths[i];
+    }
+    if (n == 0)
+        return AM_OK;
+    batch b = {.s = s, .n = n, .plans = plans, .lengths = lengths, .out = out,
+               .batch = ++s->batches, .max_len = max_len};
+    atomic_init(&b.next, 0);
+    b.recs = calloc(n, sizeof *b.recs);
+    b.status = calloc(n, sizeof *b.status);
+    b.errors = calloc(n, sizeof *b.errors);
+    unsigned jobs = s->jobs < n ? s->jobs : (unsigned)n;
+    pthread_t *tid = calloc(jobs, sizeof *tid);
+    worker_arg *args = calloc(jobs, sizeof *args);
+    if (!b.recs || !b.status || !b.errors || !tid || !args) {
+        free(b.recs), free(b.status), free(b.errors), free(tid), free(args);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    unsigned started = 1;
+    for (unsigned w = 0; w < jobs; w++)
+        args[w] = (worker_arg){&b, w};
+    for (unsigned w = 1; w < jobs; w++, started++)
+        if (pthread_create(&tid[w], NULL, worker, &args[w]) != 0)
+            break;
+    worker(&args[0]);
+    for (unsigned w = 1; w < started; w++)
+        pthread_join(tid[w], NULL);
+
+    am_status st = AM_OK;
+    for (size_t i = 0; i < n && st == AM_OK; i++)
+        if (b.status[i] != AM_OK) {
+            st = b.status[i];
+            *err = b.errors[i];
+        }
+    cache_commit(s->cache, b.recs, n, b.batch);
+    atomic_fetch_add(&s->evaluations, n);
+    free(b.recs), free(b.status), free(b.errors), free(tid), free(args);
+    return st;
+}

@@ -1,0 +1,51 @@
+/* The plan file, format amplan-plan/1 (documented in tasks/README.md): what
+ * plan was found, how it was searched for, its full trace, and, in `run:`
+ * alone, what measures the machine. Everything outside `run:` is a function
+ * of the task, the plugins, their parameters and the seed.
+ */
+#ifndef AMPLAN_CORE_PLAN_FILE_H
+#define AMPLAN_CORE_PLAN_FILE_H
+
+#include <stdio.h>
+
+#include "search.h"
+#include "session.h"
+
+#define AM_PLAN_FORMAT "amplan-plan/1"
+
+/* What the run says about how the plan was made. */
+typedef struct am_plan_meta {
+    const char *planner;   /* NULL for a replay */
+    uint64_t seed;
+    int replay;            /* the plan was replayed, not searched for */
+    const char *replayed_from; /* the plan file replayed, or NULL */
+    uint64_t evaluations, generations;
+    const char *outcome;   /* the planner's one line, or NULL */
+    /* run: */
+    double wall_s;
+    unsigned jobs;
+    uint64_t steps, cached_steps;
+} am_plan_meta;
+
+/* Write the plan file for trace t to path, atomically (a temporary file in
+ * the same folder, renamed over path). AM_ERR_IO with the path on failure. */
+am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
+                        const am_plan_meta *meta, const am_trace *t, am_error *err);
+
+/* A plan file read back: its modules as inventory indices of ses's task. */
+typedef struct am_plan_in {
+    size_t n;
+    uint32_t *module; /* owned; free with am_plan_in_free */
+    char task[128];   /* the task it says it was made for */
+} am_plan_in;
+
+/* Read path and map its module ids onto ses's inventory. Refuses (AM_ERR_INPUT,
+ * file:line:col) a file of another format or robot, a module id the task's
+ * inventory does not have, and one the task excludes. */
+am_status am_plan_read(const char *path, const am_session *ses, am_plan_in *out, am_error *err);
+void am_plan_in_free(am_plan_in *p);
+
+/* Write a YAML double-quoted scalar. */
+void am_yaml_quote(FILE *f, const char *s);
+
+#endif /* AMPLAN_CORE_PLAN_FILE_H */

@@ -1,0 +1,286 @@
+/* Searching and replaying: the planner run, the plan table and summary. */
+#include "run.h"
+
+#include <amplan/planner.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "macros.h"
+#include "plan_file.h"
+#include "search.h"
+#include "tree.h"
+
+#define AM_PLAN_CAP 4096
+
+/* A torque in the task's unit (the paper's tasks say oz-in), and N*m. */
+static void torque(FILE *f, const am_session *ses, double nm)
+{
+    const am_units *u = &ses->task->units;
+    const char *name = u->name[AM_Q_TORQUE];
+    if (name && strcmp(name, "N*m") != 0 && u->factor[AM_Q_TORQUE] > 0)
+        fprintf(f, "%.0f %s (%.3f N*m)", nm / u->factor[AM_Q_TORQUE], name, nm);
+    else
+        fprintf(f, "%.3f N*m", nm);
+}
+
+static void print_filters(const am_session *ses, FILE *f)
+{
+    fprintf(f, "inventory: %zu modules for task '%s' (robot %s)\n", ses->n_modules,
+            ses->task->name, ses->robot_def->header.name);
+    fprintf(f, "  task filter %-10s removes %3zu, leaves %zu\n", "exclude",
+            ses->n_modules - ses->kept_after_excludes, ses->kept_after_excludes);
+    size_t before = ses->kept_after_excludes;
+    for (size_t i = 0; i < ses->n_filters; i++)
+        if (ses->filter_def[i]->stage == AM_FILTER_TASK) {
+            fprintf(f, "  task filter %-10s removes %3zu, leaves %zu\n",
+                    ses->filter_def[i]->header.name, before - ses->kept_after[i],
+                    ses->kept_after[i]);
+            before = ses->kept_after[i];
+        }
+    fprintf(f, "  configuration filters (per state):");
+    int any = 0;
+    for (size_t i = 0; i < ses->n_filters; i++)
+        if (ses->filter_def[i]->stage == AM_FILTER_CONFIG) {
+            fprintf(f, " %s", ses->filter_def[i]->header.name);
+            any = 1;
+        }
+    fprintf(f, "%s\n", any ? "" : " none");
+}
+
+static void print_trace(const am_session *ses, const am_search *s, const am_trace *t, FILE *f)
+{
+    fprintf(f, "\n step  module  name                              peak torque\n");
+    for (size_t i = 0; i < t->n; i++) {
+        const am_trace_step *ts = &t->step[i];
+        const am_module_info *mi = &ses->modules[ts->module];
+        const am_macro *mac = ts->macro >= 0 ? am_search_slot_macro(s, (uint32_t)ts->macro) : NULL;
+        fprintf(f, "%5zu  %-6s  %-32s  ", i + 1, mi->id, mi->name);
+        if (ts->step.ok)
+            torque(f, ses, ts->step.peak_torque);
+        else
+            fprintf(f, "FAILS: %s", ts->step.reason);
+        if (mac)
+            fprintf(f, "  [%s]", mac->id);
+        fputc('\n', f);
+    }
+}
+
+static void print_summary(const am_session *ses, const am_trace *t, FILE *f)
+{
+    size_t length = t->failed ? t->n - 1 : t->n;
+    fprintf(f, "\n%s: %zu modules", t->reached ? "plan reaches the goal" : "plan does not reach the goal", length);
+    if (t->terms.n_stages > 1)
+        fprintf(f, ", %zu of %zu stages reached", t->terms.stage, t->terms.n_stages);
+    if (t->failed)
+        fprintf(f, "; step %zu (%s) fails: %s", t->n, ses->modules[t->step[t->n - 1].module].id,
+                t->step[t->n - 1].step.reason);
+    fprintf(f, "\npeak joint torque: ");
+    torque(f, ses, t->peak_torque);
+    fprintf(f, "; power: %.2f W*step; fitness: %.6g\n", t->power, t->fitness);
+}
+
+/* Expand a plan of search slots into inventory modules. */
+static am_status expand(const am_search *s, const uint32_t *plan, size_t len, uint32_t **mods,
+                        long **slot_of, size_t *n, am_error *err)
+{
+    size_t total = 0;
+    for (size_t i = 0; i < len; i++)
+        total += am_search_slot_expand(s, plan[i], NULL, 0);
+    *mods = calloc(total ? total : 1, sizeof **mods);
+    *slot_of = calloc(total ? total : 1, sizeof **slot_of);
+    if (!*mods || !*slot_of)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    *n = 0;
+    for (size_t i = 0; i < len; i++) {
+        size_t k = am_search_slot_expand(s, plan[i], *mods + *n, total - *n);
+        int macro = am_search_slot_macro(s, plan[i]) != NULL;
+        for (size_t j = 0; j < k; j++)
+            (*slot_of)[*n + j] = macro ? (long)plan[i] : -1;
+        *n += k;
+    }
+    return AM_OK;
+}
+
+static const char *default_out(const am_session *ses, const char *suffix, char *buf, size_t size)
+{
+    snprintf(buf, size, "%s%s", ses->task->name, suffix);
+    return buf;
+}
+
+am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                        am_error *err)
+{
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    am_search_config cfg = {0};
+    cfg.jobs = o->jobs > 0 ? (unsigned)o->jobs : cores > 0 ? (unsigned)cores : 1;
+    cfg.seed = o->seed >= 0 ? (uint64_t)o->seed : ses->task->seed >= 0 ? (uint64_t)ses->task->seed : 1;
+    cfg.time_limit = o->time_limit;
+    cfg.stop = stop;
+    cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
+
+    am_macro_lib lib;
+    am_status st = am_macro_lib_load(&lib, ses, o->libraries, o->n_libraries, err);
+    if (st != AM_OK)
+        return st;
+    cfg.n_macros = lib.n;
+    cfg.macros = lib.macro;
+
+    am_search *s = NULL;
+    size_t dropped = 0;
+    uint32_t *plan = NULL, *mods = NULL;
+    long *slot_of = NULL;
+    void *planner = NULL;
+    am_trace t = {0};
+    const am_planner_def *pd = (const am_planner_def *)ses->planner_plugin->header;
+    if ((st = am_search_new(ses, &cfg, &s, &dropped, err)) != AM_OK)
+        goto out;
+
+    FILE *f = stdout;
+    print_filters(ses, f);
+    if (lib.n)
+        fprintf(f, "  macro modules: %zu from %zu librar%s%s\n", lib.n - dropped,
+                o->n_libraries, o->n_libraries == 1 ? "y" : "ies",
+                dropped ? " (some dropped: they use modules this task removes)" : "");
+    fprintf(f, "planner %s, fitness %s, seed %llu, %u evaluation thread%s\n",
+            pd->header.name, ses->fitness_plugin->header->name, (unsigned long long)cfg.seed,
+            cfg.jobs, cfg.jobs == 1 ? "" : "s");
+    fflush(f);
+
+    am_host host = ses->robot_host;
+    am_host_ctx hctx = {pd->header.name, o->quiet};
+    host.ctx = &hctx;
+    host.sim = NULL;
+    am_params pp = am_plugin_params(ses->planner_plugin);
+    am_error perr = {0};
+    if ((st = pd->create(&host, &pp, &planner, &perr)) != AM_OK) {
+        planner = NULL;
+        st = am_fail(err, AM_ERR_PLUGIN, "planner '%s' could not start: %s", pd->header.name,
+                     perr.msg);
+        goto out;
+    }
+    plan = calloc(AM_PLAN_CAP, sizeof *plan);
+    if (!plan) {
+        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    size_t len = 0;
+    am_status pst = pd->run(planner, am_search_table(), s, plan, AM_PLAN_CAP, &len, &perr);
+    if (cfg.show_progress)
+        fputc('\n', stderr);
+    if (pst != AM_OK && pst != AM_NO_PLAN) {
+        st = am_fail(err, pst, "planner '%s' failed: %s", pd->header.name, perr.msg);
+        goto out;
+    }
+    if (len > AM_PLAN_CAP)
+        len = AM_PLAN_CAP;
+    size_t n = 0;
+    if ((st = expand(s, plan, len, &mods, &slot_of, &n, err)) != AM_OK ||
+        (st = am_search_trace(s, mods, slot_of, n, &t, err)) != AM_OK)
+        goto out;
+    if (pst == AM_OK && !t.reached) {
+        st = am_fail(err, AM_ERR_PLUGIN,
+                     "planner '%s' says its plan reaches the goal, but replaying it does not",
+                     pd->header.name);
+        goto out;
+    }
+
+    print_trace(ses, s, &t, f);
+    print_summary(ses, &t, f);
+    double wall = am_search_elapsed(s);
+    uint64_t evals = am_search_evaluations(s);
+    fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s)%s\n",
+            (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
+            wall > 0 ? (double)evals / wall : 0.0,
+            am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "");
+    if (pst != AM_OK && perr.msg[0])
+        fprintf(f, "planner: %s\n", perr.msg);
+    size_t kept = am_search_n_primitive(s);
+    if (len > 0 && kept > 1)
+        fprintf(f, "search space for this plan: D = N^m = %zu^%zu = 10^%.1f\n", kept, len,
+                (double)len * log10((double)kept));
+
+    char buf[1024];
+    const char *path = o->out ? o->out : default_out(ses, ".plan.yaml", buf, sizeof buf);
+    am_plan_meta meta = {0};
+    meta.planner = pd->header.name;
+    meta.seed = cfg.seed;
+    meta.evaluations = evals;
+    meta.generations = am_search_generations(s);
+    meta.outcome = perr.msg[0] ? perr.msg : NULL;
+    meta.wall_s = wall;
+    meta.jobs = cfg.jobs;
+    meta.steps = am_search_steps(s);
+    meta.cached_steps = am_search_cached_steps(s);
+    if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
+        goto out;
+    fprintf(f, "plan file: %s\n", path);
+    if (o->learn) {
+        size_t added = 0;
+        if ((st = am_macro_learn(o->learn, ses, mods, t.failed ? t.n - 1 : t.n, &added, err)) !=
+            AM_OK)
+            goto out;
+        fprintf(f, "learned: %zu macro module%s appended to %s\n", added, added == 1 ? "" : "s",
+                o->learn);
+    }
+    st = t.reached ? AM_OK : AM_NO_PLAN;
+    if (!t.reached)
+        am_fail(err, AM_NO_PLAN, "no plan reaching the goal was found; the best plan is in %s",
+                path);
+out:
+    if (planner)
+        pd->destroy(planner);
+    am_trace_free(&t);
+    free(plan);
+    free(mods);
+    free(slot_of);
+    am_search_free(s);
+    am_macro_lib_free(&lib);
+    return st;
+}
+
+am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
+{
+    am_plan_in in;
+    am_status st = am_plan_read(o->replay, ses, &in, err);
+    if (st != AM_OK)
+        return st;
+    am_search_config cfg = {0};
+    cfg.jobs = 1;
+    am_search *s = NULL;
+    am_trace t = {0};
+    if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
+        (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
+        goto out;
+    FILE *f = stdout;
+    fprintf(f, "replay of %s (%zu modules) on task '%s' (robot %s)\n", o->replay, in.n,
+            ses->task->name, ses->robot_def->header.name);
+    if (in.task[0] && strcmp(in.task, ses->task->name) != 0)
+        fprintf(f, "note: the plan was made for task '%s'\n", in.task);
+    print_trace(ses, s, &t, f);
+    print_summary(ses, &t, f);
+    if (t.n < in.n && !t.failed)
+        fprintf(f, "the goal is reached at step %zu; the plan's %zu later modules are not run\n",
+                t.n, in.n - t.n);
+    char buf[1024];
+    const char *path = o->out ? o->out : default_out(ses, ".replay.plan.yaml", buf, sizeof buf);
+    am_plan_meta meta = {0};
+    meta.replay = 1;
+    meta.replayed_from = o->replay;
+    meta.wall_s = am_search_elapsed(s);
+    meta.jobs = 1;
+    meta.steps = am_search_steps(s);
+    if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
+        goto out;
+    fprintf(f, "trace file: %s\n", path);
+    st = t.reached ? AM_OK : AM_NO_PLAN;
+    if (!t.reached)
+        am_fail(err, AM_NO_PLAN, "the replayed plan does not reach the goal");
+out:
+    am_trace_free(&t);
+    am_search_free(s);
+    am_plan_in_free(&in);
+    return st;
+}

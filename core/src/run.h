@@ -1,0 +1,25 @@
+/* A run of the command: search for a plan, or replay one, and say what
+ * came of it on stdout and in the plan file. */
+#ifndef AMPLAN_CORE_RUN_H
+#define AMPLAN_CORE_RUN_H
+
+#include <signal.h>
+
+#include "cli.h"
+#include "session.h"
+
+/* Search with the session's planner (am_session_planner done), print the
+ * plan table and summary, write the plan file (and the learned macros with
+ * --learn). Returns AM_OK if the plan reaches the goal, AM_NO_PLAN if not
+ * (the best plan is still written), another status on an error. stop is
+ * the flag SIGINT/SIGTERM set. */
+am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                        am_error *err);
+
+/* --replay: evaluate the plan file o->replay on the session's task, print
+ * its trace and write it (to --out, else <task>.replay.plan.yaml). Returns
+ * AM_OK if it reaches the goal, AM_NO_PLAN if it fails or falls short,
+ * AM_ERR_INPUT if it cannot be replayed on this task. */
+am_status am_run_replay(am_session *ses, const am_options *o, am_error *err);
+
+#endif /* AMPLAN_CORE_RUN_H */

@@ -1,0 +1,450 @@
+/* The search: slots, states, configuration filters, budget and progress. */
+#include "search_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tree.h"
+
+static double now_since(const struct timespec *t0)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)(t.tv_sec - t0->tv_sec) + 1e-9 * (double)(t.tv_nsec - t0->tv_nsec);
+}
+
+/* ---- stages and terms ------------------------------------------------------ */
+
+void am_search_acc_init(const am_search *s, void *robot, const void *rs, am_acc *acc)
+{
+    memset(acc, 0, sizeof *acc);
+    am_progress p;
+    s->def->progress(robot, rs, 0, &p);
+    acc->body0 = p.body;
+    acc->limbs0 = p.limbs;
+    am_search_advance(s, robot, rs, acc);
+}
+
+void am_search_advance(const am_search *s, void *robot, const void *rs, am_acc *acc)
+{
+    while (acc->stage < s->n_stages) {
+        am_progress p;
+        s->def->progress(robot, rs, acc->stage, &p);
+        if (!p.reached)
+            return;
+        acc->d_body_done += acc->body0 - p.body;
+        acc->d_limbs_done += acc->limbs0 - p.limbs;
+        if (++acc->stage == s->n_stages) {
+            acc->goal = 1;
+            return;
+        }
+        s->def->progress(robot, rs, acc->stage, &p);
+        acc->body0 = p.body;
+        acc->limbs0 = p.limbs;
+    }
+}
+
+void am_search_add_step(const am_search *s, void *robot, const void *rs, const am_step *step,
+                        am_acc *acc)
+{
+    acc->steps++;
+    acc->power += step->power;
+    acc->stability += step->stability;
+    if (step->peak_torque > acc->peak)
+        acc->peak = step->peak_torque;
+    am_search_advance(s, robot, rs, acc);
+}
+
+void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
+                     int failed, am_fitness_terms *t)
+{
+    memset(t, 0, sizeof *t);
+    t->d_body = acc->d_body_done;
+    t->d_limbs = acc->d_limbs_done;
+    if (acc->stage < s->n_stages) {
+        am_progress p;
+        s->def->progress(robot, rs, acc->stage, &p);
+        t->d_body += acc->body0 - p.body;
+        t->d_limbs += acc->limbs0 - p.limbs;
+    }
+    t->power = acc->power;
+    t->reached = acc->stage;
+    t->length = (double)acc->steps;
+    t->stability = acc->steps ? acc->stability / (double)acc->steps : 0;
+    t->stage = acc->stage;
+    t->n_stages = s->n_stages;
+    t->failed = failed;
+    t->goal = (int)acc->goal;
+}
+
+/* ---- the API table ------------------------------------------------------------ */
+
+static size_t api_n_modules(am_search *s) { return s->n_slots; }
+
+static void api_module_info(am_search *s, uint32_t slot, am_module_info *out)
+{
+    memset(out, 0, sizeof *out);
+    if (slot >= s->n_slots)
+        return;
+    if (slot < s->n_primitive) {
+        *out = s->ses->modules[s->slot_module[slot]];
+        return;
+    }
+    const am_macro *m = s->slot_macro[slot - s->n_primitive];
+    snprintf(out->id, sizeof out->id, "%s", m->id);
+    snprintf(out->name, sizeof out->name, "%s", m->name);
+}
+
+static uint64_t api_seed(am_search *s) { return s->cfg.seed; }
+
+static size_t api_state_size(am_search *s) { return s->state_size; }
+static size_t api_key_size(am_search *s) { return s->key_size; }
+
+static uint32_t *stage_of(am_search *s, void *state)
+{
+    return (uint32_t *)((unsigned char *)state + s->state_size - sizeof(uint32_t));
+}
+
+static am_status api_start(am_search *s, void *state, am_error *err)
+{
+    (void)err;
+    memcpy(state, s->start, s->state_size);
+    return AM_OK;
+}
+
+static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,
+                          int *goal, am_error *err)
+{
+    *ok = 0;
+    *goal = 0;
+    if (slot >= s->n_slots)
+        return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu", slot,
+                       s->n_slots);
+    uint32_t mods[256];
+    size_t n = am_search_slot_expand(s, slot, mods, 256);
+    if (n > 256)
+        return am_fail(err, AM_ERR_INTERNAL, "macro longer than 256 modules");
+    unsigned char *a = malloc(s->state_size), *b = malloc(s->state_size);
+    if (!a || !b) {
+        free(a);
+        free(b);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    memcpy(a, state, s->state_size);
+    am_acc acc;
+    memset(&acc, 0, sizeof acc);
+    acc.stage = *stage_of(s, a);
+    am_status st = AM_OK;
+    int feasible = 1;
+    for (size_t i = 0; i < n && feasible; i++) {
+        am_step step;
+        st = s->def->apply(s->robot[0], a, mods[i], b, &step);
+        if (st != AM_OK) {
+            st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
+                         s->def->header.name, s->ses->modules[mods[i]].id);
+            break;
+        }
+        atomic_fetch_add(&s->steps, 1);
+        feasible = step.ok;
+        if (feasible) {
+            memcpy(a, b, s->robot_size);
+            am_search_advance(s, s->robot[0], a, &acc);
+            if (acc.goal)
+                break;
+        }
+    }
+    if (st == AM_OK && feasible) {
+        memcpy(next, a, s->state_size);
+        *stage_of(s, next) = acc.stage;
+        *ok = 1;
+        *goal = acc.stage >= s->n_stages;
+    } else {
+        memcpy(next, state, s->state_size);
+    }
+    free(a);
+    free(b);
+    return st;
+}
+
+static void api_key(am_search *s, const void *state, void *key)
+{
+    size_t rk = s->key_size - sizeof(uint32_t);
+    s->def->state_key(s->robot[0], state, key);
+    uint32_t stage = *stage_of(s, (void *)state);
+    memcpy((unsigned char *)key + rk, &stage, sizeof stage);
+}
+
+static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
+{
+    am_session *ses = s->ses;
+    uint8_t *keep = malloc(ses->n_modules ? ses->n_modules : 1);
+    if (!keep)
+        return 0;
+    memcpy(keep, ses->keep, ses->n_modules);
+    am_state_desc desc;
+    s->def->describe(s->robot[0], state, &desc);
+    am_robot_view view = {s->def, s->robot[0], ses->start};
+    for (size_t f = 0; f < ses->n_filters; f++)
+        if (ses->filter_def[f]->stage == AM_FILTER_CONFIG)
+            ses->filter_def[f]->configure(ses->filter[f], &view, state, &desc, keep);
+    size_t n = 0;
+    for (uint32_t slot = 0; slot < s->n_slots; slot++) {
+        uint32_t first;
+        am_search_slot_expand(s, slot, &first, 1);
+        if (keep[first])
+            out[n++] = slot;
+    }
+    free(keep);
+    return n;
+}
+
+static void print_progress(am_search *s, const am_progress_report *r, int final)
+{
+    double t = am_search_elapsed(s);
+    if (!final && t - s->last_print < 0.2)
+        return;
+    s->last_print = t;
+    double rate = t > 0 ? (double)am_search_evaluations(s) / t : 0;
+    char left[32] = "";
+    if (s->cfg.time_limit > 0)
+        snprintf(left, sizeof left, ", %.0f s left",
+                 s->cfg.time_limit > t ? s->cfg.time_limit - t : 0.0);
+    fprintf(stderr, "\r\033[Kgeneration %llu: best %.4g, length %zu, %s, %.0f evaluations/s%s",
+            (unsigned long long)r->generation, r->best, r->best_length,
+            r->best_eval.reached ? "reaches the goal" : "short of the goal", rate, left);
+    if (final)
+        fputc('\n', stderr);
+    fflush(stderr);
+}
+
+static void api_report(am_search *s, const am_progress_report *r)
+{
+    s->generations = r->generation;
+    if (s->cfg.show_progress)
+        print_progress(s, r, 0);
+    if (s->cfg.on_report)
+        s->cfg.on_report(s->cfg.on_report_ctx, s, r);
+}
+
+static int api_should_stop(am_search *s)
+{
+    if (s->cfg.stop && *s->cfg.stop)
+        s->interrupted = 1;
+    if (s->cfg.time_limit > 0 && am_search_elapsed(s) >= s->cfg.time_limit)
+        s->timed_out = 1;
+    return s->interrupted || s->timed_out;
+}
+
+static uint64_t api_evaluations(am_search *s) { return am_search_evaluations(s); }
+
+static const am_search_api table = {
+    sizeof(am_search_api), api_n_modules, api_module_info, api_seed, am_search_evaluate,
+    api_state_size,        api_key_size,  api_start,       api_step, api_key,
+    api_admitted,          api_report,    api_should_stop, api_evaluations,
+};
+
+const am_search_api *am_search_table(void) { return &table; }
+
+/* ---- building ---------------------------------------------------------------- */
+
+am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search **out,
+                        size_t *n_dropped, am_error *err)
+{
+    *out = NULL;
+    if (n_dropped)
+        *n_dropped = 0;
+    am_search *s = calloc(1, sizeof *s);
+    if (!s)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    *out = s;
+    clock_gettime(CLOCK_MONOTONIC, &s->t0);
+    s->ses = ses;
+    s->cfg = *cfg;
+    s->def = ses->robot_def;
+    s->jobs = cfg->jobs ? cfg->jobs : 1;
+    s->robot_size = s->def->state_size(ses->robot);
+    /* The stage index sits after the robot's bytes, 4-byte aligned. */
+    s->state_size = (s->robot_size + 3) / 4 * 4 + sizeof(uint32_t);
+    s->key_size = s->def->key_size(ses->robot) + sizeof(uint32_t);
+    s->n_stages = s->def->n_stages(ses->robot);
+
+    s->robot = calloc(s->jobs, sizeof *s->robot);
+    s->slot_module = calloc(ses->n_modules + 1, sizeof *s->slot_module);
+    s->module_slot = calloc(ses->n_modules + 1, sizeof *s->module_slot);
+    s->slot_macro = calloc(cfg->n_macros + 1, sizeof *s->slot_macro);
+    s->start = calloc(1, s->state_size);
+    if (!s->robot || !s->slot_module || !s->module_slot || !s->slot_macro || !s->start)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    s->robot[0] = ses->robot;
+    for (unsigned j = 1; j < s->jobs; j++) {
+        am_status st = am_session_robot_create(ses, &s->robot[j], err);
+        if (st != AM_OK)
+            return st;
+    }
+    for (size_t m = 0; m < ses->n_modules; m++) {
+        s->module_slot[m] = -1;
+        if (ses->keep[m]) {
+            s->module_slot[m] = (long)s->n_primitive;
+            s->slot_module[s->n_primitive++] = (uint32_t)m;
+        }
+    }
+    s->n_slots = s->n_primitive;
+    for (size_t i = 0; i < cfg->n_macros; i++) {
+        const am_macro *m = &cfg->macros[i];
+        int ok = m->n > 0;
+        for (size_t k = 0; k < m->n && ok; k++)
+            ok = m->module[k] < ses->n_modules && ses->keep[m->module[k]];
+        if (ok)
+            s->slot_macro[s->n_slots++ - s->n_primitive] = m;
+        else if (n_dropped)
+            (*n_dropped)++;
+    }
+
+    memcpy(s->start, ses->start, s->robot_size);
+    am_search_acc_init(s, ses->robot, ses->start, &s->start_acc);
+    *stage_of(s, s->start) = s->start_acc.stage;
+
+    s->fitness_def = (const am_fitness_def *)ses->fitness_plugin->header;
+    s->fitness_host_ctx.plugin = s->fitness_def->header.name;
+    s->fitness_host = ses->robot_host;
+    s->fitness_host.ctx = &s->fitness_host_ctx;
+    s->fitness_host.sim = NULL;
+    am_params fp = am_plugin_params(ses->fitness_plugin);
+    am_error cerr = {0};
+    am_status st = s->fitness_def->create(&s->fitness_host, &fp, &s->fitness, &cerr);
+    if (st != AM_OK) {
+        s->fitness = NULL;
+        return am_fail(err, AM_ERR_PLUGIN, "fitness plugin '%s' could not start: %s",
+                       s->fitness_def->header.name, cerr.msg);
+    }
+    return am_cache_new(&s->cache) == AM_OK ? AM_OK : am_fail(err, AM_ERR_NOMEM, "out of memory");
+}
+
+void am_search_free(am_search *s)
+{
+    if (!s)
+        return;
+    if (s->fitness)
+        s->fitness_def->destroy(s->fitness);
+    if (s->robot)
+        for (unsigned j = 1; j < s->jobs; j++)
+            if (s->robot[j])
+                s->def->destroy(s->robot[j]);
+    am_cache_free(s->cache);
+    free(s->robot);
+    free(s->slot_module);
+    free(s->module_slot);
+    free(s->slot_macro);
+    free(s->start);
+    free(s);
+}
+
+/* ---- slots and figures ----------------------------------------------------------- */
+
+size_t am_search_n_primitive(const am_search *s) { return s->n_primitive; }
+
+uint32_t am_search_slot_module(const am_search *s, uint32_t slot)
+{
+    return s->slot_module[slot];
+}
+
+long am_search_module_slot(const am_search *s, uint32_t module)
+{
+    return module < s->ses->n_modules ? s->module_slot[module] : -1;
+}
+
+size_t am_search_slot_expand(const am_search *s, uint32_t slot, uint32_t *out, size_t cap)
+{
+    if (slot < s->n_primitive) {
+        if (cap)
+            out[0] = s->slot_module[slot];
+        return 1;
+    }
+    const am_macro *m = s->slot_macro[slot - s->n_primitive];
+    memcpy(out, m->module, (m->n < cap ? m->n : cap) * sizeof *out);
+    return m->n;
+}
+
+const am_macro *am_search_slot_macro(const am_search *s, uint32_t slot)
+{
+    return slot >= s->n_primitive && slot < s->n_slots ? s->slot_macro[slot - s->n_primitive]
+                                                       : NULL;
+}
+
+uint64_t am_search_evaluations(const am_search *s)
+{
+    return atomic_load(&((am_search *)s)->evaluations);
+}
+uint64_t am_search_steps(const am_search *s) { return atomic_load(&((am_search *)s)->steps); }
+uint64_t am_search_cached_steps(const am_search *s)
+{
+    return atomic_load(&((am_search *)s)->cached_steps);
+}
+uint64_t am_search_generations(const am_search *s) { return s->generations; }
+double am_search_elapsed(const am_search *s) { return now_since(&s->t0); }
+int am_search_interrupted(const am_search *s) { return s->interrupted; }
+int am_search_timed_out(const am_search *s) { return s->timed_out; }
+
+/* ---- traces ---------------------------------------------------------------------- */
+
+am_status am_search_trace(am_search *s, const uint32_t *modules, const long *slot_of, size_t n,
+                          am_trace *t, am_error *err)
+{
+    memset(t, 0, sizeof *t);
+    void *robot = s->robot[0];
+    t->step = calloc(n ? n : 1, sizeof *t->step);
+    unsigned char *a = malloc(s->robot_size), *b = malloc(s->robot_size);
+    if (!t->step || !a || !b) {
+        free(a);
+        free(b);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    memcpy(a, s->ses->start, s->robot_size);
+    s->def->describe(robot, a, &t->start);
+    am_acc acc = s->start_acc;
+    am_status st = AM_OK;
+    for (size_t i = 0; i < n && !acc.goal; i++) {
+        am_trace_step *ts = &t->step[t->n++];
+        ts->module = modules[i];
+        ts->macro = slot_of ? slot_of[i] : -1;
+        if (modules[i] >= s->ses->n_modules) {
+            st = am_fail(err, AM_ERR_INTERNAL, "module %u of %zu", modules[i], s->ses->n_modules);
+            break;
+        }
+        if ((st = s->def->apply(robot, a, modules[i], b, &ts->step)) != AM_OK) {
+            st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
+                         s->def->header.name, s->ses->modules[modules[i]].id);
+            break;
+        }
+        if (!ts->step.ok) {
+            t->failed = 1;
+            s->def->describe(robot, a, &ts->desc);
+            ts->stage = acc.stage;
+            break;
+        }
+        memcpy(a, b, s->robot_size);
+        am_search_add_step(s, robot, a, &ts->step, &acc);
+        s->def->describe(robot, a, &ts->desc);
+        ts->stage = acc.stage;
+    }
+    if (st == AM_OK) {
+        t->reached = (int)acc.goal;
+        am_search_terms(s, robot, a, &acc, t->failed, &t->terms);
+        t->fitness = s->fitness_def->score(s->fitness, &t->terms);
+        t->peak_torque = acc.peak;
+        t->power = acc.power;
+    }
+    free(a);
+    free(b);
+    return st;
+}
+
+void am_trace_free(am_trace *t)
+{
+    if (!t)
+        return;
+    free(t->step);
+    memset(t, 0, sizeof *t);
+}

@@ -1,0 +1,101 @@
+/* The core's side of a search: the search modules a planner sees (the
+ * task-filtered inventory, then macro modules), the evaluator that simulates
+ * and scores plans on --jobs threads with a prefix cache, the configuration
+ * filters per state, and the budget (time limit, signals).
+ *
+ * A search state is the robot's state followed by the index of the goal
+ * stage being worked on (sub-goals in order, then the goal).
+ */
+#ifndef AMPLAN_CORE_SEARCH_H
+#define AMPLAN_CORE_SEARCH_H
+
+#include <amplan/fitness.h>
+#include <amplan/planner.h>
+#include <signal.h>
+
+#include "session.h"
+
+/* A macro module: a named sequence of inventory modules. */
+typedef struct am_macro {
+    char id[AM_MODULE_ID_MAX];
+    char name[AM_MODULE_NAME_MAX];
+    size_t n;
+    uint32_t *module; /* inventory indices, n of them; owned by whoever made it */
+} am_macro;
+
+typedef struct am_search_config {
+    unsigned jobs;                       /* evaluation threads, >= 1 */
+    uint64_t seed;
+    double time_limit;                   /* s; 0: none */
+    volatile sig_atomic_t *stop;         /* set by a signal handler, or NULL */
+    int show_progress;                   /* print a progress line on stderr */
+    size_t n_macros;
+    const am_macro *macros;              /* borrowed for the search's life */
+    /* Called with every progress report (after the core's own use), e.g.
+     * by the LCM broadcaster; may be NULL. */
+    void (*on_report)(void *ctx, const am_search *s, const am_progress_report *r);
+    void *on_report_ctx;
+} am_search_config;
+
+/* Build a search on an open session whose planner and fitness plugins are
+ * loaded: makes one robot instance per job beyond the session's, and the
+ * fitness instance. Macros naming a module the task filters removed are
+ * dropped (reported through *n_dropped, which may be NULL). */
+am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search **out,
+                        size_t *n_dropped, am_error *err);
+void am_search_free(am_search *s); /* NULL is a no-op */
+
+/* The table a planner receives. */
+const am_search_api *am_search_table(void);
+
+/* Search modules: the first am_search_n_primitive() are the kept inventory
+ * modules in inventory order, the rest are macros. */
+size_t am_search_n_primitive(const am_search *s);
+/* Inventory index of kept primitive slot i, or of the slot for inventory
+ * module m (returns -1 if m was removed). */
+uint32_t am_search_slot_module(const am_search *s, uint32_t slot);
+long am_search_module_slot(const am_search *s, uint32_t module);
+/* The inventory modules of slot, into out (cap entries); returns how many
+ * (may exceed cap, then out holds the first cap). */
+size_t am_search_slot_expand(const am_search *s, uint32_t slot, uint32_t *out, size_t cap);
+/* The macro of slot, or NULL for a primitive slot. */
+const am_macro *am_search_slot_macro(const am_search *s, uint32_t slot);
+
+/* Figures for the summary. */
+uint64_t am_search_evaluations(const am_search *s);
+uint64_t am_search_steps(const am_search *s);       /* robot applications made */
+uint64_t am_search_cached_steps(const am_search *s); /* applications saved by the cache */
+uint64_t am_search_generations(const am_search *s);  /* from the last report */
+double am_search_elapsed(const am_search *s);        /* s since am_search_new */
+int am_search_interrupted(const am_search *s);       /* a signal asked to stop */
+int am_search_timed_out(const am_search *s);
+
+/* One simulated step of a trace. */
+typedef struct am_trace_step {
+    uint32_t module;   /* inventory index */
+    long macro;        /* the search slot of the macro it came from, or -1 */
+    am_step step;      /* the robot's record; step.ok == 0 for the failing one */
+    am_state_desc desc;/* the state after it (the unchanged state if it failed) */
+    size_t stage;      /* stage worked on after it */
+} am_trace_step;
+
+/* A plan simulated step by step, for outputs and replays. */
+typedef struct am_trace {
+    am_state_desc start;
+    size_t n;              /* steps simulated, including a failing one */
+    am_trace_step *step;   /* n of them; owned, freed by am_trace_free */
+    int reached;           /* every stage reached (the plan stops there) */
+    int failed;            /* step[n-1] was infeasible */
+    am_fitness_terms terms;
+    double fitness;
+    double peak_torque;    /* N*m over the feasible steps */
+    double power;          /* W*step, summed */
+} am_trace;
+
+/* Simulate inventory modules modules[0..n) from the start, recording every
+ * step; slot_of[i] (or NULL) gives the macro slot each came from. */
+am_status am_search_trace(am_search *s, const uint32_t *modules, const long *slot_of, size_t n,
+                          am_trace *out, am_error *err);
+void am_trace_free(am_trace *t);
+
+#endif /* AMPLAN_CORE_SEARCH_H */

@@ -1,0 +1,77 @@
+/* The search's insides, shared by search.c (states, filters, budget) and
+ * evaluate.c (the plan evaluator and its prefix cache). */
+#ifndef AMPLAN_CORE_SEARCH_INTERNAL_H
+#define AMPLAN_CORE_SEARCH_INTERNAL_H
+
+#include <stdatomic.h>
+#include <time.h>
+
+#include "search.h"
+
+/* Sums over a simulated prefix, enough to continue it and to give its terms.
+ * Continuing from a cached copy performs the same floating-point operations
+ * in the same order as simulating from the start, so results are identical. */
+typedef struct am_acc {
+    double d_body_done, d_limbs_done; /* progress of the stages reached */
+    double body0, limbs0;             /* the current stage's distances at its start */
+    double power, stability, peak;
+    uint64_t steps;                   /* feasible inventory modules simulated */
+    uint32_t stage;
+    uint32_t goal;                    /* every stage reached */
+} am_acc;
+
+typedef struct am_cache am_cache;
+
+struct am_search {
+    am_session *ses;
+    am_search_config cfg;
+    const am_robot_def *def;
+    unsigned jobs;
+    void **robot;         /* jobs instances; robot[0] is the session's */
+    size_t robot_size;    /* robot state bytes */
+    size_t state_size;    /* search state: robot state, then uint32 stage */
+    size_t key_size;
+    size_t n_stages;
+
+    /* Search slots: primitives (kept inventory modules), then macros. */
+    size_t n_primitive, n_slots;
+    uint32_t *slot_module; /* inventory index of each primitive slot */
+    long *module_slot;     /* slot of each inventory module, or -1 */
+    const am_macro **slot_macro; /* n_slots - n_primitive macros */
+
+    const am_fitness_def *fitness_def;
+    void *fitness;
+    am_host fitness_host;
+    am_host_ctx fitness_host_ctx;
+
+    unsigned char *start; /* the start search state */
+    am_acc start_acc;
+
+    am_cache *cache;
+    atomic_uint_fast64_t evaluations, steps, cached_steps;
+    uint64_t batches;
+
+    struct timespec t0;
+    uint64_t generations;
+    int interrupted, timed_out;
+    double last_print;
+};
+
+/* Advance acc's stage past every stage reached in robot state rs. */
+void am_search_advance(const am_search *s, void *robot, const void *rs, am_acc *acc);
+/* A fresh accumulator for robot state rs (the start). */
+void am_search_acc_init(const am_search *s, void *robot, const void *rs, am_acc *acc);
+/* Account for a feasible step that led to robot state rs. */
+void am_search_add_step(const am_search *s, void *robot, const void *rs, const am_step *step,
+                        am_acc *acc);
+/* The terms of a finished prefix ending in robot state rs. */
+void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
+                     int failed, am_fitness_terms *t);
+
+/* evaluate.c */
+am_status am_cache_new(am_cache **out);
+void am_cache_free(am_cache *c);
+am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plans,
+                             const size_t *lengths, am_eval *out, am_error *err);
+
+#endif /* AMPLAN_CORE_SEARCH_INTERNAL_H */

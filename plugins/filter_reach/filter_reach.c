@@ -1,0 +1,84 @@
+/* Configuration filter "reach": in a state, remove a limb's grasp of a named
+ * contact that cannot succeed: the contact lies outside the limb's reach
+ * annulus [min, max] around its root (robot.h, am_limb_reach), another limb
+ * holds it, or the limb already holds it.
+ */
+#include <amplan/filter.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+static am_status reach_create(const am_host *host, const am_params *params,
+                              const am_task_view *task, void **out, am_error *err)
+{
+    (void)host, (void)params, (void)task;
+    /* No settings; a non-NULL instance keeps "created" distinct from "not". */
+    void *inst = malloc(1);
+    if (!inst) {
+        snprintf(err->msg, sizeof err->msg, "reach filter: out of memory");
+        return err->code = AM_ERR_NOMEM;
+    }
+    *out = inst;
+    return AM_OK;
+}
+
+static void reach_destroy(void *inst) { free(inst); }
+
+static void reach_configure(void *inst, const am_robot_view *robot, const void *state,
+                            const am_state_desc *desc, uint8_t *keep)
+{
+    (void)inst, (void)state;
+    const am_robot_def *d = robot->def;
+    if (!d->module_action || !d->n_contacts || !d->contact_at || !d->reach)
+        return;
+    am_robot_reach reach;
+    d->reach(robot->inst, &reach);
+    uint32_t n_limbs = desc->n_limbs < reach.n_limbs ? desc->n_limbs : reach.n_limbs;
+    if (n_limbs > AM_ROBOT_MAX_LIMBS)
+        n_limbs = AM_ROBOT_MAX_LIMBS;
+    size_t n_contacts = d->n_contacts(robot->inst);
+    size_t n = d->n_modules(robot->inst);
+    for (size_t i = 0; i < n; i++) {
+        if (!keep[i])
+            continue;
+        am_module_action a;
+        d->module_action(robot->inst, i, &a);
+        if (a.kind != AM_ACTION_GRASP || a.contact < 0 || (size_t)a.contact >= n_contacts ||
+            a.limb < 0 || (uint32_t)a.limb >= n_limbs)
+            continue;
+        /* Held by any limb, this one included: the grasp cannot take it. */
+        int held = 0;
+        for (uint32_t l = 0; l < desc->n_limbs && l < AM_ROBOT_MAX_LIMBS; l++)
+            held |= desc->limb[l].contact == a.contact;
+        if (held) {
+            keep[i] = 0;
+            continue;
+        }
+        const am_limb_desc *limb = &desc->limb[a.limb];
+        if (limb->n_points < 1)
+            continue;
+        double at[2];
+        d->contact_at(robot->inst, (size_t)a.contact, at);
+        double dist = hypot(at[0] - limb->point[0][0], at[1] - limb->point[0][1]);
+        const am_limb_reach *r = &reach.limb[a.limb];
+        if (dist < r->min || dist > r->max)
+            keep[i] = 0;
+    }
+}
+
+static const am_filter_def reach_def = {
+    AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, "reach", "0.1.0",
+                     "configuration filter: drop grasps out of a limb's reach or of held contacts",
+                     NULL, 0),
+    AM_FILTER_CONFIG,
+    reach_create,
+    reach_destroy,
+    NULL,
+    reach_configure,
+};
+
+AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
+{
+    return index == 0 ? &reach_def.header : NULL;
+}

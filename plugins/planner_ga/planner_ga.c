@@ -1,0 +1,486 @@
+/* The planner plugin "ga": the paper's genetic algorithm (section 2.2).
+ * Plans grow module by module from the start state, are scored by the core's
+ * evaluator (one batch per generation), mate by fitness-proportional
+ * selection and tail crossover near their failure points, and mutate at a
+ * low rate; the best plans survive unchanged. See README.md. */
+#include <amplan/planner.h>
+
+#include <inttypes.h>
+#include <stdarg.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ga_ops.h"
+#include "ga_rng.h"
+
+enum {
+    P_POPULATION,
+    P_GENERATIONS,
+    P_EVALUATIONS,
+    P_MAX_LENGTH,
+    P_INIT_LENGTH,
+    P_INIT_TRIES,
+    P_ELITE,
+    P_MUTATION,
+    P_WINDOW,
+    P_P_ANYWHERE,
+    P_PATIENCE,
+    GA_N_PARAMS
+};
+
+/* Counts are dimensionless (plugin.h: unit ""); the help says what is
+ * counted. */
+static const am_param_spec ga_params[GA_N_PARAMS] = {
+    {"population", AM_PARAM_INT, 100, NULL, 2, 100000, "", "plans in each generation"},
+    {"generations", AM_PARAM_INT, 500, NULL, 1, 1e9, "",
+     "most generations evaluated, the initial population being the first"},
+    {"evaluations", AM_PARAM_INT, 0, NULL, 0, 1e15, "",
+     "stop once the core has counted this many plan evaluations (0: no limit)"},
+    {"max_length", AM_PARAM_INT, 200, NULL, 1, 100000, "",
+     "most modules in a plan; longer children are truncated"},
+    {"init_length", AM_PARAM_INT, 60, NULL, 1, 100000, "",
+     "initial plans aim for a length drawn in [1, init_length] modules (at most max_length)"},
+    {"init_tries", AM_PARAM_INT, 8, NULL, 1, 1000, "",
+     "admitted modules tried at each position of an initial plan before it stops growing"},
+    {"elite", AM_PARAM_INT, 2, NULL, 0, 99999, "",
+     "best plans copied unchanged into the next generation (less than population)"},
+    {"mutation", AM_PARAM_REAL, 0.05, NULL, 0, 1, "",
+     "share of each generation's new plans that get one module replaced"},
+    {"window", AM_PARAM_INT, 3, NULL, 1, 1000, "",
+     "crossover cuts fall within this many modules before (and for the second parent "
+     "after) a plan's failure point"},
+    {"p_anywhere", AM_PARAM_REAL, 0.1, NULL, 0, 1, "",
+     "probability that a crossover cuts anywhere in both plans instead of near the "
+     "failure points"},
+    {"patience", AM_PARAM_INT, 50, NULL, 1, 1e9, "",
+     "once the best plan reaches the goal, stop after this many generations without a "
+     "better one"},
+};
+
+typedef struct ga_config {
+    size_t population, generations, max_length, init_length, init_tries, elite, window;
+    uint64_t evaluations, patience;
+    double mutation, p_anywhere;
+} ga_config;
+
+typedef struct planner_ga {
+    ga_config cfg;
+} planner_ga;
+
+/* One chromosome and, once evaluated, its result. */
+typedef struct ga_plan {
+    uint32_t *m;
+    size_t len;
+    am_eval eval;
+} ga_plan;
+
+typedef struct ga_rank {
+    double f;
+    size_t i;
+} ga_rank;
+
+/* Everything one run allocates; freed by ga_work_free. */
+typedef struct ga_work {
+    size_t pop_n, max_len, n_modules;
+    uint32_t *genes;      /* 2 * pop_n * max_len: both generations' plans */
+    ga_plan *pop, *next;  /* the current generation and the one being bred */
+    const uint32_t **ptrs;
+    uint32_t **mut_plans;
+    size_t *lens;
+    am_eval *evals;
+    ga_rank *rank;
+    double *fit, *cum;
+    uint32_t *best;
+    size_t best_len;
+    am_eval best_eval;
+    int has_best;
+    void *state, *state_next;
+    uint32_t *admitted;
+} ga_work;
+
+static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    err->file[0] = '\0';
+    err->line = err->col = 0;
+    return err->code = code;
+}
+
+static am_status ga_create(const am_host *host, const am_params *params, void **out,
+                           am_error *err)
+{
+    (void)host;
+    *out = NULL;
+    if (!params || params->count < GA_N_PARAMS)
+        return ga_fail(err, AM_ERR_PLUGIN, "planner ga expects %d parameters, got %zu",
+                       GA_N_PARAMS, params ? params->count : (size_t)0);
+    const am_param_value *v = params->value;
+    ga_config c;
+    c.population = (size_t)v[P_POPULATION].num;
+    c.generations = (size_t)v[P_GENERATIONS].num;
+    c.evaluations = (uint64_t)v[P_EVALUATIONS].num;
+    c.max_length = (size_t)v[P_MAX_LENGTH].num;
+    c.init_length = (size_t)v[P_INIT_LENGTH].num;
+    c.init_tries = (size_t)v[P_INIT_TRIES].num;
+    c.elite = (size_t)v[P_ELITE].num;
+    c.mutation = v[P_MUTATION].num;
+    c.window = (size_t)v[P_WINDOW].num;
+    c.p_anywhere = v[P_P_ANYWHERE].num;
+    c.patience = (uint64_t)v[P_PATIENCE].num;
+    if (c.population < 2)
+        return ga_fail(err, AM_ERR_INPUT, "planner ga: population must be at least 2, got %zu",
+                       c.population);
+    if (c.elite >= c.population)
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: elite (%zu) must be less than population (%zu)", c.elite,
+                       c.population);
+    if (c.max_length < 1 || c.init_tries < 1 || c.window < 1 || c.generations < 1 ||
+        c.patience < 1)
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: max_length, init_tries, window, generations and patience "
+                       "must be at least 1");
+    if (!(c.mutation >= 0 && c.mutation <= 1 && c.p_anywhere >= 0 && c.p_anywhere <= 1))
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: mutation and p_anywhere must be in [0, 1]");
+    /* An initial plan cannot be longer than any plan. */
+    if (c.init_length > c.max_length)
+        c.init_length = c.max_length;
+    planner_ga *g = calloc(1, sizeof *g);
+    if (!g)
+        return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
+    g->cfg = c;
+    *out = g;
+    return AM_OK;
+}
+
+static void ga_destroy(void *inst) { free(inst); }
+
+static void ga_work_free(ga_work *w)
+{
+    free(w->genes);
+    free(w->pop);
+    free(w->next);
+    free(w->ptrs);
+    free(w->mut_plans);
+    free(w->lens);
+    free(w->evals);
+    free(w->rank);
+    free(w->fit);
+    free(w->cum);
+    free(w->best);
+    free(w->state);
+    free(w->state_next);
+    free(w->admitted);
+}
+
+static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t n_modules,
+                               size_t state_size, am_error *err)
+{
+    memset(w, 0, sizeof *w);
+    w->pop_n = pop_n;
+    w->max_len = max_len;
+    w->n_modules = n_modules;
+    if (max_len > SIZE_MAX / sizeof(uint32_t) / 2 / pop_n)
+        return ga_fail(err, AM_ERR_NOMEM, "planner ga: %zu plans of %zu modules do not fit in "
+                       "memory", pop_n, max_len);
+    w->genes = malloc(2 * pop_n * max_len * sizeof *w->genes);
+    w->pop = calloc(pop_n, sizeof *w->pop);
+    w->next = calloc(pop_n, sizeof *w->next);
+    w->ptrs = calloc(pop_n, sizeof *w->ptrs);
+    w->mut_plans = calloc(pop_n, sizeof *w->mut_plans);
+    w->lens = calloc(pop_n, sizeof *w->lens);
+    w->evals = calloc(pop_n, sizeof *w->evals);
+    w->rank = calloc(pop_n, sizeof *w->rank);
+    w->fit = calloc(pop_n, sizeof *w->fit);
+    w->cum = calloc(pop_n, sizeof *w->cum);
+    w->best = calloc(max_len, sizeof *w->best);
+    /* calloc(0) may return NULL; a state is at least one byte here. */
+    w->state = calloc(state_size ? state_size : 1, 1);
+    w->state_next = calloc(state_size ? state_size : 1, 1);
+    w->admitted = calloc(n_modules, sizeof *w->admitted);
+    if (!w->genes || !w->pop || !w->next || !w->ptrs || !w->mut_plans || !w->lens ||
+        !w->evals || !w->rank || !w->fit || !w->cum || !w->best || !w->state ||
+        !w->state_next || !w->admitted) {
+        ga_work_free(w);
+        return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
+    }
+    for (size_t i = 0; i < pop_n; i++) {
+        w->pop[i].m = w->genes + i * max_len;
+        w->next[i].m = w->genes + (pop_n + i) * max_len;
+    }
+    return AM_OK;
+}
+
+/* Evaluate pop[from, from + n) in one call: the core parallelises the batch
+ * and reuses the simulated prefixes. */
+static am_status ga_evaluate(ga_work *w, const am_search_api *api, am_search *s, size_t from,
+                             size_t n, am_error *err)
+{
+    if (n == 0)
+        return AM_OK;
+    for (size_t i = 0; i < n; i++) {
+        w->ptrs[i] = w->pop[from + i].m;
+        w->lens[i] = w->pop[from + i].len;
+    }
+    am_status st = api->evaluate(s, n, w->ptrs, w->lens, w->evals, err);
+    if (st != AM_OK)
+        return st;
+    for (size_t i = 0; i < n; i++) {
+        ga_plan *p = &w->pop[from + i];
+        p->eval = w->evals[i];
+        /* What follows the goal is never simulated: drop it. */
+        if (p->eval.reached && p->eval.used >= 1 && p->eval.used < p->len)
+            p->len = p->eval.used;
+    }
+    return AM_OK;
+}
+
+/* NaN ranks last so it is never an elite ahead of a real score. */
+static double ga_key(double f) { return isnan(f) ? -INFINITY : f; }
+
+static int ga_rank_cmp(const void *pa, const void *pb)
+{
+    const ga_rank *a = pa, *b = pb;
+    if (a->f != b->f)
+        return a->f > b->f ? -1 : 1;
+    return a->i < b->i ? -1 : a->i > b->i;
+}
+
+/* Sort the n plans best first; ties keep their order, so the result is a
+ * function of the plans. */
+static void ga_rank_pop(ga_work *w, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        w->rank[i].f = ga_key(w->pop[i].eval.fitness);
+        w->rank[i].i = i;
+    }
+    qsort(w->rank, n, sizeof *w->rank, ga_rank_cmp);
+}
+
+/* The plan returned is the best by (reaches the goal, fitness): a plan that
+ * reaches the goal is never given up for a higher score that does not. */
+static int ga_better(const am_eval *a, const am_eval *b)
+{
+    if (!!a->reached != !!b->reached)
+        return a->reached != 0;
+    return a->fitness > b->fitness;
+}
+
+/* Returns 1 if some plan of the n beats the best so far. */
+static int ga_update_best(ga_work *w, size_t n)
+{
+    int improved = 0;
+    for (size_t i = 0; i < n; i++) {
+        const ga_plan *p = &w->pop[i];
+        if (w->has_best && !ga_better(&p->eval, &w->best_eval))
+            continue;
+        /* Entries past a failure were never simulated: the plan returned
+         * ends at its failing entry, which says why it stops. */
+        size_t len = p->eval.used >= 1 && p->eval.used < p->len ? p->eval.used : p->len;
+        memcpy(w->best, p->m, len * sizeof *p->m);
+        w->best_len = len;
+        w->best_eval = p->eval;
+        w->has_best = 1;
+        improved = 1;
+    }
+    return improved;
+}
+
+static void ga_report(ga_work *w, const am_search_api *api, am_search *s, uint64_t gen,
+                      size_t n)
+{
+    double sum = 0;
+    for (size_t i = 0; i < n; i++)
+        sum += w->pop[i].eval.fitness;
+    const ga_plan *top = &w->pop[w->rank[0].i];
+    am_progress_report r;
+    memset(&r, 0, sizeof r);
+    r.generation = gen;
+    r.best = top->eval.fitness;
+    r.mean = sum / (double)n;
+    r.worst = w->pop[w->rank[n - 1].i].eval.fitness;
+    r.best_plan = top->m;
+    r.best_length = top->len;
+    r.best_eval = top->eval;
+    api->report(s, &r);
+}
+
+/* Breed the next generation from the n ranked plans of pop: the elite
+ * unchanged, the rest children of roulette-selected parents, then mutated.
+ * Returns how many elites lead the new generation. */
+static size_t ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n)
+{
+    size_t elite = c->elite < n ? c->elite : n;
+    for (size_t k = 0; k < elite; k++) {
+        const ga_plan *src = &w->pop[w->rank[k].i];
+        ga_plan *dst = &w->next[k];
+        memcpy(dst->m, src->m, src->len * sizeof *src->m);
+        dst->len = src->len;
+        dst->eval = src->eval;
+    }
+    for (size_t i = 0; i < n; i++)
+        w->fit[i] = w->pop[i].eval.fitness;
+    ga_roulette_prepare(w->fit, n, w->cum);
+    for (size_t k = elite; k < w->pop_n; k++) {
+        const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
+        const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
+        ga_plan *child = &w->next[k];
+        child->len = ga_crossover(rng, a->m, a->len, &a->eval, b->m, b->len, &b->eval,
+                                  c->window, c->p_anywhere, w->n_modules, w->max_len,
+                                  child->m);
+        memset(&child->eval, 0, sizeof child->eval);
+        w->mut_plans[k - elite] = child->m;
+        w->lens[k - elite] = child->len;
+    }
+    ga_mutate(rng, w->mut_plans, w->lens, w->pop_n - elite, c->mutation, w->n_modules);
+    ga_plan *t = w->pop;
+    w->pop = w->next;
+    w->next = t;
+    return elite;
+}
+
+typedef enum ga_stop {
+    GA_STOP_NONE,
+    GA_STOP_PATIENCE,
+    GA_STOP_GENERATIONS,
+    GA_STOP_EVALUATIONS,
+    GA_STOP_SIGNAL,
+    GA_STOP_SIGNAL_INIT
+} ga_stop;
+
+static void ga_why(am_error *err, ga_stop why, uint64_t gen, uint64_t evals, size_t built,
+                   size_t pop_n)
+{
+    switch (why) {
+    case GA_STOP_SIGNAL_INIT:
+        ga_fail(err, AM_NO_PLAN,
+                "stopped while building the initial population (%zu of %zu plans; time limit "
+                "or signal); the best plan does not reach the goal",
+                built, pop_n);
+        break;
+    case GA_STOP_SIGNAL:
+        ga_fail(err, AM_NO_PLAN,
+                "stopped after %" PRIu64 " generations (time limit or signal); the best plan "
+                "does not reach the goal",
+                gen);
+        break;
+    case GA_STOP_EVALUATIONS:
+        ga_fail(err, AM_NO_PLAN,
+                "no plan reaches the goal within the evaluation budget (%" PRIu64
+                " evaluations, %" PRIu64 " generations)",
+                evals, gen);
+        break;
+    default:
+        ga_fail(err, AM_NO_PLAN,
+                "no plan reaches the goal after %" PRIu64 " generations (%" PRIu64
+                " evaluations)",
+                gen, evals);
+        break;
+    }
+}
+
+static void ga_write_plan(const ga_work *w, uint32_t *plan, size_t cap, size_t *length)
+{
+    size_t n = w->has_best ? w->best_len : 0;
+    n = n < cap ? n : cap;
+    memcpy(plan, w->best, n * sizeof *plan);
+    *length = n;
+}
+
+static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
+                        size_t cap, size_t *length, am_error *err)
+{
+    const ga_config *c = &((const planner_ga *)inst)->cfg;
+    *length = 0;
+    if (!api || api->size < sizeof *api)
+        return ga_fail(err, AM_ERR_PLUGIN,
+                       "planner ga needs a search API of %zu bytes, the core offers %u",
+                       sizeof *api, api ? (unsigned)api->size : 0u);
+    if (cap == 0)
+        return ga_fail(err, AM_ERR_INTERNAL, "planner ga: no room for a plan (cap 0)");
+    size_t n_modules = api->n_modules(s);
+    if (n_modules == 0)
+        return ga_fail(err, AM_NO_PLAN, "no plan: there are no search modules");
+    /* Plans never outgrow the caller's buffer. */
+    size_t max_len = c->max_length < cap ? c->max_length : cap;
+    size_t init_len = c->init_length < max_len ? c->init_length : max_len;
+
+    ga_work w;
+    am_status st = ga_work_alloc(&w, c->population, max_len, n_modules, api->state_size(s), err);
+    if (st != AM_OK)
+        return st;
+    ga_rng rng;
+    ga_rng_seed(&rng, api->seed(s));
+
+    ga_stop why = GA_STOP_NONE;
+    size_t built = 0;
+    ga_init_buffers buf = {w.state, w.state_next, w.admitted};
+    for (; built < w.pop_n; built++) {
+        if (built > 0 && api->should_stop(s)) {
+            why = GA_STOP_SIGNAL_INIT;
+            break;
+        }
+        st = ga_init_plan(&rng, api, s, init_len, c->init_tries, &buf, w.pop[built].m,
+                          &w.pop[built].len, err);
+        if (st != AM_OK)
+            goto out;
+    }
+
+    size_t n = built, from = 0;
+    uint64_t gen = 0, stale = 0;
+    for (;;) {
+        st = ga_evaluate(&w, api, s, from, n - from, err);
+        if (st != AM_OK)
+            goto out;
+        gen++;
+        ga_rank_pop(&w, n);
+        stale = ga_update_best(&w, n) ? 0 : stale + 1;
+        ga_report(&w, api, s, gen, n);
+        if (why != GA_STOP_NONE)
+            break;
+        if (w.best_eval.reached && stale >= c->patience)
+            why = GA_STOP_PATIENCE;
+        else if (gen >= c->generations)
+            why = GA_STOP_GENERATIONS;
+        else if (c->evaluations && api->evaluations(s) >= c->evaluations)
+            why = GA_STOP_EVALUATIONS;
+        else if (api->should_stop(s))
+            why = GA_STOP_SIGNAL;
+        if (why != GA_STOP_NONE)
+            break;
+        from = ga_breed(&w, c, &rng, n);
+        n = w.pop_n;
+    }
+    st = w.best_eval.reached ? AM_OK : AM_NO_PLAN;
+    if (st == AM_NO_PLAN)
+        ga_why(err, why, gen, api->evaluations(s), built, w.pop_n);
+
+out:
+    ga_write_plan(&w, plan, cap, length);
+    ga_work_free(&w);
+    return st;
+}
+
+static const am_planner_def ga_def = {
+    AM_PLUGIN_HEADER(AM_KIND_PLANNER, am_planner_def, "ga", "0.1.0",
+                     "genetic algorithm with tail crossover near the failure point "
+                     "(Bevly, Farritor, Dubowsky)",
+                     ga_params, GA_N_PARAMS),
+    ga_create,
+    ga_destroy,
+    ga_run,
+};
+
+AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
+{
+    return index == 0 ? &ga_def.header : NULL;
+}
