@@ -271,10 +271,23 @@ static int mock_should_stop(am_search *s)
 
 static uint64_t mock_evaluations(am_search *s) { return (uint64_t)s->step_calls; }
 
+/* Designated, so fields appended to the table later stay NULL: the planner
+ * uses none of them. */
 static const am_search_api mock_api = {
-    sizeof(am_search_api), mock_n_modules, mock_module_info, mock_seed,  mock_evaluate,
-    mock_state_size,       mock_key_size,  mock_start,       mock_step,  mock_key,
-    mock_admitted,         mock_report,    mock_should_stop, mock_evaluations,
+    .size = sizeof(am_search_api),
+    .n_modules = mock_n_modules,
+    .module_info = mock_module_info,
+    .seed = mock_seed,
+    .evaluate = mock_evaluate,
+    .state_size = mock_state_size,
+    .key_size = mock_key_size,
+    .start = mock_start,
+    .step = mock_step,
+    .key = mock_key,
+    .admitted = mock_admitted,
+    .report = mock_report,
+    .should_stop = mock_should_stop,
+    .evaluations = mock_evaluations,
 };
 
 static void mock_init(am_search *s, const char *const *map)
@@ -396,6 +409,9 @@ static void test_shortest_plan(void **state)
         assert_int_equal(r->generation, i);
         assert_int_equal(r->best_length, i);
         assert_true(r->best == 0 && r->mean == 0 && r->worst == 0);
+        assert_int_equal(r->best_eval.used, i);
+        assert_int_equal(r->best_eval.failed, 0);
+        assert_int_equal(r->best_eval.reached, i == MAZE_DIST);
         assert_int_equal(replay(maze, s.report_plan[i], i, &end), i);
     }
     assert_memory_equal(s.report_plan[MAZE_DIST], want, sizeof want);

@@ -39,7 +39,7 @@ struct am_search {
     int admit_none;        /* admitted() returns nothing */
     int reward_failure;    /* fitness +1 for a plan that fails */
     /* counted by the mock */
-    size_t eval_calls, evaluated, stop_calls, reports;
+    size_t eval_calls, evaluated, stop_calls, reports, state_after_calls;
     size_t batch[W_MAX_CALLS];
     uint64_t gen[W_MAX_CALLS];
     double best[W_MAX_CALLS];
@@ -191,10 +191,28 @@ static int m_should_stop(am_search *s)
 
 static uint64_t m_evaluations(am_search *s) { return s->evaluated; }
 
+/* The walker after plan[0..len): stepped from the start (the mock has no
+ * cache); stops before the first infeasible entry. */
+static am_status m_state_after(am_search *s, const uint32_t *plan, size_t len, void *state,
+                               int *ok, am_error *err)
+{
+    s->state_after_calls++;
+    m_start(s, state, err);
+    *ok = 1;
+    for (size_t i = 0; i < len && *ok; i++) {
+        walker next;
+        int goal;
+        m_step(s, state, plan[i], &next, ok, &goal, err);
+        if (*ok)
+            memcpy(state, &next, sizeof next);
+    }
+    return AM_OK;
+}
+
 static const am_search_api mock_api = {
-    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,    m_evaluate,
-    m_state_size,          m_key_size,  m_start,       m_step,    m_key,
-    m_admitted,            m_report,    m_should_stop, m_evaluations,
+    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
+    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
+    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
@@ -291,7 +309,8 @@ static void test_descriptor(void **state)
     static const char *const names[] = {"population", "generations", "evaluations",
                                         "max_length", "init_length", "init_tries",
                                         "elite",      "mutation",    "window",
-                                        "p_anywhere", "patience"};
+                                        "p_anywhere", "patience",    "p_grow",
+                                        "grow_length", "restart"};
     assert_int_equal(h->n_params, sizeof names / sizeof names[0]);
     for (uint32_t i = 0; i < h->n_params; i++) {
         const am_param_spec *p = &h->params[i];
@@ -412,6 +431,41 @@ static void test_cuts_near_failure(void **state)
     double p = 0.5 * 37.0 / 41.0, sigma = sqrt(n * p * (1 - p));
     assert_true(fabs(outside - n * p) < 4 * sigma);
     assert_true(zero > 0);
+}
+
+/* The growth operator keeps the head and adds a feasible walk of 1..grow
+ * modules from where the head ends. */
+static void test_grow_child(void **state)
+{
+    (void)state;
+    am_search *s = mock_new(5, 100);
+    ga_rng r;
+    ga_rng_seed(&r, 17);
+    walker st[2];
+    uint32_t adm[W_N_MODULES], child[64];
+    ga_init_buffers buf = {&st[0], &st[1], adm};
+    const uint32_t a[] = {W_PLUS1, W_PLUS1, W_PLUS1, W_MINUS1, W_PLUS2};
+    size_t seen[8] = {0};
+    for (int i = 0; i < 2000; i++) {
+        size_t c1 = (size_t)ga_rng_below(&r, 6), len = 0;
+        am_error err = {0};
+        assert_int_equal(ga_grow_child(&r, &mock_api, s, a, c1, 6, 4, 64, &buf, child, &len,
+                                       &err),
+                         AM_OK);
+        assert_memory_equal(child, a, c1 * sizeof *a);
+        assert_true(len >= c1 + 1 && len <= c1 + 6);
+        seen[len - c1]++;
+        int pos;
+        size_t goal_at;
+        /* a's head is feasible up to c1 = 4 (+2 from 3 fails at entry 4). */
+        size_t failed = replay(child, len, 100, &pos, &goal_at);
+        if (c1 <= 4)
+            assert_int_equal(failed, len);
+    }
+    for (size_t k = 1; k <= 6; k++)
+        assert_true(seen[k] > 0);
+    assert_int_equal(s->state_after_calls, 2000);
+    free(s);
 }
 
 static void test_tail_child(void **state)
@@ -738,6 +792,7 @@ int main(void)
         cmocka_unit_test(test_descriptor),
         cmocka_unit_test(test_cuts_near_failure),
         cmocka_unit_test(test_tail_child),
+        cmocka_unit_test(test_grow_child),
         cmocka_unit_test(test_mutation_rate),
         cmocka_unit_test(test_selection_rises_with_fitness),
         cmocka_unit_test(test_initial_plans),

@@ -347,3 +347,58 @@ am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plan
     free(b.recs), free(b.status), free(b.errors), free(tid), free(args);
     return st;
 }
+
+/* ---- the state after a prefix --------------------------------------------------- */
+
+am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, void *state,
+                                int *ok, am_error *err)
+{
+    *ok = 1;
+    for (size_t i = 0; i < len; i++)
+        if (plan[i] >= s->n_slots)
+            return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu",
+                           plan[i], s->n_slots);
+    uint64_t *hash = malloc((len + 1) * sizeof *hash);
+    unsigned char *a = malloc(s->robot_size), *b = malloc(s->robot_size);
+    if (!hash || !a || !b) {
+        free(hash), free(a), free(b);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    const cache_rec *hit = NULL;
+    size_t from = cache_find(s->cache, plan, len, hash, &hit);
+    am_acc acc;
+    if (hit) {
+        const unsigned char *cp = hit->cps + (from - 1) * cp_size(s);
+        memcpy(&acc, cp, sizeof acc);
+        memcpy(a, cp + sizeof(am_acc), s->robot_size);
+    } else {
+        acc = s->start_acc;
+        memcpy(a, s->start, s->robot_size);
+    }
+    am_status st = AM_OK;
+    uint32_t mods[256];
+    for (size_t i = from; i < len && *ok && !acc.goal; i++) {
+        size_t n = am_search_slot_expand(s, plan[i], mods, 256);
+        for (size_t k = 0; k < n && *ok && !acc.goal; k++) {
+            am_step step;
+            if ((st = s->def->apply(s->robot[0], a, mods[k], b, &step)) != AM_OK) {
+                st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
+                             s->def->header.name, s->ses->modules[mods[k]].id);
+                goto out;
+            }
+            atomic_fetch_add(&s->steps, 1);
+            if (!step.ok) {
+                *ok = 0;
+                break;
+            }
+            memcpy(a, b, s->robot_size);
+            am_search_add_step(s, s->robot[0], a, &step, &acc);
+        }
+    }
+    memset(state, 0, s->state_size);
+    memcpy(state, a, s->robot_size);
+    memcpy((unsigned char *)state + s->state_size - sizeof(uint32_t), &acc.stage, sizeof acc.stage);
+out:
+    free(hash), free(a), free(b);
+    return st;
+}

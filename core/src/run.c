@@ -71,7 +71,8 @@ static void print_trace(const am_session *ses, const am_search *s, const am_trac
 static void print_summary(const am_session *ses, const am_trace *t, FILE *f)
 {
     size_t length = t->failed ? t->n - 1 : t->n;
-    fprintf(f, "\n%s: %zu modules", t->reached ? "plan reaches the goal" : "plan does not reach the goal", length);
+    fprintf(f, "\n%s: %zu module%s", t->reached ? "plan reaches the goal" : "plan does not reach the goal",
+            length, length == 1 ? "" : "s");
     if (t->terms.n_stages > 1)
         fprintf(f, ", %zu of %zu stages reached", t->terms.stage, t->terms.n_stages);
     if (t->failed)

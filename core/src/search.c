@@ -243,6 +243,7 @@ static const am_search_api table = {
     sizeof(am_search_api), api_n_modules, api_module_info, api_seed, am_search_evaluate,
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
+    am_search_state_after,
 };
 
 const am_search_api *am_search_table(void) { return &table; }

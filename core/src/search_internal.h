@@ -73,5 +73,7 @@ am_status am_cache_new(am_cache **out);
 void am_cache_free(am_cache *c);
 am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plans,
                              const size_t *lengths, am_eval *out, am_error *err);
+am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, void *state,
+                                int *ok, am_error *err);
 
 #endif /* AMPLAN_CORE_SEARCH_INTERNAL_H */

@@ -141,15 +141,18 @@ static void bfs_path(const bfs_run *r, uint32_t i, size_t depth, uint32_t *plan)
     }
 }
 
-/* Fitness is not used by a complete search: the figures are 0 and the plan is
- * one that reaches the level (the first node of it). */
-static void bfs_report(const bfs_run *r, size_t depth, const uint32_t *plan)
+/* A complete search evaluates nothing: fitness, torque and terms are 0. The
+ * plan is the one to the level's first node, feasible throughout, so used is
+ * its length; reached says whether it is the goal's. */
+static void bfs_report(const bfs_run *r, size_t depth, const uint32_t *plan, int reached)
 {
     am_progress_report rep;
     memset(&rep, 0, sizeof rep);
     rep.generation = depth;
     rep.best_plan = plan;
     rep.best_length = depth;
+    rep.best_eval.used = depth;
+    rep.best_eval.reached = reached;
     r->api->report(r->s, &rep);
 }
 
@@ -221,7 +224,7 @@ static am_status bfs_search(const bfs *b, bfs_run *r, uint32_t *plan, size_t cap
             return bfs_no_plan(err);
         }
         bfs_path(r, (uint32_t)first, depth, plan);
-        bfs_report(r, depth, plan);
+        bfs_report(r, depth, plan, 0);
         if (depth == bound) {
             if (by_param)
                 snprintf(err->msg, sizeof err->msg,
@@ -270,7 +273,7 @@ static am_status bfs_search(const bfs *b, bfs_run *r, uint32_t *plan, size_t cap
                     bfs_path(r, from, depth, plan);
                     plan[depth] = m;
                     *length = depth + 1;
-                    bfs_report(r, depth + 1, plan);
+                    bfs_report(r, depth + 1, plan, 1);
                     return AM_OK;
                 }
                 api->key(s, next, r->key);

@@ -109,22 +109,19 @@ size_t ga_roulette_pick(ga_rng *r, const double *cum, size_t n)
     return lo;
 }
 
-am_status ga_init_plan(ga_rng *r, const am_search_api *api, am_search *s,
-                       size_t init_length, size_t init_tries, const ga_init_buffers *buf,
-                       uint32_t *plan, size_t *len, am_error *err)
+/* Extend plan[0..*n) from state by up to target feasible modules, each the
+ * first feasible of up to tries distinct admitted modules in random order.
+ * state and next are swapped as the walk goes; returns with *goal set when a
+ * step reached the goal. */
+static am_status ga_walk(ga_rng *r, const am_search_api *api, am_search *s, void *state,
+                         void *next, uint32_t *adm, size_t target, size_t tries_max,
+                         uint32_t *plan, size_t *n, int *goal, am_error *err)
 {
-    size_t n_modules = api->n_modules(s);
-    size_t target = (size_t)ga_rng_range(r, 1, init_length > 0 ? init_length : 1);
-    void *state = buf->state, *next = buf->next;
-    uint32_t *adm = buf->admitted;
-    size_t n = 0;
-    am_status st = api->start(s, state, err);
-    if (st != AM_OK)
-        return st;
-    int goal = 0;
-    while (n < target && !goal) {
+    size_t end = *n + target;
+    *goal = 0;
+    while (*n < end && !*goal) {
         size_t n_adm = api->admitted(s, state, adm);
-        size_t tries = n_adm < init_tries ? n_adm : init_tries;
+        size_t tries = n_adm < tries_max ? n_adm : tries_max;
         int ok = 0;
         for (size_t t = 0; t < tries && !ok; t++) {
             /* Partial Fisher-Yates: each try is a module not tried yet. */
@@ -133,12 +130,12 @@ am_status ga_init_plan(ga_rng *r, const am_search_api *api, am_search *s,
             adm[j] = adm[t];
             adm[t] = m;
             int g = 0;
-            st = api->step(s, state, m, next, &ok, &g, err);
+            am_status st = api->step(s, state, m, next, &ok, &g, err);
             if (st != AM_OK)
                 return st;
             if (ok) {
-                plan[n++] = m;
-                goal = g;
+                plan[(*n)++] = m;
+                *goal = g;
                 void *tmp = state;
                 state = next;
                 next = tmp;
@@ -147,8 +144,50 @@ am_status ga_init_plan(ga_rng *r, const am_search_api *api, am_search *s,
         if (!ok)
             break;
     }
+    return AM_OK;
+}
+
+am_status ga_init_plan(ga_rng *r, const am_search_api *api, am_search *s,
+                       size_t init_length, size_t init_tries, const ga_init_buffers *buf,
+                       uint32_t *plan, size_t *len, am_error *err)
+{
+    size_t n_modules = api->n_modules(s);
+    size_t target = (size_t)ga_rng_range(r, 1, init_length > 0 ? init_length : 1);
+    size_t n = 0;
+    int goal;
+    am_status st = api->start(s, buf->state, err);
+    if (st == AM_OK)
+        st = ga_walk(r, api, s, buf->state, buf->next, buf->admitted, target, init_tries, plan,
+                     &n, &goal, err);
+    if (st != AM_OK)
+        return st;
     if (n == 0 && n_modules > 0 && init_length > 0)
         plan[n++] = (uint32_t)ga_rng_below(r, n_modules);
+    *len = n;
+    return AM_OK;
+}
+
+am_status ga_grow_child(ga_rng *r, const am_search_api *api, am_search *s, const uint32_t *a,
+                        size_t c1, size_t grow_length, size_t tries, size_t max_len,
+                        const ga_init_buffers *buf, uint32_t *child, size_t *len, am_error *err)
+{
+    c1 = c1 < max_len ? c1 : max_len;
+    memcpy(child, a, c1 * sizeof *child);
+    size_t n = c1;
+    int ok = 1, goal = 0;
+    am_status st = api->state_after(s, a, c1, buf->state, &ok, err);
+    if (st != AM_OK)
+        return st;
+    size_t room = max_len - n;
+    size_t target = (size_t)ga_rng_range(r, 1, grow_length > 0 ? grow_length : 1);
+    target = target < room ? target : room;
+    if (ok && target > 0)
+        st = ga_walk(r, api, s, buf->state, buf->next, buf->admitted, target, tries, child, &n,
+                     &goal, err);
+    if (st != AM_OK)
+        return st;
+    if (n == 0)
+        child[n++] = (uint32_t)ga_rng_below(r, api->n_modules(s));
     *len = n;
     return AM_OK;
 }

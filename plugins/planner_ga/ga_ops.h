@@ -75,4 +75,13 @@ am_status ga_init_plan(ga_rng *r, const am_search_api *api, am_search *s,
                        size_t init_length, size_t init_tries, const ga_init_buffers *buf,
                        uint32_t *plan, size_t *len, am_error *err);
 
+/* The growth operator: child = a[0:c1] ++ a feasible random walk of
+ * 1..grow_length modules (drawn like an initial plan's, up to tries admitted
+ * modules per position) from the state after a[0:c1], which the core's
+ * cache usually holds. Truncated to max_len; never empty. */
+am_status ga_grow_child(ga_rng *r, const am_search_api *api, am_search *s, const uint32_t *a,
+                        size_t c1, size_t grow_length, size_t tries, size_t max_len,
+                        const ga_init_buffers *buf, uint32_t *child, size_t *len,
+                        am_error *err);
+
 #endif

@@ -28,6 +28,9 @@ enum {
     P_WINDOW,
     P_P_ANYWHERE,
     P_PATIENCE,
+    P_P_GROW,
+    P_GROW_LENGTH,
+    P_RESTART,
     GA_N_PARAMS
 };
 
@@ -35,11 +38,11 @@ enum {
  * counted. */
 static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"population", AM_PARAM_INT, 100, NULL, 2, 100000, "", "plans in each generation"},
-    {"generations", AM_PARAM_INT, 500, NULL, 1, 1e9, "",
+    {"generations", AM_PARAM_INT, 2000, NULL, 1, 1e9, "",
      "most generations evaluated, the initial population being the first"},
     {"evaluations", AM_PARAM_INT, 0, NULL, 0, 1e15, "",
      "stop once the core has counted this many plan evaluations (0: no limit)"},
-    {"max_length", AM_PARAM_INT, 200, NULL, 1, 100000, "",
+    {"max_length", AM_PARAM_INT, 300, NULL, 1, 100000, "",
      "most modules in a plan; longer children are truncated"},
     {"init_length", AM_PARAM_INT, 60, NULL, 1, 100000, "",
      "initial plans aim for a length drawn in [1, init_length] modules (at most max_length)"},
@@ -55,15 +58,25 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"p_anywhere", AM_PARAM_REAL, 0.1, NULL, 0, 1, "",
      "probability that a crossover cuts anywhere in both plans instead of near the "
      "failure points"},
-    {"patience", AM_PARAM_INT, 50, NULL, 1, 1e9, "",
+    {"patience", AM_PARAM_INT, 200, NULL, 1, 1e9, "",
      "once the best plan reaches the goal, stop after this many generations without a "
      "better one"},
+    {"p_grow", AM_PARAM_REAL, 0.5, NULL, 0, 1, "",
+     "probability that a child keeps its first parent's head up to the cut and grows a "
+     "new tail by a feasible random walk, instead of taking the second parent's tail"},
+    {"grow_length", AM_PARAM_INT, 12, NULL, 1, 100000, "",
+     "a grown tail has 1..grow_length modules"},
+    {"restart", AM_PARAM_INT, 50, NULL, 0, 1e9, "",
+     "while no plan reaches the goal, replace every plan but the elite with new initial "
+     "plans after this many generations without a better one (0: never)"},
 };
 
 typedef struct ga_config {
     size_t population, generations, max_length, init_length, init_tries, elite, window;
     uint64_t evaluations, patience;
-    double mutation, p_anywhere;
+    double mutation, p_anywhere, p_grow;
+    size_t grow_length;
+    uint64_t restart;
 } ga_config;
 
 typedef struct planner_ga {
@@ -136,6 +149,9 @@ static am_status ga_create(const am_host *host, const am_params *params, void **
     c.window = (size_t)v[P_WINDOW].num;
     c.p_anywhere = v[P_P_ANYWHERE].num;
     c.patience = (uint64_t)v[P_PATIENCE].num;
+    c.p_grow = v[P_P_GROW].num;
+    c.grow_length = (size_t)v[P_GROW_LENGTH].num;
+    c.restart = (uint64_t)v[P_RESTART].num;
     if (c.population < 2)
         return ga_fail(err, AM_ERR_INPUT, "planner ga: population must be at least 2, got %zu",
                        c.population);
@@ -317,7 +333,9 @@ static void ga_report(ga_work *w, const am_search_api *api, am_search *s, uint64
 /* Breed the next generation from the n ranked plans of pop: the elite
  * unchanged, the rest children of roulette-selected parents, then mutated.
  * Returns how many elites lead the new generation. */
-static size_t ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n)
+static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
+                          const am_search_api *api, am_search *s, size_t *n_elite,
+                          am_error *err)
 {
     size_t elite = c->elite < n ? c->elite : n;
     for (size_t k = 0; k < elite; k++) {
@@ -334,9 +352,20 @@ static size_t ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n)
         const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         ga_plan *child = &w->next[k];
-        child->len = ga_crossover(rng, a->m, a->len, &a->eval, b->m, b->len, &b->eval,
-                                  c->window, c->p_anywhere, w->n_modules, w->max_len,
-                                  child->m);
+        if (ga_rng_unit(rng) < c->p_grow) {
+            size_t c1, c2;
+            ga_cut_points(rng, a->len, &a->eval, b->len, &b->eval, c->window, c->p_anywhere,
+                          &c1, &c2);
+            ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+            am_status st = ga_grow_child(rng, api, s, a->m, c1, c->grow_length, c->init_tries,
+                                         w->max_len, &buf, child->m, &child->len, err);
+            if (st != AM_OK)
+                return st;
+        } else {
+            child->len = ga_crossover(rng, a->m, a->len, &a->eval, b->m, b->len, &b->eval,
+                                      c->window, c->p_anywhere, w->n_modules, w->max_len,
+                                      child->m);
+        }
         memset(&child->eval, 0, sizeof child->eval);
         w->mut_plans[k - elite] = child->m;
         w->lens[k - elite] = child->len;
@@ -345,7 +374,8 @@ static size_t ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n)
     ga_plan *t = w->pop;
     w->pop = w->next;
     w->next = t;
-    return elite;
+    *n_elite = elite;
+    return AM_OK;
 }
 
 typedef enum ga_stop {
@@ -457,7 +487,16 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             why = GA_STOP_SIGNAL;
         if (why != GA_STOP_NONE)
             break;
-        from = ga_breed(&w, c, &rng, n);
+        if ((st = ga_breed(&w, c, &rng, n, api, s, &from, err)) != AM_OK)
+            goto out;
+        /* Stuck short of the goal: keep the elite, start the rest afresh. */
+        if (c->restart && !w.best_eval.reached && stale >= c->restart) {
+            for (size_t k = from; k < w.pop_n; k++)
+                if ((st = ga_init_plan(&rng, api, s, init_len, c->init_tries, &buf, w.pop[k].m,
+                                       &w.pop[k].len, err)) != AM_OK)
+                    goto out;
+            stale = 0;
+        }
         n = w.pop_n;
     }
     st = w.best_eval.reached ? AM_OK : AM_NO_PLAN;

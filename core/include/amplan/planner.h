@@ -82,6 +82,12 @@ typedef struct am_search_api {
     int (*should_stop)(am_search *s);
     /* Evaluations and steps so far (the core counts them). */
     uint64_t (*evaluations)(am_search *s);
+    /* The search state after plan[0..length), from the evaluator's cache
+     * where it can (cheap for a prefix of a plan evaluated in the last two
+     * evaluate calls). *ok: every entry was feasible; if not, state is the
+     * state before the first infeasible one. */
+    am_status (*state_after)(am_search *s, const uint32_t *plan, size_t length, void *state,
+                             int *ok, am_error *err);
 } am_search_api;
 
 typedef struct am_planner_def {

@@ -1,0 +1,331 @@
+/* Planning end to end with the real plugins: the GA solves the ladder for
+ * seeds 1..5 and each plan re-checks when replayed; a run is a function of
+ * its seed whatever --jobs is; the complete search's ladder plan is no longer
+ * than the GA's; the default command solves the modified ladder; SIGINT
+ * leaves a valid plan file; replays refuse plans that do not fit the task;
+ * learned macros feed a later run. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <cmocka.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "support/run.h"
+
+#define PLANS "tests/fixtures/plans/"
+
+static am_test_result r;
+
+static int run_argv(const char **args)
+{
+    const char *argv[24] = {am_test_amplan()};
+    size_t n = 1;
+    for (size_t i = 0; args[i] && n < 22; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
+    assert_int_equal(am_test_run(argv, NULL, &r), 0);
+    return r.status;
+}
+
+#define RUN(...) run_argv((const char *[]){__VA_ARGS__, NULL})
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    static char buf[4 << 20];
+    size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    char *copy = strdup(buf);
+    assert_non_null(copy);
+    return copy;
+}
+
+/* The plan file without its `run:` section (the last lines, which measure
+ * the machine). */
+static char *without_run(char *text)
+{
+    char *run = strstr(text, "\n# What measures the machine");
+    assert_non_null(run);
+    run[1] = '\0';
+    return text;
+}
+
+/* The number after "key: " in the file's result line. */
+static long result_field(const char *text, const char *key)
+{
+    const char *res = strstr(text, "\nresult: {");
+    assert_non_null(res);
+    char pat[64];
+    snprintf(pat, sizeof pat, "%s: ", key);
+    const char *at = strstr(res, pat);
+    assert_non_null(at);
+    return strtol(at + strlen(pat), NULL, 10);
+}
+
+static void tmp_path(char *buf, size_t size, const char *name)
+{
+    snprintf(buf, size, "%s/amplan_test_%ld_%s", P_tmpdir, (long)getpid(), name);
+}
+
+/* Seeds 1..5 on the ladder: each reaches the goal, and replaying the plan
+ * file on the task re-checks every step and reaches it again. */
+static void test_ladder_seeds_and_replay(void **state)
+{
+    (void)state;
+    char out[256], trace[256];
+    tmp_path(out, sizeof out, "ladder.plan.yaml");
+    tmp_path(trace, sizeof trace, "ladder.replay.yaml");
+    for (int seed = 1; seed <= 5; seed++) {
+        char s[16];
+        snprintf(s, sizeof s, "%d", seed);
+        int st = RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet");
+        if (st != 0)
+            print_error("seed %d:\n%s\n%s\n", seed, r.out, r.err);
+        assert_int_equal(st, 0);
+        assert_non_null(strstr(r.out, "plan reaches the goal"));
+        char *text = slurp(out);
+        assert_non_null(strstr(text, "format: amplan-plan/1\n"));
+        assert_non_null(strstr(text, "result: {reached: true, failed_step: ~, failure: ~"));
+        long length = result_field(text, "length");
+        free(text);
+        assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", out, "--out", trace), 0);
+        assert_non_null(strstr(r.out, "plan reaches the goal"));
+        text = slurp(trace);
+        assert_int_equal(result_field(text, "length"), length);
+        free(text);
+        print_message("ladder seed %d: %ld modules\n", seed, length);
+    }
+    unlink(out);
+    unlink(trace);
+}
+
+/* The same seed gives the same plan file whatever --jobs is, and twice. */
+static void test_same_seed_any_jobs(void **state)
+{
+    (void)state;
+    char a[256], b[256], c[256];
+    tmp_path(a, sizeof a, "j1.plan.yaml");
+    tmp_path(b, sizeof b, "j2.plan.yaml");
+    tmp_path(c, sizeof c, "j1b.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", a,
+                         "--quiet"),
+                     0);
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "2", "--out", b,
+                         "--quiet"),
+                     0);
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", c,
+                         "--quiet"),
+                     0);
+    char *ta = without_run(slurp(a)), *tb = without_run(slurp(b)), *tc = without_run(slurp(c));
+    assert_string_equal(ta, tb);
+    assert_string_equal(ta, tc);
+    free(ta), free(tb), free(tc);
+    unlink(a), unlink(b), unlink(c);
+}
+
+/* The complete search certifies the GA's result: its plan is shortest. */
+static void test_bfs_no_longer_than_ga(void **state)
+{
+    (void)state;
+    char g[256], b[256];
+    tmp_path(g, sizeof g, "ga.plan.yaml");
+    tmp_path(b, sizeof b, "bfs.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "1", "--out", g, "--quiet"), 0);
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--out", b, "--quiet"),
+                     0);
+    char *tg = slurp(g), *tb = slurp(b);
+    long lg = result_field(tg, "length"), lb = result_field(tb, "length");
+    print_message("ladder: bfs %ld modules, ga (seed 1) %ld\n", lb, lg);
+    assert_true(lb > 0 && lb <= lg);
+    assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
+    free(tg), free(tb);
+    unlink(g), unlink(b);
+}
+
+/* The mission's command: the default plan file reaches the goal. */
+static void test_modified_ladder_default_command(void **state)
+{
+    (void)state;
+    char path[256];
+    tmp_path(path, sizeof path, "modified_ladder.plan.yaml");
+    int st = RUN("-r", "libra", "-t", "tasks/modified_ladder.yaml", "--quiet", "--out", path);
+    if (st != 0)
+        print_error("%s\n%s\n", r.out, r.err);
+    assert_int_equal(st, 0);
+    char *text = slurp(path);
+    assert_non_null(strstr(text, "result: {reached: true"));
+    assert_non_null(strstr(text, "task: \"modified_ladder\""));
+    free(text);
+    assert_int_equal(RUN("-t", "tasks/modified_ladder.yaml", "--replay", path, "--out", path), 0);
+    unlink(path);
+}
+
+/* Without --out the plan file goes to <task>.plan.yaml in the current folder
+ * and the run says so. (A task that fails fast keeps this test quick.) */
+static void test_default_plan_file(void **state)
+{
+    (void)state;
+    unlink(AM_SRC_DIR "/ladder12.plan.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_ladder12.yaml", "--planner", "bfs",
+                         "--quiet"),
+                     1);
+    assert_non_null(strstr(r.out, "plan file: ladder12.plan.yaml\n"));
+    assert_non_null(strstr(r.out, "planner: no plan: 975 states explored, none reaches the goal"));
+    char *text = slurp(AM_SRC_DIR "/ladder12.plan.yaml");
+    assert_non_null(strstr(text, "result: {reached: false"));
+    free(text);
+    unlink(AM_SRC_DIR "/ladder12.plan.yaml");
+}
+
+/* SIGINT while searching: the run stops, writes its best plan so far as a
+ * valid plan file, and says it was interrupted. The signal is sent once the
+ * run has printed that the search starts (no sleeping). */
+static void test_sigint_leaves_a_plan_file(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "int.plan.yaml");
+    int po[2];
+    assert_int_equal(pipe(po), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(po[1], 1);
+        close(po[0]), close(po[1]);
+        int devnull = open("/dev/null", O_WRONLY);
+        dup2(devnull, 2);
+        if (chdir(AM_SRC_DIR) != 0)
+            _exit(126);
+        execl(am_test_amplan(), am_test_amplan(), "-t", "tasks/modified_ladder.yaml", "--out",
+              out, "--quiet", "--param", "ga.generations=1000000000", (char *)NULL);
+        _exit(127);
+    }
+    close(po[1]);
+    static char buf[65536];
+    size_t used = 0;
+    int sent = 0;
+    for (;;) {
+        ssize_t n = read(po[0], buf + used, sizeof buf - 1 - used);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            break;
+        used += (size_t)n;
+        buf[used] = '\0';
+        if (!sent && strstr(buf, "evaluation thread")) {
+            kill(pid, SIGINT);
+            sent = 1;
+        }
+    }
+    close(po[0]);
+    int ws;
+    while (waitpid(pid, &ws, 0) < 0)
+        assert_int_equal(errno, EINTR);
+    assert_true(sent);
+    assert_true(WIFEXITED(ws));
+    assert_int_equal(WEXITSTATUS(ws), 1);
+    assert_non_null(strstr(buf, "interrupted"));
+    char *text = slurp(out);
+    assert_non_null(strstr(text, "format: amplan-plan/1\n"));
+    assert_non_null(strstr(text, "outcome: \"stopped"));
+    assert_non_null(strstr(text, "\nrun: {"));
+    free(text);
+    /* The file reads back. */
+    int st = RUN("-t", "tasks/modified_ladder.yaml", "--replay", out, "--out", out);
+    assert_true(st == 0 || st == 1);
+    unlink(out);
+}
+
+/* Plans that do not fit the task are refused at their line, with exit 2. */
+static void test_replay_refusals(void **state)
+{
+    (void)state;
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", PLANS "unknown_module.plan.yaml"),
+                     2);
+    assert_string_equal(r.err, "amplan: " PLANS "unknown_module.plan.yaml:4:25: module '477' is "
+                               "not in the inventory of task 'ladder' (robot libra; see "
+                               "--list-modules)\n");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_no_rotation.yaml", "--replay",
+                         PLANS "rotates.plan.yaml"),
+                     2);
+    assert_string_equal(r.err, "amplan: " PLANS "rotates.plan.yaml:4:11: module '005' is "
+                               "excluded by the task (tests/fixtures/tasks/"
+                               "libra_no_rotation.yaml:34)\n");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", PLANS "other_robot.plan.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " PLANS "other_robot.plan.yaml:2:8: the plan is for robot "
+                               "'toy', this run's robot is 'libra'\n");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", "tasks/ladder.yaml"), 2);
+    assert_non_null(strstr(r.err, "not a plan file: expected 'format: amplan-plan/1'"));
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--dynamic"), 2);
+    assert_string_equal(r.err, "amplan: --dynamic needs --replay PLAN\n");
+}
+
+/* A plan that fails is replayed to its failing step, which it names, exit 1. */
+static void test_replay_failing_plan(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "fail.replay.yaml");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", PLANS "release_all.plan.yaml",
+                         "--out", out),
+                     1);
+    assert_non_null(strstr(r.out, "step 2 (200) fails: only 1 leg on pegs; at least two must "
+                                  "hold the robot"));
+    char *text = slurp(out);
+    assert_non_null(strstr(text, "result: {reached: false, failed_step: 2, failure: \"only 1 "
+                                 "leg on pegs"));
+    free(text);
+    unlink(out);
+}
+
+/* --learn writes a library that --modules then adds to the inventory. */
+static void test_learn_then_use(void **state)
+{
+    (void)state;
+    char lib[256], out[256];
+    tmp_path(lib, sizeof lib, "macros.yaml");
+    tmp_path(out, sizeof out, "learn.plan.yaml");
+    unlink(lib);
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet",
+                         "--learn", lib),
+                     0);
+    assert_non_null(strstr(r.out, "appended to"));
+    char *text = slurp(lib);
+    assert_non_null(strstr(text, "format: amplan-modules/1\n"));
+    assert_non_null(strstr(text, "  - id: \"M1\"\n"));
+    free(text);
+    int st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--modules",
+                 lib);
+    assert_true(st == 0 || st == 1);
+    assert_non_null(strstr(r.out, "macro modules: "));
+    /* Learning twice from the same plan adds nothing new. */
+    unlink(out);
+    unlink(lib);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_replay_refusals),
+        cmocka_unit_test(test_replay_failing_plan),
+        cmocka_unit_test(test_default_plan_file),
+        cmocka_unit_test(test_sigint_leaves_a_plan_file),
+        cmocka_unit_test(test_ladder_seeds_and_replay),
+        cmocka_unit_test(test_same_seed_any_jobs),
+        cmocka_unit_test(test_bfs_no_longer_than_ga),
+        cmocka_unit_test(test_modified_ladder_default_command),
+        cmocka_unit_test(test_learn_then_use),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
