@@ -5,6 +5,7 @@
 #   make test     install missing packages, build under ASan+UBSan, run every test
 #   make deps     install the Debian 12 packages that are missing
 #   make bench    measure speed (see README, "Performance")
+#   make bench-learned  the learned-module experiment (README)
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -90,7 +91,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy bench clean install tests-build
+.PHONY: all run test check deps deps-run deps-test deps-spy bench bench-learned clean install tests-build
 .DEFAULT_GOAL := all
 
 all: $(BUILD)/amplan $(PLUGINS) amplan-link
@@ -178,6 +179,11 @@ $(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/ro
 bench: deps-run
 	$(MAKE) all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
+
+# The learned-module experiment (README, "Learned modules"): minutes, not a test.
+bench-learned: deps-run
+	$(MAKE) all
+	tests/bench/learned_modules.sh $(BUILD)/amplan
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan

@@ -115,7 +115,7 @@ static void test_hand_computed(void **state)
     assert_true(f.d->score(f.inst, &t) == 0);
     close_weighted(&f);
 
-    /* The defaults (README.md): 10, 2, 0.002, 100, 0.01, 1. */
+    /* The defaults (README.md): 10, 10, 0.002, 100, 0.05, 1. */
     open_weighted(&f, NULL);
     memset(&t, 0, sizeof t);
     t.d_body = 0.6;
@@ -124,8 +124,8 @@ static void test_hand_computed(void **state)
     t.reached = 1;
     t.length = 60;
     t.stability = 0.2;
-    /* 6 + 3 - 0.09 + 100 - 0.6 - 0.2 */
-    assert_true(fabs(f.d->score(f.inst, &t) - 108.11) < 1e-9);
+    /* 6 + 15 - 0.09 + 100 - 3 - 0.2 */
+    assert_true(fabs(f.d->score(f.inst, &t) - 117.71) < 1e-9);
     close_weighted(&f);
 }
 

@@ -160,8 +160,10 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
     num(f, t->power);
     fprintf(f, ", stages_reached: %zu, stages: %zu", t->terms.stage, t->terms.n_stages);
     if (!m->replay)
-        fprintf(f, ", evaluations: %llu, generations: %llu",
-                (unsigned long long)m->evaluations, (unsigned long long)m->generations);
+        fprintf(f, ", evaluations: %llu, generations: %llu, goal_generation: %llu, "
+                   "goal_evaluations: %llu",
+                (unsigned long long)m->evaluations, (unsigned long long)m->generations,
+                (unsigned long long)m->goal_generation, (unsigned long long)m->goal_evaluations);
     fprintf(f, "}\n");
     if (m->outcome) {
         fprintf(f, "outcome: ");

@@ -20,6 +20,7 @@ typedef struct am_plan_meta {
     int replay;            /* the plan was replayed, not searched for */
     const char *replayed_from; /* the plan file replayed, or NULL */
     uint64_t evaluations, generations;
+    uint64_t goal_generation, goal_evaluations; /* when the goal was first reached; 0: never */
     const char *outcome;   /* the planner's one line, or NULL */
     /* run: */
     double wall_s;

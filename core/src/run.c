@@ -192,10 +192,16 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     print_summary(ses, &t, f);
     double wall = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
-    fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s)%s\n",
+    fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
+               "%llu robot steps simulated, %llu reused from the cache%s\n",
             (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
-            wall > 0 ? (double)evals / wall : 0.0,
+            wall > 0 ? (double)evals / wall : 0.0, (unsigned long long)am_search_steps(s),
+            (unsigned long long)am_search_cached_steps(s),
             am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "");
+    if (am_search_goal_generation(s))
+        fprintf(f, "goal first reached: generation %llu, after %llu evaluations\n",
+                (unsigned long long)am_search_goal_generation(s),
+                (unsigned long long)am_search_goal_evaluations(s));
     if (pst != AM_OK && perr.msg[0])
         fprintf(f, "planner: %s\n", perr.msg);
     size_t kept = am_search_n_primitive(s);
@@ -210,6 +216,8 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     meta.seed = cfg.seed;
     meta.evaluations = evals;
     meta.generations = am_search_generations(s);
+    meta.goal_generation = am_search_goal_generation(s);
+    meta.goal_evaluations = am_search_goal_evaluations(s);
     meta.outcome = perr.msg[0] ? perr.msg : NULL;
     meta.wall_s = wall;
     meta.jobs = cfg.jobs;

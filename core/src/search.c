@@ -222,6 +222,10 @@ static void print_progress(am_search *s, const am_progress_report *r, int final)
 static void api_report(am_search *s, const am_progress_report *r)
 {
     s->generations = r->generation;
+    if (r->best_eval.reached && !s->goal_generation) {
+        s->goal_generation = r->generation ? r->generation : 1;
+        s->goal_evaluations = am_search_evaluations(s);
+    }
     if (s->cfg.show_progress)
         print_progress(s, r, 0);
     if (s->cfg.on_report)
@@ -384,6 +388,8 @@ uint64_t am_search_cached_steps(const am_search *s)
     return atomic_load(&((am_search *)s)->cached_steps);
 }
 uint64_t am_search_generations(const am_search *s) { return s->generations; }
+uint64_t am_search_goal_generation(const am_search *s) { return s->goal_generation; }
+uint64_t am_search_goal_evaluations(const am_search *s) { return s->goal_evaluations; }
 double am_search_elapsed(const am_search *s) { return now_since(&s->t0); }
 int am_search_interrupted(const am_search *s) { return s->interrupted; }
 int am_search_timed_out(const am_search *s) { return s->timed_out; }

@@ -66,6 +66,10 @@ uint64_t am_search_evaluations(const am_search *s);
 uint64_t am_search_steps(const am_search *s);       /* robot applications made */
 uint64_t am_search_cached_steps(const am_search *s); /* applications saved by the cache */
 uint64_t am_search_generations(const am_search *s);  /* from the last report */
+/* The first report whose best plan reached the goal: its generation and the
+ * evaluations counted then (0, 0 if none did). */
+uint64_t am_search_goal_generation(const am_search *s);
+uint64_t am_search_goal_evaluations(const am_search *s);
 double am_search_elapsed(const am_search *s);        /* s since am_search_new */
 int am_search_interrupted(const am_search *s);       /* a signal asked to stop */
 int am_search_timed_out(const am_search *s);

@@ -53,6 +53,7 @@ struct am_search {
 
     struct timespec t0;
     uint64_t generations;
+    uint64_t goal_generation, goal_evaluations; /* first report reaching the goal; 0: none */
     int interrupted, timed_out;
     double last_print;
 };
