@@ -250,8 +250,57 @@ out:
     return st;
 }
 
+/* --dynamic: replay the trace's states in the robot's dynamic world and
+ * print quasi-static and dynamic peak torques side by side. */
+static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f, am_error *err)
+{
+    const am_robot_def *d = ses->robot_def;
+    size_t n = t->n_states;
+    const void **states = calloc(n, sizeof *states);
+    double *peak = calloc(n, sizeof *peak);
+    int *held = calloc(n, sizeof *held);
+    am_status st = AM_OK;
+    if (!states || !peak || !held) {
+        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+        goto out;
+    }
+    for (size_t i = 0; i < n; i++)
+        states[i] = t->states + i * t->state_size;
+    am_error derr = {0};
+    if ((st = d->dynamic_replay(ses->robot, states, n, peak, held, &derr)) != AM_OK) {
+        st = am_fail(err, AM_ERR_PLUGIN, "robot '%s': the dynamic replay failed: %s",
+                     d->header.name, derr.msg);
+        goto out;
+    }
+    fprintf(f, "\ndynamic replay (%s): peak joint torque per state, quasi-static vs dynamic\n",
+            ses->sim_plugin ? ses->sim_plugin->header->name : "simulation");
+    fprintf(f, " step  module  quasi-static   dynamic      difference  held\n");
+    size_t lost = 0;
+    double worst = 0;
+    for (size_t i = 0; i < n; i++) {
+        double qs = i == 0 ? t->start.peak_torque : t->step[i - 1].step.peak_torque;
+        double diff = qs > 0 ? 100.0 * (peak[i] - qs) / qs : 0;
+        fprintf(f, "%5zu  %-6s  %8.3f N*m  %8.3f N*m  %+8.1f %%  %s\n", i,
+                i == 0 ? "start" : ses->modules[t->step[i - 1].module].id, qs, peak[i], diff,
+                held[i] ? "yes" : "NO");
+        lost += !held[i];
+        if (fabs(diff) > fabs(worst))
+            worst = diff;
+    }
+    fprintf(f, "dynamic replay: %zu states, largest difference %+.1f %%, %zu state%s not held\n",
+            n, worst, lost, lost == 1 ? "" : "s");
+out:
+    free(states);
+    free(peak);
+    free(held);
+    return st;
+}
+
 am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
 {
+    if (o->dynamic && !ses->robot_def->dynamic_replay)
+        return am_fail(err, AM_ERR_INPUT, "--dynamic: robot '%s' offers no dynamic replay",
+                       ses->robot_def->header.name);
     am_plan_in in;
     am_status st = am_plan_read(o->replay, ses, &in, err);
     if (st != AM_OK)
@@ -273,6 +322,8 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if (t.n < in.n && !t.failed)
         fprintf(f, "the goal is reached at step %zu; the plan's %zu later modules are not run\n",
                 t.n, in.n - t.n);
+    if (o->dynamic && (st = print_dynamic(ses, &t, f, err)) != AM_OK)
+        goto out;
     char buf[1024];
     const char *path = o->out ? o->out : default_out(ses, ".replay.plan.yaml", buf, sizeof buf);
     am_plan_meta meta = {0};

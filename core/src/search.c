@@ -402,14 +402,18 @@ am_status am_search_trace(am_search *s, const uint32_t *modules, const long *slo
     memset(t, 0, sizeof *t);
     void *robot = s->robot[0];
     t->step = calloc(n ? n : 1, sizeof *t->step);
+    t->states = malloc((n + 1) * s->robot_size);
+    t->state_size = s->robot_size;
     unsigned char *a = malloc(s->robot_size), *b = malloc(s->robot_size);
-    if (!t->step || !a || !b) {
+    if (!t->step || !t->states || !a || !b) {
         free(a);
         free(b);
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
     }
     memcpy(a, s->ses->start, s->robot_size);
     s->def->describe(robot, a, &t->start);
+    memcpy(t->states, a, s->robot_size);
+    t->n_states = 1;
     am_acc acc = s->start_acc;
     am_status st = AM_OK;
     for (size_t i = 0; i < n && !acc.goal; i++) {
@@ -432,6 +436,7 @@ am_status am_search_trace(am_search *s, const uint32_t *modules, const long *slo
             break;
         }
         memcpy(a, b, s->robot_size);
+        memcpy(t->states + t->n_states++ * s->robot_size, a, s->robot_size);
         am_search_add_step(s, robot, a, &ts->step, &acc);
         s->def->describe(robot, a, &ts->desc);
         ts->stage = acc.stage;
@@ -453,5 +458,6 @@ void am_trace_free(am_trace *t)
     if (!t)
         return;
     free(t->step);
+    free(t->states);
     memset(t, 0, sizeof *t);
 }

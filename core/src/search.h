@@ -94,6 +94,10 @@ typedef struct am_trace {
     double fitness;
     double peak_torque;    /* N*m over the feasible steps */
     double power;          /* W*step, summed */
+    /* The robot's states: the start, then the state after each feasible
+     * step (n_states of them, robot state_size() bytes each); owned. */
+    size_t n_states, state_size;
+    unsigned char *states;
 } am_trace;
 
 /* Simulate inventory modules modules[0..n) from the start, recording every

@@ -661,6 +661,7 @@ static const am_robot_def libra_def = {
     libra_contact_at,
     libra_reach,
     libra_stage_target,
+    NULL, /* dynamic_replay: not yet */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -161,6 +161,17 @@ typedef struct am_robot_def {
     void (*reach)(void *inst, am_robot_reach *out);
     /* Stage's target point for the body, in m (world); stage < n_stages(). */
     void (*stage_target)(void *inst, size_t stage, double xy[2]);
+
+    /* ---- optional: dynamic replay (may be NULL) ---- */
+
+    /* Drive the simulation plugin's dynamic world through states[0..n)
+     * (states[0] the start, each the result of one module) and hold each.
+     * For each state i write the largest |joint torque| the dynamics
+     * measured while holding it (N*m) to peak[i], and whether every grasp held
+     * and the robot stayed up to held[i]. peak and held are caller-owned, n
+     * entries. Fails on a simulation error. */
+    am_status (*dynamic_replay)(void *inst, const void *const *states, size_t n, double *peak,
+                                int *held, am_error *err);
 } am_robot_def;
 
 #ifdef __cplusplus
