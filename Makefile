@@ -142,7 +142,7 @@ $(BUILD)/tests/fixtures/plugins/%.so: tests/fixtures/plugins/%.c Makefile
 
 $(BUILD)/tests/support/%.o: tests/support/%.c Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -Itests -c $< -o $@
 
 $(BUILD)/tests/%.o: tests/%.c Makefile
 	@mkdir -p $(dir $@)

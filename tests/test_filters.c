@@ -18,6 +18,7 @@
 
 #include "session.h"
 #include "support/rng.h"
+#include "support/session.h"
 #include "tree.h"
 
 #define IN 0.0254
@@ -42,17 +43,8 @@ typedef struct flt {
 
 static void open_task(fx *f, const char *task)
 {
-    am_options o;
-    memset(&o, 0, sizeof o);
-    o.task = task;
-    o.quiet = 1;
     am_error err = {0};
-    am_status st = am_session_open(&f->s, &o, &err);
-    if (st != AM_OK) {
-        char line[2048];
-        print_error("%s\n", am_error_format(&err, line, sizeof line));
-    }
-    assert_int_equal(st, AM_OK);
+    am_test_open_session(&f->s, task, 0);
     f->d = f->s.robot_def;
     f->r = f->s.robot;
     f->size = f->d->state_size(f->r);

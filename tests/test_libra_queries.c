@@ -16,6 +16,7 @@
 #include "../robots/libra/libra_kinematics.h"
 #include "session.h"
 #include "support/rng.h"
+#include "support/session.h"
 #include "tree.h"
 
 #define IN 0.0254
@@ -29,15 +30,7 @@ typedef struct fx {
 
 static void open_task(fx *f, const char *task)
 {
-    am_options o;
-    memset(&o, 0, sizeof o);
-    o.task = task;
-    o.quiet = 1;
-    am_error err = {0};
-    am_status st = am_session_open(&f->s, &o, &err);
-    if (st != AM_OK)
-        print_error("%s\n", err.msg);
-    assert_int_equal(st, AM_OK);
+    am_test_open_session(&f->s, task, 0);
     f->d = f->s.robot_def;
     f->r = f->s.robot;
     assert_non_null(f->d->module_action);

@@ -16,6 +16,7 @@
 #include "search.h"
 #include "session.h"
 #include "support/rng.h"
+#include "support/session.h"
 #include "tree.h"
 
 #define N_PLANS 60
@@ -27,19 +28,7 @@ typedef struct fx {
 
 static void open_task(fx *f, const char *task)
 {
-    am_options o;
-    memset(&o, 0, sizeof o);
-    o.task = task;
-    o.quiet = 1;
-    am_error err = {0};
-    am_status st = am_session_open(&f->s, &o, &err);
-    if (st == AM_OK)
-        st = am_session_planner(&f->s, &o, &err);
-    if (st != AM_OK) {
-        char line[2048];
-        print_error("%s\n", am_error_format(&err, line, sizeof line));
-    }
-    assert_int_equal(st, AM_OK);
+    am_test_open_session(&f->s, task, 1);
 }
 
 static am_search *new_search(fx *f, unsigned jobs)

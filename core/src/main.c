@@ -85,6 +85,7 @@ int main(int argc, char **argv)
         st = am_run_search(&s, &o, &stop_requested, &err);
     }
     am_session_close(&s);
+    fflush(stdout); /* the plan table first, then the verdict on stderr */
     if (st == AM_NO_PLAN) {
         fprintf(stderr, "amplan: %s\n", err.msg);
         return exit_code(st);

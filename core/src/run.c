@@ -105,6 +105,26 @@ static am_status expand(const am_search *s, const uint32_t *plan, size_t len, ui
     return AM_OK;
 }
 
+/* The mean number of modules the configuration filters admit in the
+ * states a trace passes through (0 if it has none). */
+static double mean_admitted(am_search *s, const am_trace *t)
+{
+    const am_search_api *api = am_search_table();
+    size_t ss = api->state_size(s);
+    uint32_t *adm = malloc(api->n_modules(s) * sizeof *adm + 1);
+    unsigned char *state = calloc(1, ss);
+    double sum = 0;
+    size_t n = t->n_states;
+    if (adm && state)
+        for (size_t i = 0; i < n; i++) {
+            memcpy(state, t->states + i * t->state_size, t->state_size);
+            sum += (double)api->admitted(s, state, adm);
+        }
+    free(adm);
+    free(state);
+    return n && sum > 0 ? sum / (double)n : 0;
+}
+
 static const char *default_out(const am_session *ses, const char *suffix, char *buf, size_t size)
 {
     snprintf(buf, size, "%s%s", ses->task->name, suffix);
@@ -205,9 +225,16 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     if (pst != AM_OK && perr.msg[0])
         fprintf(f, "planner: %s\n", perr.msg);
     size_t kept = am_search_n_primitive(s);
-    if (len > 0 && kept > 1)
-        fprintf(f, "search space for this plan: D = N^m = %zu^%zu = 10^%.1f\n", kept, len,
+    if (len > 0 && kept > 1) {
+        fprintf(f, "search space for this plan: D = N^m = %zu^%zu = 10^%.1f", kept, len,
                 (double)len * log10((double)kept));
+        double mean = mean_admitted(s, &t);
+        if (mean > 0)
+            fprintf(f, "; the configuration filters admit %.1f modules per state along it "
+                       "(mean), so N^m = 10^%.1f",
+                    mean, (double)len * log10(mean));
+        fputc('\n', f);
+    }
 
     char buf[1024];
     const char *path = o->out ? o->out : default_out(ses, ".plan.yaml", buf, sizeof buf);

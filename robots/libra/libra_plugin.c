@@ -13,9 +13,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "libra_dynamic.h"
 #include "libra_geometry.h"
 #include "libra_kinematics.h"
 #include "libra_model.h"
+#include "libra_state.h"
 #include "libra_statics.h"
 #include "libra_task.h"
 
@@ -38,13 +40,6 @@ typedef struct libra_module {
     double dx, dy, dtheta;
     am_module_info info;
 } libra_module;
-
-/* A state: the body pose, which peg each leg holds, every joint angle. */
-typedef struct libra_state {
-    am_pose body;
-    int32_t peg[LIBRA_N_LEGS]; /* index into the task's pegs, -1: free */
-    double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
-} libra_state;
 
 typedef struct libra {
     const am_host *host;
@@ -639,6 +634,15 @@ static void libra_stage_target(void *inst, size_t stage, double xy[2])
     xy[1] = r->task.stage[stage].at[1];
 }
 
+/* The dynamic replay lives in libra_dynamic.c; it needs these of the instance. */
+static am_status libra_dynamic(void *inst, const void *const *states, size_t n, double *peak,
+                               int *held, am_error *err)
+{
+    const libra *r = inst;
+    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst};
+    return libra_dynamic_replay(&w, states, n, peak, held, err);
+}
+
 static const am_robot_def libra_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
                      "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
@@ -661,7 +665,7 @@ static const am_robot_def libra_def = {
     libra_contact_at,
     libra_reach,
     libra_stage_target,
-    NULL, /* dynamic_replay: not yet */
+    libra_dynamic,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

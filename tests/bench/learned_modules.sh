@@ -9,7 +9,7 @@ amplan=${1:-build/amplan}
 seeds=${2:-"1 2 3 4 5 6 7 8 9 10"}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-field() { sed -n "s/.*[{ ]$2: \([^,}]*\).*/\1/p" "$1" | head -n 1; }
+field() { grep '^result:' "$1" | sed -n "s/.*[{ ]$2: \([^,}]*\).*/\1/p"; }
 printf '%-5s %-28s %-28s %s\n' seed "without macros (gen/evals/len)" "with macros (gen/evals/len)" macros
 for s in $seeds; do
     "$amplan" -t tasks/ladder.yaml --seed "$s" --jobs 1 --quiet --out "$tmp/short.yaml" \
