@@ -29,8 +29,8 @@ void am_yaml_quote(FILE *f, const char *s)
 /* Numbers: enough digits to be exact for what we compare, no more. */
 static void num(FILE *f, double v)
 {
-    if (v == 0)
-        v = 0; /* no "-0" */
+    if (fabs(v) < 1e-12)
+        v = 0; /* no "-0", no rounding dust like 6.1e-18 */
     fprintf(f, "%.9g", v);
 }
 

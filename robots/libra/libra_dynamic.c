@@ -6,6 +6,8 @@
 #include <string.h>
 
 #include "libra_geometry.h"
+#include "libra_kinematics.h"
+#include <stdlib.h>
 #include "libra_state.h"
 
 /* Joint angles are interpolated at this rate (rad/s), well under the box2d
@@ -16,6 +18,7 @@
  * grasp pins it where it is rather than snapping it there. */
 #define LIBRA_DYN_SWING_SETTLE 0.2
 #define LIBRA_DYN_SETTLE (-1.0) /* the sim's own settle_time */
+#define LIBRA_DYN_KNOTS 8
 
 /* The grasps of legs whose peg in a equals their peg in b (a == b: every
  * held peg): the foot's tip pinned at the peg's centre. */
@@ -92,6 +95,42 @@ static am_status libra_dyn_drive(const libra_dynamic_world *w, void *rp, const l
     return AM_OK;
 }
 
+/* Drive from prev to cur over duration through knots: the body pose moves
+ * linearly, legs that stay on their pegs follow it by inverse kinematics and
+ * the others move their joints linearly. Linear joint targets for the pinned
+ * legs would leave the closed loop no way to follow them: the motors would
+ * fight each other and wind the squeeze between the pegs up. */
+static am_status libra_dyn_path(const libra_dynamic_world *w, void *rp, const libra_state *prev,
+                                const libra_state *cur, double duration, double settle,
+                                double *peak, int *held, am_error *serr)
+{
+    int knots = getenv("EXP_KNOTS") ? atoi(getenv("EXP_KNOTS")) : LIBRA_DYN_KNOTS;
+    for (int k = 1; k < knots; k++) {
+        double s = (double)k / knots;
+        libra_state mid = *cur;
+        mid.body.x = prev->body.x + s * (cur->body.x - prev->body.x);
+        mid.body.y = prev->body.y + s * (cur->body.y - prev->body.y);
+        mid.body.theta = prev->body.theta + s * libra_wrap(cur->body.theta - prev->body.theta);
+        for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+            int p = cur->peg[leg];
+            libra_ik_result ik;
+            if (p >= 0 && p == prev->peg[leg] &&
+                libra_ik(w->model, leg, &mid.body, w->task->peg[p].at, &ik) == LIBRA_IK_OK) {
+                mid.q[leg][0] = ik.q1;
+                mid.q[leg][1] = ik.q2;
+                continue;
+            }
+            for (int j = 0; j < LIBRA_N_JOINTS; j++)
+                mid.q[leg][j] =
+                    prev->q[leg][j] + s * libra_wrap(cur->q[leg][j] - prev->q[leg][j]);
+        }
+        am_status st = libra_dyn_drive(w, rp, &mid, duration / knots, 0, peak, held, serr);
+        if (st != AM_OK)
+            return st;
+    }
+    return libra_dyn_drive(w, rp, cur, duration / knots, settle, peak, held, serr);
+}
+
 /* From prev to cur, the module's way: let go, drive (swing or move the
  * body), grab, hold. */
 static am_status libra_dyn_step(const libra_dynamic_world *w, void *rp, const libra_state *prev,
@@ -110,10 +149,10 @@ static am_status libra_dyn_step(const libra_dynamic_world *w, void *rp, const li
         return st;
     double duration = libra_dyn_duration(prev, cur);
     if (!grabs)
-        return libra_dyn_drive(w, rp, cur, duration, LIBRA_DYN_SETTLE, peak, held, serr);
+        return libra_dyn_path(w, rp, prev, cur, duration, LIBRA_DYN_SETTLE, peak, held, serr);
     int swung = 0;
-    if ((st = libra_dyn_drive(w, rp, cur, duration, LIBRA_DYN_SWING_SETTLE, peak, &swung,
-                              serr)) != AM_OK ||
+    if ((st = libra_dyn_path(w, rp, prev, cur, duration, LIBRA_DYN_SWING_SETTLE, peak, &swung,
+                             serr)) != AM_OK ||
         (st = w->sim->replay_grasps(rp, g, libra_dyn_grasps(w, cur, cur, g), serr)) != AM_OK ||
         (st = libra_dyn_drive(w, rp, cur, 0, LIBRA_DYN_SETTLE, peak, held, serr)) != AM_OK)
         return st;
