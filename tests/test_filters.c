@@ -18,7 +18,7 @@
 
 #include "session.h"
 #include "support/rng.h"
-#include "support/session.h"
+#include "support/open_session.h"
 #include "tree.h"
 
 #define IN 0.0254

@@ -13,7 +13,7 @@
 #include <string.h>
 
 #include "session.h"
-#include "support/session.h"
+#include "support/open_session.h"
 #include "tree.h"
 
 #define IN 0.0254

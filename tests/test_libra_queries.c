@@ -16,7 +16,7 @@
 #include "../robots/libra/libra_kinematics.h"
 #include "session.h"
 #include "support/rng.h"
-#include "support/session.h"
+#include "support/open_session.h"
 #include "tree.h"
 
 #define IN 0.0254

@@ -188,6 +188,24 @@ static void test_default_plan_file(void **state)
     unlink(AM_SRC_DIR "/ladder12.plan.yaml");
 }
 
+/* A start that already reaches the goal needs no search: the empty plan. */
+static void test_start_at_goal(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "at_goal.plan.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_at_goal.yaml", "--out", out,
+                         "--quiet"),
+                     0);
+    assert_non_null(strstr(r.out, "the start state already reaches the goal"));
+    char *text = slurp(out);
+    assert_non_null(strstr(text, "result: {reached: true"));
+    assert_int_equal(result_field(text, "length"), 0);
+    assert_non_null(strstr(text, "\nmodules: []\n"));
+    free(text);
+    unlink(out);
+}
+
 /* SIGINT while searching: the run stops, writes its best plan so far as a
  * valid plan file, and says it was interrupted. The signal is sent once the
  * run has printed that the search starts (no sleeping). */
@@ -320,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_replay_refusals),
         cmocka_unit_test(test_replay_failing_plan),
         cmocka_unit_test(test_default_plan_file),
+        cmocka_unit_test(test_start_at_goal),
         cmocka_unit_test(test_sigint_leaves_a_plan_file),
         cmocka_unit_test(test_ladder_seeds_and_replay),
         cmocka_unit_test(test_same_seed_any_jobs),

@@ -16,7 +16,7 @@
 #include "search.h"
 #include "session.h"
 #include "support/rng.h"
-#include "support/session.h"
+#include "support/open_session.h"
 #include "tree.h"
 
 #define N_PLANS 60

@@ -188,7 +188,11 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
         goto out;
     }
     size_t len = 0;
-    am_status pst = pd->run(planner, am_search_table(), s, plan, AM_PLAN_CAP, &len, &perr);
+    am_status pst = AM_OK;
+    if (am_search_start_is_goal(s))
+        fprintf(f, "the start state already reaches the goal: the plan is empty\n");
+    else
+        pst = pd->run(planner, am_search_table(), s, plan, AM_PLAN_CAP, &len, &perr);
     if (cfg.show_progress)
         fputc('\n', stderr);
     if (pst != AM_OK && pst != AM_NO_PLAN) {

@@ -389,6 +389,7 @@ uint64_t am_search_cached_steps(const am_search *s)
 }
 uint64_t am_search_generations(const am_search *s) { return s->generations; }
 uint64_t am_search_goal_generation(const am_search *s) { return s->goal_generation; }
+int am_search_start_is_goal(const am_search *s) { return (int)s->start_acc.goal; }
 uint64_t am_search_goal_evaluations(const am_search *s) { return s->goal_evaluations; }
 double am_search_elapsed(const am_search *s) { return now_since(&s->t0); }
 int am_search_interrupted(const am_search *s) { return s->interrupted; }

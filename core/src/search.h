@@ -69,6 +69,8 @@ uint64_t am_search_generations(const am_search *s);  /* from the last report */
 /* The first report whose best plan reached the goal: its generation and the
  * evaluations counted then (0, 0 if none did). */
 uint64_t am_search_goal_generation(const am_search *s);
+/* The start state already reaches every stage: the empty plan is the plan. */
+int am_search_start_is_goal(const am_search *s);
 uint64_t am_search_goal_evaluations(const am_search *s);
 double am_search_elapsed(const am_search *s);        /* s since am_search_new */
 int am_search_interrupted(const am_search *s);       /* a signal asked to stop */

@@ -1,6 +1,6 @@
 /* Test support: open a run's session on a task file, as the command does. */
-#ifndef AMPLAN_TEST_SESSION_H
-#define AMPLAN_TEST_SESSION_H
+#ifndef AMPLAN_TEST_OPEN_SESSION_H
+#define AMPLAN_TEST_OPEN_SESSION_H
 
 #include "session.h"
 

@@ -1,4 +1,4 @@
-#include "support/session.h"
+#include "support/open_session.h"
 
 #include <stdarg.h>
 #include <stddef.h>
