@@ -310,7 +310,8 @@ static void test_descriptor(void **state)
                                         "max_length", "init_length", "init_tries",
                                         "elite",      "mutation",    "window",
                                         "p_anywhere", "patience",    "p_grow",
-                                        "grow_length", "restart"};
+                                        "grow_length", "restart",     "deletion",
+                                        "polish"};
     assert_int_equal(h->n_params, sizeof names / sizeof names[0]);
     for (uint32_t i = 0; i < h->n_params; i++) {
         const am_param_spec *p = &h->params[i];
@@ -663,6 +664,7 @@ static void test_solves_walker(void **state)
     /* Initial plans of at most 2 modules: the GA itself has to grow them. */
     set_param(&g, "init_length", 2);
     set_param(&g, "patience", 20);
+    set_param(&g, "polish", 0); /* test_polish covers it; here patience ends the run */
     for (uint64_t seed = 1; seed <= 5; seed++) {
         am_search *s = mock_new(seed, 12);
         s->max_length = 60;
@@ -682,6 +684,69 @@ static void test_solves_walker(void **state)
             assert_true(s->best[i] == s->best[last]);
         free(s);
     }
+}
+
+/* With polish, the returned plan is a local optimum of single deletions: no
+ * plan with one module fewer reaches the goal with a higher fitness. On the
+ * walker (+2 needs an even position) that means no detour is left. */
+static void test_polish(void **state)
+{
+    (void)state;
+    ga_setup g;
+    setup_defaults(&g);
+    set_param(&g, "population", 40);
+    set_param(&g, "generations", 60);
+    set_param(&g, "max_length", 60);
+    set_param(&g, "patience", 5);
+    for (uint64_t seed = 1; seed <= 5; seed++) {
+        am_search *s = mock_new(seed, 12);
+        s->max_length = 60;
+        ga_result r;
+        run_ga(&g, s, &r);
+        assert_int_equal(r.st, AM_OK);
+        am_eval best, e;
+        w_eval(s, r.plan, r.len, &best);
+        assert_true(best.reached);
+        uint32_t shorter[64];
+        for (size_t i = 0; i < r.len; i++) {
+            memcpy(shorter, r.plan, i * sizeof *shorter);
+            memcpy(shorter + i, r.plan + i + 1, (r.len - i - 1) * sizeof *shorter);
+            w_eval(s, shorter, r.len - 1, &e);
+            assert_false(e.reached && e.fitness > best.fitness);
+        }
+        free(s);
+    }
+}
+
+/* Deletion shortens about rate of the plans by exactly one module. */
+static void test_deletion(void **state)
+{
+    (void)state;
+    ga_rng r;
+    ga_rng_seed(&r, 3);
+    enum { N = 20000 };
+    static uint32_t buf[N][4];
+    static uint32_t *plans[N];
+    static size_t lens[N];
+    for (size_t i = 0; i < N; i++) {
+        plans[i] = buf[i];
+        lens[i] = i % 4 + 1; /* a quarter have one module and are left alone */
+        for (size_t k = 0; k < lens[i]; k++)
+            buf[i][k] = (uint32_t)(10 * i + k);
+    }
+    size_t n = ga_delete(&r, plans, lens, N, 0.2);
+    size_t shortened = 0;
+    for (size_t i = 0; i < N; i++) {
+        size_t was = i % 4 + 1;
+        assert_true(lens[i] == was || (was >= 2 && lens[i] == was - 1));
+        shortened += lens[i] != was;
+        /* What is left keeps its order. */
+        for (size_t k = 1; k < lens[i]; k++)
+            assert_true(buf[i][k] > buf[i][k - 1]);
+    }
+    assert_int_equal(n, shortened);
+    /* 15000 eligible plans at 0.2: 3000 expected, sd 49. */
+    assert_true(shortened > 3000 - 4 * 49 && shortened < 3000 + 4 * 49);
 }
 
 static void test_should_stop(void **state)
@@ -793,6 +858,8 @@ int main(void)
         cmocka_unit_test(test_cuts_near_failure),
         cmocka_unit_test(test_tail_child),
         cmocka_unit_test(test_grow_child),
+        cmocka_unit_test(test_polish),
+        cmocka_unit_test(test_deletion),
         cmocka_unit_test(test_mutation_rate),
         cmocka_unit_test(test_selection_rises_with_fitness),
         cmocka_unit_test(test_initial_plans),

@@ -10,6 +10,7 @@ TEST_DEPS_test_libra_kinematics := $(BUILD)/robots/libra/liblibra.a
 TEST_DEPS_test_libra_statics := $(BUILD)/robots/libra/liblibra.a
 TEST_LIBS_test_libra_statics := -lglpk
 TEST_DEPS_test_libra_queries := $(BUILD)/robots/libra/liblibra.a
+TEST_DEPS_test_libra_dynamic := $(BUILD)/robots/libra/liblibra.a
 
 # --- plugins/sim_box2d ---
 
@@ -19,3 +20,7 @@ TEST_DEPS_test_planner_bfs := $(BUILD)/plugins/planner_bfs/libplanner_bfs.a
 # --- plugins/planner_ga ---
 TEST_DEPS_test_planner_ga := $(BUILD)/plugins/planner_ga/libplanner_ga.a
 TEST_LIBS_test_planner_ga := -lm
+
+# --- core broadcaster (LCM) ---
+# test_lcm includes the lcm-gen headers, which the Makefile generates.
+$(BUILD)/tests/test_lcm.o: | $(LCM_GEN_H)

@@ -191,3 +191,17 @@ am_status ga_grow_child(ga_rng *r, const am_search_api *api, am_search *s, const
     *len = n;
     return AM_OK;
 }
+
+size_t ga_delete(ga_rng *r, uint32_t *const *plans, size_t *lens, size_t n, double rate)
+{
+    size_t deleted = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (ga_rng_unit(r) >= rate || lens[i] < 2)
+            continue;
+        size_t at = (size_t)ga_rng_below(r, lens[i]);
+        memmove(plans[i] + at, plans[i] + at + 1, (lens[i] - at - 1) * sizeof *plans[i]);
+        lens[i]--;
+        deleted++;
+    }
+    return deleted;
+}

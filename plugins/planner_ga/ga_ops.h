@@ -49,6 +49,11 @@ size_t ga_crossover(ga_rng *r, const uint32_t *a, size_t len_a, const am_eval *e
 size_t ga_mutate(ga_rng *r, uint32_t *const *plans, const size_t *lens, size_t n,
                  double rate, size_t n_modules);
 
+/* Each of the n plans of two or more modules, with probability rate, loses
+ * one uniformly chosen position (lens[i] shrinks by one): the way a plan
+ * that already works gets shorter. Returns how many plans lost a module. */
+size_t ga_delete(ga_rng *r, uint32_t *const *plans, size_t *lens, size_t n, double rate);
+
 /* Roulette weights w_i = f_i - f_min + eps, eps = GA_ROULETTE_EPS * (f_max -
  * f_min) or 1e-9 when every fitness is equal; a non-finite fitness gets eps.
  * Writes the running sums to cum[0..n-1] (n >= 1) and returns the total. */

@@ -31,6 +31,8 @@ enum {
     P_P_GROW,
     P_GROW_LENGTH,
     P_RESTART,
+    P_DELETION,
+    P_POLISH,
     GA_N_PARAMS
 };
 
@@ -69,6 +71,11 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"restart", AM_PARAM_INT, 50, NULL, 0, 1e9, "",
      "while no plan reaches the goal, replace every plan but the elite with new initial "
      "plans after this many generations without a better one (0: never)"},
+    {"deletion", AM_PARAM_REAL, 0.0, NULL, 0, 1, "",
+     "share of each generation's new plans that lose one module at a random position"},
+    {"polish", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
+     "once the search stops with a plan that reaches the goal, drop single modules while "
+     "that keeps the goal and raises the fitness (hill climbing on deletions)"},
 };
 
 typedef struct ga_config {
@@ -77,6 +84,8 @@ typedef struct ga_config {
     double mutation, p_anywhere, p_grow;
     size_t grow_length;
     uint64_t restart;
+    double deletion;
+    int polish;
 } ga_config;
 
 typedef struct planner_ga {
@@ -152,6 +161,8 @@ static am_status ga_create(const am_host *host, const am_params *params, void **
     c.p_grow = v[P_P_GROW].num;
     c.grow_length = (size_t)v[P_GROW_LENGTH].num;
     c.restart = (uint64_t)v[P_RESTART].num;
+    c.deletion = v[P_DELETION].num;
+    c.polish = v[P_POLISH].num != 0;
     if (c.population < 2)
         return ga_fail(err, AM_ERR_INPUT, "planner ga: population must be at least 2, got %zu",
                        c.population);
@@ -330,6 +341,68 @@ static void ga_report(ga_work *w, const am_search_api *api, am_search *s, uint64
     api->report(s, &r);
 }
 
+/* Polish a plan that reaches the goal: evaluate every single-module
+ * deletion at once, keep the best one that still reaches the goal with a
+ * higher fitness, and repeat until none does. Each round is reported as a
+ * generation after gen. */
+static am_status ga_polish(ga_work *w, const am_search_api *api, am_search *s, uint64_t *gen,
+                           am_error *err)
+{
+    size_t cap = w->best_len;
+    uint32_t *cand = malloc(cap * cap * sizeof *cand + 1);
+    const uint32_t **ptrs = malloc(cap * sizeof *ptrs + 1);
+    size_t *lens = malloc(cap * sizeof *lens + 1);
+    am_eval *ev = malloc(cap * sizeof *ev + 1);
+    am_status st = AM_OK;
+    if (!cand || !ptrs || !lens || !ev) {
+        st = ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
+        goto out;
+    }
+    while (w->best_len >= 2 && !api->should_stop(s)) {
+        size_t n = w->best_len;
+        for (size_t i = 0; i < n; i++) {
+            uint32_t *c = cand + i * cap;
+            memcpy(c, w->best, i * sizeof *c);
+            memcpy(c + i, w->best + i + 1, (n - i - 1) * sizeof *c);
+            ptrs[i] = c;
+            lens[i] = n - 1;
+        }
+        if ((st = api->evaluate(s, n, ptrs, lens, ev, err)) != AM_OK)
+            goto out;
+        size_t pick = n;
+        double sum = 0, worst = INFINITY;
+        for (size_t i = 0; i < n; i++) {
+            sum += ev[i].fitness;
+            worst = ev[i].fitness < worst ? ev[i].fitness : worst;
+            if (ev[i].reached && ev[i].fitness > w->best_eval.fitness &&
+                (pick == n || ev[i].fitness > ev[pick].fitness))
+                pick = i;
+        }
+        if (pick == n)
+            break;
+        size_t len = ev[pick].used >= 1 && ev[pick].used < lens[pick] ? ev[pick].used : lens[pick];
+        memcpy(w->best, ptrs[pick], len * sizeof *w->best);
+        w->best_len = len;
+        w->best_eval = ev[pick];
+        am_progress_report r;
+        memset(&r, 0, sizeof r);
+        r.generation = ++*gen;
+        r.best = w->best_eval.fitness;
+        r.mean = sum / (double)n;
+        r.worst = worst;
+        r.best_plan = w->best;
+        r.best_length = w->best_len;
+        r.best_eval = w->best_eval;
+        api->report(s, &r);
+    }
+out:
+    free(cand);
+    free(ptrs);
+    free(lens);
+    free(ev);
+    return st;
+}
+
 /* Breed the next generation from the n ranked plans of pop: the elite
  * unchanged, the rest children of roulette-selected parents, then mutated.
  * Returns how many elites lead the new generation. */
@@ -371,6 +444,9 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
         w->lens[k - elite] = child->len;
     }
     ga_mutate(rng, w->mut_plans, w->lens, w->pop_n - elite, c->mutation, w->n_modules);
+    ga_delete(rng, w->mut_plans, w->lens, w->pop_n - elite, c->deletion);
+    for (size_t k = elite; k < w->pop_n; k++)
+        w->next[k].len = w->lens[k - elite];
     ga_plan *t = w->pop;
     w->pop = w->next;
     w->next = t;
@@ -499,6 +575,9 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
         }
         n = w.pop_n;
     }
+    if (c->polish && w.has_best && w.best_eval.reached &&
+        (st = ga_polish(&w, api, s, &gen, err)) != AM_OK)
+        goto out;
     st = w.best_eval.reached ? AM_OK : AM_NO_PLAN;
     if (st == AM_NO_PLAN)
         ga_why(err, why, gen, api->evaluations(s), built, w.pop_n);

@@ -1,26 +1,49 @@
-/* LIBRA's dynamic replay through the simulation plugin's replay API. */
+/* LIBRA's dynamic replay through the simulation plugin's replay API
+ * (sim.h): replay_begin / replay_drive / replay_grasps / replay_poses /
+ * replay_end, nothing engine-specific.
+ *
+ * Each module is replayed in two phases:
+ *  - motion: a leg leaving a peg lets go, then every joint is driven to the
+ *    next state's angles (a swing, or the body moved by the pinned legs),
+ *    then settles briefly; a leg taking a peg grabs it at the end;
+ *  - hold: the world is started afresh at the poses the motion reached,
+ *    with the state's grasps, and held; torques are measured there.
+ * Why afresh: on two or three pegs the robot is a closed loop, and the
+ * velocity motors store whatever squeeze between the pegs their tracking
+ * errors wound up, step after step (on the ladder plan, carried over, it
+ * climbs to 19-20 N*m against 1-4 N*m quasi-static). That stored squeeze is
+ * the solver's history, not the state's load; a fresh world measures the
+ * state. */
 #include "libra_dynamic.h"
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "libra_geometry.h"
 #include "libra_kinematics.h"
-#include <stdlib.h>
 #include "libra_state.h"
 
 /* Joint angles are interpolated at this rate (rad/s), well under the box2d
- * plugin's default motor speed clamp (3 rad/s) so the P-law keeps up. */
+ * plugin's default motor speed clamp (3 rad/s), so the P-law keeps up. */
 #define LIBRA_DYN_RATE 1.0
-#define LIBRA_DYN_MIN_DRIVE 0.1 /* s, the shortest move */
-/* A swinging foot settles this long (s) at its peg before it grabs, so the
- * grasp pins it where it is rather than snapping it there. */
-#define LIBRA_DYN_SWING_SETTLE 0.2
-#define LIBRA_DYN_SETTLE (-1.0) /* the sim's own settle_time */
+#define LIBRA_DYN_MIN_DRIVE 0.1 /* s, the shortest motion */
+/* The motion settles this long (s) before its "held" is judged, so a
+ * swinging foot arrives at its peg before it grabs. */
+#define LIBRA_DYN_MOTION_SETTLE 0.2
+#define LIBRA_DYN_HOLD_SETTLE (-1.0) /* the simulation's own settle_time */
+/* Knots of a motion: pinned legs follow the body by inverse kinematics at
+ * each, so their targets stay ones the closed loop can take. */
 #define LIBRA_DYN_KNOTS 8
 
-/* The grasps of legs whose peg in a equals their peg in b (a == b: every
+typedef struct libra_dyn {
+    const libra_dynamic_world *w;
+    void *rp;      /* the replay, or NULL */
+    am_error serr; /* the simulation's last error */
+} libra_dyn;
+
+/* The grasps of legs whose peg in a is their peg in b too (a == b: every
  * held peg): the foot's tip pinned at the peg's centre. */
 static size_t libra_dyn_grasps(const libra_dynamic_world *w, const libra_state *a,
                                const libra_state *b, am_sim_grasp g[LIBRA_N_LEGS])
@@ -49,64 +72,29 @@ static double libra_dyn_duration(const libra_state *from, const libra_state *to)
     return fmax(dq / LIBRA_DYN_RATE, LIBRA_DYN_MIN_DRIVE);
 }
 
-static am_status libra_dyn_fail(am_error *err, size_t i, const char *what, const am_error *serr,
-                                am_status st)
+/* Drive every joint to s's angles (joint 2 leg + j is q[leg][j], as
+ * libra_geometry_init numbers them). */
+static am_status libra_dyn_drive(libra_dyn *d, const libra_state *s, double duration,
+                                 double settle, double torque[LIBRA_DYN_N_JOINTS], int *held)
 {
-    snprintf(err->msg, sizeof err->msg, "state %zu: %s: %.900s", i, what, serr->msg);
-    err->code = st;
+    am_sim_replay_out out = {torque, 0, 0, 0};
+    am_status st = d->w->sim->replay_drive(d->rp, &s->q[0][0], duration, settle, &out, &d->serr);
+    *held = st == AM_OK && out.held;
     return st;
 }
 
-#ifdef LIBRA_DYN_EXPERIMENT
-#include <stdlib.h>
-static int exp_counter;
-#endif
-/* Drive to s's angles over duration, settle, and measure. */
-static am_status libra_dyn_drive(const libra_dynamic_world *w, void *rp, const libra_state *s,
-                                 double duration, double settle, double *peak, int *held,
-                                 am_error *serr)
+/* The motion from prev to cur through knots: the body pose moves linearly,
+ * legs that stay on their pegs follow it by inverse kinematics, the others
+ * move their joints linearly. Linear targets for pinned legs would ask the
+ * closed loop for configurations it cannot take, and the motors would fight
+ * each other until they saturate. */
+static am_status libra_dyn_motion(libra_dyn *d, const libra_state *prev, const libra_state *cur,
+                                  double torque[LIBRA_DYN_N_JOINTS], int *held)
 {
-    double torque[LIBRA_N_LEGS * LIBRA_N_JOINTS];
-    am_sim_replay_out out = {torque, 0, 0, 0};
-#ifdef LIBRA_DYN_EXPERIMENT
-    if (settle < 0 && getenv("EXP_SPLIT")) {
-        int k = atoi(getenv("EXP_SPLIT"));
-        am_status st = w->sim->replay_drive(rp, &s->q[0][0], duration, 0.0, &out, serr);
-        for (int i = 0; i < k && st == AM_OK; i++) {
-            st = w->sim->replay_drive(rp, &s->q[0][0], 0, 0.5 / k, &out, serr);
-            fprintf(stderr, "exp %d seg %d:", exp_counter, i);
-            for (int j = 0; j < 6; j++) fprintf(stderr, " %7.3f", torque[j]);
-            fprintf(stderr, "  F %.2f held %d\n", out.max_grasp_force, out.held);
-        }
-        exp_counter++;
-        if (st != AM_OK) return st;
-    } else {
-#endif
-    am_status st = w->sim->replay_drive(rp, &s->q[0][0], duration, settle, &out, serr);
-    if (st != AM_OK)
-        return st;
-#ifdef LIBRA_DYN_EXPERIMENT
-    }
-#endif
-    *peak = 0;
-    for (size_t j = 0; j < LIBRA_N_LEGS * LIBRA_N_JOINTS; j++)
-        *peak = fmax(*peak, torque[j]);
-    *held = out.held;
-    return AM_OK;
-}
-
-/* Drive from prev to cur over duration through knots: the body pose moves
- * linearly, legs that stay on their pegs follow it by inverse kinematics and
- * the others move their joints linearly. Linear joint targets for the pinned
- * legs would leave the closed loop no way to follow them: the motors would
- * fight each other and wind the squeeze between the pegs up. */
-static am_status libra_dyn_path(const libra_dynamic_world *w, void *rp, const libra_state *prev,
-                                const libra_state *cur, double duration, double settle,
-                                double *peak, int *held, am_error *serr)
-{
-    int knots = getenv("EXP_KNOTS") ? atoi(getenv("EXP_KNOTS")) : LIBRA_DYN_KNOTS;
-    for (int k = 1; k < knots; k++) {
-        double s = (double)k / knots;
+    const libra_dynamic_world *w = d->w;
+    const double dt = libra_dyn_duration(prev, cur) / LIBRA_DYN_KNOTS;
+    for (int k = 1; k < LIBRA_DYN_KNOTS; k++) {
+        double s = (double)k / LIBRA_DYN_KNOTS;
         libra_state mid = *cur;
         mid.body.x = prev->body.x + s * (cur->body.x - prev->body.x);
         mid.body.y = prev->body.y + s * (cur->body.y - prev->body.y);
@@ -121,70 +109,102 @@ static am_status libra_dyn_path(const libra_dynamic_world *w, void *rp, const li
                 continue;
             }
             for (int j = 0; j < LIBRA_N_JOINTS; j++)
-                mid.q[leg][j] =
-                    prev->q[leg][j] + s * libra_wrap(cur->q[leg][j] - prev->q[leg][j]);
+                mid.q[leg][j] = prev->q[leg][j] + s * libra_wrap(cur->q[leg][j] - prev->q[leg][j]);
         }
-        am_status st = libra_dyn_drive(w, rp, &mid, duration / knots, 0, peak, held, serr);
+        am_status st = libra_dyn_drive(d, &mid, dt, 0, torque, held);
         if (st != AM_OK)
             return st;
     }
-    return libra_dyn_drive(w, rp, cur, duration / knots, settle, peak, held, serr);
+    return libra_dyn_drive(d, cur, dt, LIBRA_DYN_MOTION_SETTLE, torque, held);
 }
 
-/* From prev to cur, the module's way: let go, drive (swing or move the
- * body), grab, hold. */
-static am_status libra_dyn_step(const libra_dynamic_world *w, void *rp, const libra_state *prev,
-                                const libra_state *cur, double *peak, int *held,
-                                am_error *serr)
+/* Start a fresh world at poses with s's grasps and hold s, measuring. */
+static am_status libra_dyn_hold(libra_dyn *d, const am_pose poses[LIBRA_N_BODIES],
+                                const libra_state *s, double torque[LIBRA_DYN_N_JOINTS],
+                                int *held)
 {
+    const am_sim_def *sim = d->w->sim;
+    if (d->rp)
+        sim->replay_end(d->rp);
+    d->rp = NULL;
     am_sim_grasp g[LIBRA_N_LEGS];
-    int lets_go = 0, grabs = 0;
-    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
-        lets_go |= prev->peg[leg] >= 0 && prev->peg[leg] != cur->peg[leg];
-        grabs |= cur->peg[leg] >= 0 && prev->peg[leg] != cur->peg[leg];
+    am_status st = sim->replay_begin(d->w->sim_inst, poses, g, libra_dyn_grasps(d->w, s, s, g),
+                                     &d->rp, &d->serr);
+    if (st != AM_OK) {
+        d->rp = NULL;
+        return st;
     }
-    am_status st;
-    if (lets_go &&
-        (st = w->sim->replay_grasps(rp, g, libra_dyn_grasps(w, prev, cur, g), serr)) != AM_OK)
-        return st;
-    double duration = libra_dyn_duration(prev, cur);
-    if (!grabs)
-        return libra_dyn_path(w, rp, prev, cur, duration, LIBRA_DYN_SETTLE, peak, held, serr);
-    int swung = 0;
-    if ((st = libra_dyn_path(w, rp, prev, cur, duration, LIBRA_DYN_SWING_SETTLE, peak, &swung,
-                             serr)) != AM_OK ||
-        (st = w->sim->replay_grasps(rp, g, libra_dyn_grasps(w, cur, cur, g), serr)) != AM_OK ||
-        (st = libra_dyn_drive(w, rp, cur, 0, LIBRA_DYN_SETTLE, peak, held, serr)) != AM_OK)
-        return st;
-    /* The others must have held the robot through the swing too. */
-    *held = *held && swung;
-    return AM_OK;
+    return libra_dyn_drive(d, s, 0, LIBRA_DYN_HOLD_SETTLE, torque, held);
+}
+
+/* From prev to cur the module's way: let go, move, grab (the fresh world
+ * starts with cur's grasps), hold. */
+static am_status libra_dyn_step(libra_dyn *d, const libra_state *prev, const libra_state *cur,
+                                double torque[LIBRA_DYN_N_JOINTS], int *held)
+{
+    const am_sim_def *sim = d->w->sim;
+    am_sim_grasp g[LIBRA_N_LEGS];
+    am_status st = sim->replay_grasps(d->rp, g, libra_dyn_grasps(d->w, prev, cur, g), &d->serr);
+    int moved = 0;
+    if (st == AM_OK)
+        st = libra_dyn_motion(d, prev, cur, torque, &moved);
+    am_pose poses[LIBRA_N_BODIES];
+    if (st == AM_OK && moved)
+        st = sim->replay_poses(d->rp, poses);
+    else if (st == AM_OK) { /* it fell: measure the state where the plan puts it */
+        libra_state at = *cur;
+        libra_geometry_poses(d->w->model, &at.body, at.q, poses);
+    }
+    if (st == AM_OK)
+        st = libra_dyn_hold(d, poses, cur, torque, held);
+    *held = *held && moved;
+    return st;
+}
+
+am_status libra_dynamic_replay_joints(const libra_dynamic_world *w, const void *const *states,
+                                      size_t n, double (*torque)[LIBRA_DYN_N_JOINTS], int *held,
+                                      am_error *err)
+{
+    libra_dyn d;
+    memset(&d, 0, sizeof d);
+    d.w = w;
+    libra_state prev, cur;
+    am_status st = AM_OK;
+    size_t i = 0;
+    for (; st == AM_OK && i < n; i++) {
+        prev = cur;
+        memcpy(&cur, states[i], sizeof cur);
+        if (i > 0) {
+            st = libra_dyn_step(&d, &prev, &cur, torque[i], &held[i]);
+        } else {
+            am_pose poses[LIBRA_N_BODIES];
+            libra_geometry_poses(w->model, &cur.body, cur.q, poses);
+            st = libra_dyn_hold(&d, poses, &cur, torque[0], &held[0]);
+        }
+    }
+    if (d.rp)
+        w->sim->replay_end(d.rp);
+    if (st != AM_OK) {
+        snprintf(err->msg, sizeof err->msg, "state %zu: %.900s", i - 1, d.serr.msg);
+        err->code = st;
+    }
+    return st;
 }
 
 am_status libra_dynamic_replay(const libra_dynamic_world *w, const void *const *states,
                                size_t n, double *peak, int *held, am_error *err)
 {
-    if (n == 0)
-        return AM_OK;
-    am_error serr;
-    memset(&serr, 0, sizeof serr);
-    libra_state prev, cur;
-    memcpy(&cur, states[0], sizeof cur);
-    am_pose poses[LIBRA_N_BODIES];
-    libra_geometry_poses(w->model, &cur.body, cur.q, poses);
-    am_sim_grasp g[LIBRA_N_LEGS];
-    void *rp = NULL;
-    am_status st = w->sim->replay_begin(w->sim_inst, poses, g, libra_dyn_grasps(w, &cur, &cur, g),
-                                        &rp, &serr);
-    if (st != AM_OK)
-        return libra_dyn_fail(err, 0, "the replay could not start", &serr, st);
-    size_t i = 0;
-    st = libra_dyn_drive(w, rp, &cur, 0, LIBRA_DYN_SETTLE, &peak[0], &held[0], &serr);
-    while (st == AM_OK && ++i < n) {
-        prev = cur;
-        memcpy(&cur, states[i], sizeof cur);
-        st = libra_dyn_step(w, rp, &prev, &cur, &peak[i], &held[i], &serr);
+    double (*torque)[LIBRA_DYN_N_JOINTS] = calloc(n ? n : 1, sizeof *torque);
+    if (!torque) {
+        snprintf(err->msg, sizeof err->msg, "out of memory");
+        return err->code = AM_ERR_NOMEM;
     }
-    w->sim->replay_end(rp);
-    return st == AM_OK ? AM_OK : libra_dyn_fail(err, i, "the simulation failed", &serr, st);
+    am_status st = libra_dynamic_replay_joints(w, states, n, torque, held, err);
+    for (size_t i = 0; st == AM_OK && i < n; i++) {
+        peak[i] = 0;
+        for (int j = 0; j < LIBRA_DYN_N_JOINTS; j++)
+            peak[i] = fmax(peak[i], torque[i][j]);
+    }
+    free(torque);
+    return st;
 }

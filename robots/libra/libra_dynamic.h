@@ -1,6 +1,6 @@
 /* LIBRA's dynamic replay (robot.h's dynamic_replay): a plan's states driven
  * through the simulation plugin's dynamic world, one module at a time, with
- * the peak joint torque and "held" measured while each state is held.
+ * the joint torques and "held" measured while each state is held.
  */
 #ifndef LIBRA_DYNAMIC_H
 #define LIBRA_DYNAMIC_H
@@ -9,6 +9,8 @@
 
 #include "libra_model.h"
 #include "libra_task.h"
+
+#define LIBRA_DYN_N_JOINTS (LIBRA_N_LEGS * LIBRA_N_JOINTS)
 
 /* What the replay needs of a LIBRA instance; all borrowed. sim_inst must
  * have been created from libra_geometry_init's model of model and task. */
@@ -20,14 +22,22 @@ typedef struct libra_dynamic_world {
 } libra_dynamic_world;
 
 /* Replay states[0..n) (libra_state blocks; states[0] the start, each next
- * one the result of one module) and write, for each state i, the largest
- * |joint torque| measured while holding it to peak[i] (N*m) and whether
- * every grasp held and the robot stayed where the joints put it to held[i].
- * Between states the grasps change in the module's order: a leg leaving a
- * peg lets go first, every joint is driven to the next state's angles (the
- * body moves as the pinned legs move it), and a leg taking a peg grabs it
- * at the end of its swing. Returns AM_OK, or the simulation's error (in err,
- * naming the state). */
+ * one the result of one module). Per module: a leg leaving a peg lets go,
+ * every joint is driven to the next state's angles (a pinned leg following
+ * the body by inverse kinematics, so the motors move the body), a leg
+ * taking a peg grabs it at the end of its swing; then the state is held in
+ * a fresh world started at the poses the motion reached (at the plan's
+ * poses if the robot fell). For each state i, torque[i][2 leg + j] is the
+ * largest |torque| of leg's joint j (0 hip, 1 knee) measured while holding
+ * (N*m), and held[i] whether every grasp held and the robot stayed where
+ * its joints put it, through the motion and the hold. Returns AM_OK, or the
+ * simulation's error in err (naming the state). */
+am_status libra_dynamic_replay_joints(const libra_dynamic_world *w, const void *const *states,
+                                      size_t n, double (*torque)[LIBRA_DYN_N_JOINTS], int *held,
+                                      am_error *err);
+
+/* The same, with peak[i] = the largest of torque[i][*]: robot.h's
+ * dynamic_replay. */
 am_status libra_dynamic_replay(const libra_dynamic_world *w, const void *const *states,
                                size_t n, double *peak, int *held, am_error *err);
 
