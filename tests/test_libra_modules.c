@@ -179,6 +179,15 @@ static void test_interference_failures(void **state)
         {{"002"}, 40, 1, "leg 2 link 1 hits peg 6"},
     };
     check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
+
+    /* A link through another leg: leg 1 takes peg 81 (1, 18) in, right of
+     * the body's centre line; leg 2's swing to peg 82 (-2, 15) in then
+     * crosses leg 1's shin. */
+    const plan_case legs[] = {
+        {{"181", "282", NULL}, 0, 1,
+         "during leg 2's swing to peg 82, leg 1 link 2 hits leg 2 link 2"},
+    };
+    check_cases("tests/fixtures/tasks/libra_crossing.yaml", legs, sizeof legs / sizeof legs[0]);
 }
 
 static void test_release_grab_and_support(void **state)
