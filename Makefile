@@ -52,6 +52,8 @@ BOX2D_CFLAGS = $(shell pkg-config --cflags box2d)
 BOX2D_LIBS = $(shell pkg-config --libs box2d)
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka)
 CMOCKA_LIBS = $(shell pkg-config --libs cmocka)
+LCM_CFLAGS = $(shell pkg-config --cflags lcm)
+LCM_LIBS = $(shell pkg-config --libs lcm)
 
 CFLAGS_ALL = -std=c17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
 CXXFLAGS_ALL = -std=c++17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
@@ -70,10 +72,19 @@ PKGS_TEST := libcmocka-dev libglpk-dev binutils
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
 
 # ---- sources ----------------------------------------------------------------
+# LCM message types: C generated from core/lcm/*.lcm under $(BUILD)/lcm
+# (never in the tree), built into the core library.
+LCM_TYPES := $(wildcard core/lcm/*.lcm)
+LCM_GEN_DIR := $(BUILD)/lcm
+LCM_GEN_C := $(LCM_TYPES:core/lcm/%.lcm=$(LCM_GEN_DIR)/amplan_%.c)
+LCM_GEN_H := $(LCM_GEN_C:.c=.h)
+LCM_GEN_OBJS := $(LCM_GEN_C:.c=.o)
+LCM_INC = $(LCM_CFLAGS) -I$(LCM_GEN_DIR)
+
 CORE_SRCS := $(filter-out core/src/main.c,$(wildcard core/src/*.c))
-CORE_OBJS := $(CORE_SRCS:%.c=$(BUILD)/%.o)
+CORE_OBJS := $(CORE_SRCS:%.c=$(BUILD)/%.o) $(LCM_GEN_OBJS)
 CORE_LIB := $(BUILD)/libamplan_core.a
-CORE_LIBS = $(YAML_LIBS) -ldl -lm -lpthread
+CORE_LIBS = $(YAML_LIBS) $(LCM_LIBS) -ldl -lm -lpthread
 
 PLUGIN_DIRS := $(patsubst %/,%,$(sort $(dir $(wildcard plugins/*/*.c plugins/*/*.cpp robots/*/*.c robots/*/*.cpp))))
 plugin_so = $(BUILD)/$(1)/$(notdir $(1)).so
@@ -91,7 +102,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy bench bench-learned clean install tests-build
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned clean install tests-build
 .DEFAULT_GOAL := all
 
 all: $(BUILD)/amplan $(PLUGINS) amplan-link
@@ -102,7 +113,19 @@ amplan-link: $(BUILD)/amplan
 
 $(BUILD)/%.o: %.c Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(LCM_INC) -c $< -o $@
+
+# lcm-gen writes one .c and .h per type; its C is not -Wpedantic clean
+# (function pointers as void *), so it is compiled without our warnings,
+# and LCM's copy of an empty array is memcpy(NULL, NULL, 0), which UBSan's
+# nonnull check would stop.
+$(LCM_GEN_DIR)/amplan_%.c $(LCM_GEN_DIR)/amplan_%.h: core/lcm/%.lcm
+	@mkdir -p $(LCM_GEN_DIR)
+	lcm-gen -c --c-cpath $(LCM_GEN_DIR) --c-hpath $(LCM_GEN_DIR) $<
+$(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
+	$(CC) -std=gnu17 $(OPT) -g $(SANFLAGS) $(if $(SANFLAGS),-fno-sanitize=nonnull-attribute) -fPIC -w $(LCM_INC) -c $< -o $@
+# Sources that include the generated headers.
+$(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
 
 $(CORE_LIB): $(CORE_OBJS)
 	@mkdir -p $(dir $@)
@@ -142,11 +165,11 @@ $(BUILD)/tests/fixtures/plugins/%.so: tests/fixtures/plugins/%.c Makefile
 
 $(BUILD)/tests/support/%.o: tests/support/%.c Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -Itests -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) $(LCM_INC) -Icore/src -Itests -c $< -o $@
 
 $(BUILD)/tests/%.o: tests/%.c Makefile
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) -Icore/src -Itests -c $< -o $@
+	$(CC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(CMOCKA_CFLAGS) $(LCM_INC) -Icore/src -Itests -c $< -o $@
 
 .SECONDEXPANSION:
 $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJS) $$(TEST_DEPS_test_$$*) $(CORE_LIB)
@@ -162,6 +185,7 @@ run: deps-run
 	./amplan -r $(DEFAULT_ROBOT) -t $(DEFAULT_TASK)
 
 # Tests run on a separate sanitizer build (build/san) so ./amplan stays fast.
+# tests/run_tests.sh keeps the runs they start off this host's LCM multicast.
 test: deps
 	$(MAKE) BUILD=build/san SAN=1 tests-build
 	$(MAKE) all
@@ -184,6 +208,24 @@ bench: deps-run
 bench-learned: deps-run
 	$(MAKE) all
 	tests/bench/learned_modules.sh $(BUILD)/amplan
+
+# lcm-spy with amplan's types: Java classes from lcm-gen -j in a jar on
+# CLASSPATH. /usr/bin/lcm-spy passes -Xincgc, which Java 17 refuses unless
+# told to ignore it. SPY_ARGS go to lcm-spy (e.g. SPY_ARGS='-l udpm://...').
+SPY_DIR := $(BUILD)/spy
+SPY_JAR := $(SPY_DIR)/amplan_lcmtypes.jar
+LCM_JAR := /usr/share/java/lcm.jar
+
+$(SPY_JAR): $(LCM_TYPES)
+	rm -rf $(SPY_DIR)/java $(SPY_DIR)/classes
+	mkdir -p $(SPY_DIR)/java $(SPY_DIR)/classes
+	lcm-gen -j --jpath $(SPY_DIR)/java $(LCM_TYPES)
+	javac -nowarn -cp $(LCM_JAR) -d $(SPY_DIR)/classes $(SPY_DIR)/java/amplan/*.java
+	jar cf $@ -C $(SPY_DIR)/classes .
+
+spy: deps-spy
+	$(MAKE) $(SPY_JAR)
+	CLASSPATH=$(ROOT)/$(SPY_JAR) JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions lcm-spy $(SPY_ARGS)
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan

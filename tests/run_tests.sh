@@ -10,6 +10,10 @@ crashed=""
 # ASan/UBSan: fail loudly; leak checks stay on.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=0:detect_leaks=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# The runs the tests start broadcast into /dev/null, not onto this host's LCM
+# multicast (a machine without it would warn; a watching lcm-spy would see
+# them); test_lcm names its own providers.
+export LCM_DEFAULT_URL="${LCM_DEFAULT_URL:-file:///dev/null?mode=w}"
 for t in "$dir"/test_*; do
     [ -x "$t" ] || continue
     case "$t" in *.o|*.d) continue ;; esac

@@ -222,7 +222,7 @@ static am_search *mock_new(uint64_t seed, int goal)
     s->seed = seed;
     s->goal = goal;
     s->stop_after = -1;
-    s->max_length = 200;
+    s->max_length = 300; /* the GA's default max_length */
     return s;
 }
 

@@ -25,30 +25,13 @@
 
 static am_test_result r;
 
-static int run_argv(const char **args)
-{
-    const char *argv[24] = {am_test_amplan()};
-    size_t n = 1;
-    for (size_t i = 0; args[i] && n < 22; i++)
-        argv[n++] = args[i];
-    argv[n] = NULL;
-    assert_int_equal(am_test_run(argv, NULL, &r), 0);
-    return r.status;
-}
-
-#define RUN(...) run_argv((const char *[]){__VA_ARGS__, NULL})
+#define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
 
 static char *slurp(const char *path)
 {
-    FILE *f = fopen(path, "r");
-    assert_non_null(f);
-    static char buf[4 << 20];
-    size_t n = fread(buf, 1, sizeof buf - 1, f);
-    fclose(f);
-    buf[n] = '\0';
-    char *copy = strdup(buf);
-    assert_non_null(copy);
-    return copy;
+    char *text = am_test_slurp(path);
+    assert_non_null(text);
+    return text;
 }
 
 /* The plan file without its `run:` section (the last lines, which measure
@@ -78,6 +61,10 @@ static void tmp_path(char *buf, size_t size, const char *name)
     snprintf(buf, size, "%s/amplan_test_%ld_%s", P_tmpdir, (long)getpid(), name);
 }
 
+/* Filled by test_ladder_seeds_and_replay for the tests after it. */
+static long ga_seed1_length = -1;
+static char learned_lib[256];
+
 /* Seeds 1..5 on the ladder: each reaches the goal, and replaying the plan
  * file on the task re-checks every step and reaches it again. */
 static void test_ladder_seeds_and_replay(void **state)
@@ -86,10 +73,15 @@ static void test_ladder_seeds_and_replay(void **state)
     char out[256], trace[256];
     tmp_path(out, sizeof out, "ladder.plan.yaml");
     tmp_path(trace, sizeof trace, "ladder.replay.yaml");
+    tmp_path(learned_lib, sizeof learned_lib, "macros.yaml");
+    unlink(learned_lib);
     for (int seed = 1; seed <= 5; seed++) {
         char s[16];
         snprintf(s, sizeof s, "%d", seed);
-        int st = RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet");
+        /* Seed 2 also learns macros, for test_learn_then_use. */
+        int st = seed == 2 ? RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet",
+                                 "--learn", learned_lib)
+                           : RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet");
         if (st != 0)
             print_error("seed %d:\n%s\n%s\n", seed, r.out, r.err);
         assert_int_equal(st, 0);
@@ -99,6 +91,10 @@ static void test_ladder_seeds_and_replay(void **state)
         assert_non_null(strstr(text, "result: {reached: true, failed_step: ~, failure: ~"));
         long length = result_field(text, "length");
         free(text);
+        if (seed == 1)
+            ga_seed1_length = length;
+        if (seed == 2)
+            assert_non_null(strstr(r.out, "appended to"));
         assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", out, "--out", trace), 0);
         assert_non_null(strstr(r.out, "plan reaches the goal"));
         text = slurp(trace);
@@ -118,15 +114,17 @@ static void test_same_seed_any_jobs(void **state)
     tmp_path(a, sizeof a, "j1.plan.yaml");
     tmp_path(b, sizeof b, "j2.plan.yaml");
     tmp_path(c, sizeof c, "j1b.plan.yaml");
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", a,
-                         "--quiet"),
-                     0);
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "2", "--out", b,
-                         "--quiet"),
-                     0);
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", c,
-                         "--quiet"),
-                     0);
+    /* A short budget keeps it quick; the files need not reach the goal. */
+    const char *budget = "ga.generations=150";
+    int sa = RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", a, "--quiet",
+                 "--param", budget);
+    int sb = RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "2", "--out", b, "--quiet",
+                 "--param", budget);
+    int sc = RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", c, "--quiet",
+                 "--param", budget);
+    assert_true(sa == 0 || sa == 1);
+    assert_int_equal(sb, sa);
+    assert_int_equal(sc, sa);
     char *ta = without_run(slurp(a)), *tb = without_run(slurp(b)), *tc = without_run(slurp(c));
     assert_string_equal(ta, tb);
     assert_string_equal(ta, tc);
@@ -138,19 +136,18 @@ static void test_same_seed_any_jobs(void **state)
 static void test_bfs_no_longer_than_ga(void **state)
 {
     (void)state;
-    char g[256], b[256];
-    tmp_path(g, sizeof g, "ga.plan.yaml");
+    assert_true(ga_seed1_length > 0); /* from test_ladder_seeds_and_replay */
+    char b[256];
     tmp_path(b, sizeof b, "bfs.plan.yaml");
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "1", "--out", g, "--quiet"), 0);
     assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--out", b, "--quiet"),
                      0);
-    char *tg = slurp(g), *tb = slurp(b);
-    long lg = result_field(tg, "length"), lb = result_field(tb, "length");
-    print_message("ladder: bfs %ld modules, ga (seed 1) %ld\n", lb, lg);
-    assert_true(lb > 0 && lb <= lg);
+    char *tb = slurp(b);
+    long lb = result_field(tb, "length");
+    print_message("ladder: bfs %ld modules, ga (seed 1) %ld\n", lb, ga_seed1_length);
+    assert_true(lb > 0 && lb <= ga_seed1_length);
     assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
-    free(tg), free(tb);
-    unlink(g), unlink(b);
+    free(tb);
+    unlink(b);
 }
 
 /* The mission's command: the default plan file reaches the goal. */
@@ -307,29 +304,23 @@ static void test_replay_failing_plan(void **state)
     unlink(out);
 }
 
-/* --learn writes a library that --modules then adds to the inventory. */
+/* --learn wrote a library (seed 2 of test_ladder_seeds_and_replay) that
+ * --modules then adds to the inventory. */
 static void test_learn_then_use(void **state)
 {
     (void)state;
-    char lib[256], out[256];
-    tmp_path(lib, sizeof lib, "macros.yaml");
+    char out[256];
     tmp_path(out, sizeof out, "learn.plan.yaml");
-    unlink(lib);
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet",
-                         "--learn", lib),
-                     0);
-    assert_non_null(strstr(r.out, "appended to"));
-    char *text = slurp(lib);
+    char *text = slurp(learned_lib);
     assert_non_null(strstr(text, "format: amplan-modules/1\n"));
     assert_non_null(strstr(text, "  - id: \"M1\"\n"));
     free(text);
     int st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--modules",
-                 lib);
+                 learned_lib, "--param", "ga.generations=100");
     assert_true(st == 0 || st == 1);
     assert_non_null(strstr(r.out, "macro modules: "));
-    /* Learning twice from the same plan adds nothing new. */
     unlink(out);
-    unlink(lib);
+    unlink(learned_lib);
 }
 
 int main(void)

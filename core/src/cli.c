@@ -19,6 +19,8 @@ enum {
     OPT_PARAM,
     OPT_LCM_URL,
     OPT_NO_LCM,
+    OPT_LCM_PREFIX,
+    OPT_LCM_RATE,
     OPT_QUIET,
     OPT_LIST_PLUGINS,
     OPT_LIST_MODULES,
@@ -41,6 +43,8 @@ static const struct option long_options[] = {
     {"param", required_argument, NULL, OPT_PARAM},
     {"lcm-url", required_argument, NULL, OPT_LCM_URL},
     {"no-lcm", no_argument, NULL, OPT_NO_LCM},
+    {"lcm-channel-prefix", required_argument, NULL, OPT_LCM_PREFIX},
+    {"lcm-rate", required_argument, NULL, OPT_LCM_RATE},
     {"quiet", no_argument, NULL, OPT_QUIET},
     {"list-plugins", no_argument, NULL, OPT_LIST_PLUGINS},
     {"list-modules", no_argument, NULL, OPT_LIST_MODULES},
@@ -83,6 +87,10 @@ void am_cli_help(FILE *f)
           "                        default: the task's value, else the plugin's)\n"
           "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
           "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
+          "      --lcm-channel-prefix P  LCM channel prefix (default: AMPLAN_, so\n"
+          "                        AMPLAN_PROGRESS, _PLAN, _STATE, _SUMMARY)\n"
+          "      --lcm-rate HZ     at most HZ progress messages a second, and the\n"
+          "                        pace of --replay states (default: 10; 0: no limit)\n"
           "      --quiet           no progress display (default: shown on a terminal)\n"
           "      --list-plugins    list every plugin on the search path and exit\n"
           "      --list-modules    list the task's inventory and what filters removed\n"
@@ -113,6 +121,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
 {
     memset(o, 0, sizeof *o);
     o->seed = -1;
+    o->lcm_rate = 10.0;
     optind = 1;
     opterr = 0;
     for (;;) {
@@ -153,6 +162,22 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             break;
         case OPT_LCM_URL: o->lcm_url = optarg; break;
         case OPT_NO_LCM: o->no_lcm = 1; break;
+        case OPT_LCM_PREFIX:
+            if (!*optarg)
+                return am_fail(err, AM_ERR_INPUT, "--lcm-channel-prefix must not be empty");
+            o->lcm_prefix = optarg;
+            break;
+        case OPT_LCM_RATE: {
+            char *end;
+            errno = 0;
+            double hz = strtod(optarg, &end);
+            if (!*optarg || *end || errno || !isfinite(hz) || hz < 0)
+                return am_fail(err, AM_ERR_INPUT,
+                               "--lcm-rate must be a number of messages per second >= 0, got '%s'",
+                               optarg);
+            o->lcm_rate = hz;
+            break;
+        }
         case OPT_QUIET: o->quiet = 1; break;
         case OPT_LIST_PLUGINS: o->list_plugins = 1; break;
         case OPT_LIST_MODULES: o->list_modules = 1; break;

@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "broadcast.h"
 #include "macros.h"
 #include "plan_file.h"
 #include "search.h"
@@ -131,6 +132,30 @@ static const char *default_out(const am_session *ses, const char *suffix, char *
     return buf;
 }
 
+/* The LCM broadcaster, or NULL with --no-lcm or when LCM cannot start: a
+ * viewer is optional, so that is one warning and the run goes on. */
+static am_broadcast *open_broadcast(const am_options *o, const char *doing)
+{
+    if (o->no_lcm)
+        return NULL;
+    am_broadcast *b = NULL;
+    am_error e = {0};
+    if (am_broadcast_open(o->lcm_url, o->lcm_prefix, o->lcm_rate, &b, &e) != AM_OK) {
+        fprintf(stderr, "amplan: warning: %s; %s without broadcasting (--no-lcm: no LCM)\n",
+                e.msg, doing);
+        return NULL;
+    }
+    return b;
+}
+
+/* Say once if publishing stopped part way, then close. */
+static void close_broadcast(am_broadcast *b)
+{
+    if (b && am_broadcast_failure(b))
+        fprintf(stderr, "amplan: warning: LCM: %s\n", am_broadcast_failure(b));
+    am_broadcast_free(b);
+}
+
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
@@ -146,6 +171,11 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     am_status st = am_macro_lib_load(&lib, ses, o->libraries, o->n_libraries, err);
     if (st != AM_OK)
         return st;
+    am_broadcast *bc = open_broadcast(o, "planning");
+    if (bc) {
+        cfg.on_report = am_broadcast_report;
+        cfg.on_report_ctx = bc;
+    }
     cfg.n_macros = lib.n;
     cfg.macros = lib.macro;
 
@@ -158,6 +188,8 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     const am_planner_def *pd = (const am_planner_def *)ses->planner_plugin->header;
     if ((st = am_search_new(ses, &cfg, &s, &dropped, err)) != AM_OK)
         goto out;
+    if (bc)
+        am_broadcast_bind(bc, ses, s, pd->header.name);
 
     FILE *f = stdout;
     print_filters(ses, f);
@@ -169,6 +201,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
             pd->header.name, ses->fitness_plugin->header->name, (unsigned long long)cfg.seed,
             cfg.jobs, cfg.jobs == 1 ? "" : "s");
     fflush(f);
+    am_broadcast_start(bc, cfg.seed, cfg.jobs, lib.n - dropped);
 
     am_host host = ses->robot_host;
     am_host_ctx hctx = {pd->header.name, o->quiet};
@@ -214,6 +247,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
 
     print_trace(ses, s, &t, f);
     print_summary(ses, &t, f);
+    am_broadcast_end(bc, &t);
     double wall = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
     fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
@@ -278,6 +312,7 @@ out:
     free(slot_of);
     am_search_free(s);
     am_macro_lib_free(&lib);
+    close_broadcast(bc);
     return st;
 }
 
@@ -340,6 +375,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     cfg.jobs = 1;
     am_search *s = NULL;
     am_trace t = {0};
+    am_broadcast *bc = NULL;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
         (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
         goto out;
@@ -355,6 +391,12 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
                 t.n, in.n - t.n);
     if (o->dynamic && (st = print_dynamic(ses, &t, f, err)) != AM_OK)
         goto out;
+    fflush(f);
+    if ((bc = open_broadcast(o, "replaying")) != NULL) {
+        am_broadcast_replay(bc, ses, &t);
+        if (!am_broadcast_failure(bc))
+            fprintf(f, "published %zu states on LCM\n", t.n_states);
+    }
     char buf[1024];
     const char *path = o->out ? o->out : default_out(ses, ".replay.plan.yaml", buf, sizeof buf);
     am_plan_meta meta = {0};
@@ -370,6 +412,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if (!t.reached)
         am_fail(err, AM_NO_PLAN, "the replayed plan does not reach the goal");
 out:
+    close_broadcast(bc);
     am_trace_free(&t);
     am_search_free(s);
     am_plan_in_free(&in);

@@ -66,7 +66,7 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"p_grow", AM_PARAM_REAL, 0.5, NULL, 0, 1, "",
      "probability that a child keeps its first parent's head up to the cut and grows a "
      "new tail by a feasible random walk, instead of taking the second parent's tail"},
-    {"grow_length", AM_PARAM_INT, 12, NULL, 1, 100000, "",
+    {"grow_length", AM_PARAM_INT, 24, NULL, 1, 100000, "",
      "a grown tail has 1..grow_length modules"},
     {"restart", AM_PARAM_INT, 50, NULL, 0, 1e9, "",
      "while no plan reaches the goal, replace every plan but the elite with new initial "

@@ -18,4 +18,13 @@ int am_test_run(const char *const *argv, const char *plugin_path, am_test_result
 /* The path of the amplan binary under test. */
 const char *am_test_amplan(void);
 
+/* Run the amplan under test with the NULL-terminated args (at most 30),
+ * without AMPLAN_PLUGIN_PATH. Returns its exit status, or -1 if it could not
+ * be started. */
+int am_test_amplan_run(const char *const *args, am_test_result *r);
+
+/* The whole of file path (at most 4 MiB), malloc'ed and NUL-terminated; NULL
+ * if it cannot be read. */
+char *am_test_slurp(const char *path);
+
 #endif
