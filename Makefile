@@ -6,6 +6,7 @@
 #   make deps     install the Debian 12 packages that are missing
 #   make bench    measure speed (see README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
+#   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -102,7 +103,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned clean install tests-build
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build
 .DEFAULT_GOAL := all
 
 all: $(BUILD)/amplan $(PLUGINS) amplan-link
@@ -203,6 +204,11 @@ $(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/ro
 bench: deps-run
 	$(MAKE) all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
+
+# The paper's findings (README, "The paper's findings"): a few minutes.
+paper: deps-run
+	$(MAKE) all
+	tests/paper/paper.sh $(BUILD)/amplan results
 
 # The learned-module experiment (README, "Learned modules"): minutes, not a test.
 bench-learned: deps-run

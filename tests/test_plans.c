@@ -150,22 +150,51 @@ static void test_bfs_no_longer_than_ga(void **state)
     unlink(b);
 }
 
-/* The mission's command: the default plan file reaches the goal. */
+/* The mission's command: the default plan file reaches the goal. Its
+ * per-generation fitness (paper finding 5, Figure 9): the best never falls,
+ * and the largest rise is the generation that first reaches the goal. */
 static void test_modified_ladder_default_command(void **state)
 {
     (void)state;
-    char path[256];
+    char path[256], csv[256];
     tmp_path(path, sizeof path, "modified_ladder.plan.yaml");
-    int st = RUN("-r", "libra", "-t", "tasks/modified_ladder.yaml", "--quiet", "--out", path);
+    tmp_path(csv, sizeof csv, "modified_ladder.csv");
+    int st = RUN("-r", "libra", "-t", "tasks/modified_ladder.yaml", "--quiet", "--out", path,
+                 "--progress-csv", csv);
     if (st != 0)
         print_error("%s\n%s\n", r.out, r.err);
     assert_int_equal(st, 0);
     char *text = slurp(path);
     assert_non_null(strstr(text, "result: {reached: true"));
     assert_non_null(strstr(text, "task: \"modified_ladder\""));
+    long goal_gen = result_field(text, "goal_generation");
     free(text);
     assert_int_equal(RUN("-t", "tasks/modified_ladder.yaml", "--replay", path, "--out", path), 0);
+
+    char *rows = slurp(csv);
+    assert_non_null(strstr(rows, "generation,evaluations,best,mean,worst,best_length,best_reached\n"));
+    double prev = -1e300, jump = 0;
+    long jump_gen = -1, last_gen = 0;
+    for (char *line = strchr(rows, '\n') + 1; *line; line = strchr(line, '\n') + 1) {
+        long gen;
+        double best, mean, worst;
+        assert_int_equal(sscanf(line, "%ld,%*[^,],%lf,%lf,%lf", &gen, &best, &mean, &worst), 4);
+        assert_true(gen > last_gen);
+        assert_true(best >= prev);
+        assert_true(best >= mean && mean >= worst);
+        if (prev > -1e300 && best - prev > jump) {
+            jump = best - prev;
+            jump_gen = gen;
+        }
+        prev = best;
+        last_gen = gen;
+    }
+    print_message("modified ladder: largest jump +%.1f at generation %ld, goal at %ld\n", jump,
+                  jump_gen, goal_gen);
+    assert_int_equal(jump_gen, goal_gen);
+    free(rows);
     unlink(path);
+    unlink(csv);
 }
 
 /* Without --out the plan file goes to <task>.plan.yaml in the current folder

@@ -28,7 +28,8 @@ enum {
     OPT_DYNAMIC,
     OPT_LEARN,
     OPT_MODULES,
-    OPT_PLANNER
+    OPT_PLANNER,
+    OPT_PROGRESS_CSV
 };
 
 static const struct option long_options[] = {
@@ -54,6 +55,7 @@ static const struct option long_options[] = {
     {"learn", required_argument, NULL, OPT_LEARN},
     {"modules", required_argument, NULL, OPT_MODULES},
     {"planner", required_argument, NULL, OPT_PLANNER},
+    {"progress-csv", required_argument, NULL, OPT_PROGRESS_CSV},
     {NULL, 0, NULL, 0},
 };
 
@@ -79,6 +81,8 @@ void am_cli_help(FILE *f)
           "      --replay PLAN     evaluate a plan file instead of planning\n"
           "      --dynamic         with --replay: also replay it in the dynamic\n"
           "                        simulation and compare joint torques\n"
+          "      --progress-csv FILE  write each generation's best, mean and worst\n"
+          "                        fitness as CSV (default: none)\n"
           "      --learn FILE      append the found plan's repeated sequences to the\n"
           "                        macro-module library FILE (created if missing)\n"
           "      --modules FILE    add the macro modules of library FILE to the\n"
@@ -185,6 +189,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         case OPT_VERSION: o->version = 1; break;
         case OPT_DYNAMIC: o->dynamic = 1; break;
         case OPT_PLANNER: o->planner = optarg; break;
+        case OPT_PROGRESS_CSV: o->progress_csv = optarg; break;
         case OPT_LEARN: o->learn = optarg; break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)

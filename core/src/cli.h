@@ -29,6 +29,7 @@ typedef struct am_options {
     int version;             /* --version */
     int dynamic;             /* --dynamic (with --replay) */
     const char *learn;       /* --learn FILE */
+    const char *progress_csv; /* --progress-csv FILE */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

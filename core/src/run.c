@@ -2,6 +2,7 @@
 #include "run.h"
 
 #include <amplan/planner.h>
+#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -171,6 +172,15 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     am_status st = am_macro_lib_load(&lib, ses, o->libraries, o->n_libraries, err);
     if (st != AM_OK)
         return st;
+    if (o->progress_csv) {
+        if (!(cfg.progress_csv = fopen(o->progress_csv, "w"))) {
+            am_macro_lib_free(&lib);
+            return am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV: %s",
+                           o->progress_csv, strerror(errno));
+        }
+        fprintf(cfg.progress_csv,
+                "generation,evaluations,best,mean,worst,best_length,best_reached\n");
+    }
     am_broadcast *bc = open_broadcast(o, "planning");
     if (bc) {
         cfg.on_report = am_broadcast_report;
@@ -313,6 +323,8 @@ out:
     am_search_free(s);
     am_macro_lib_free(&lib);
     close_broadcast(bc);
+    if (cfg.progress_csv && fclose(cfg.progress_csv) != 0 && st == AM_OK)
+        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV", o->progress_csv);
     return st;
 }
 

@@ -230,6 +230,11 @@ static void api_report(am_search *s, const am_progress_report *r)
         print_progress(s, r, 0);
     if (s->cfg.on_report)
         s->cfg.on_report(s->cfg.on_report_ctx, s, r);
+    if (s->cfg.progress_csv)
+        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d\n",
+                (unsigned long long)r->generation,
+                (unsigned long long)am_search_evaluations(s), r->best, r->mean, r->worst,
+                r->best_length, r->best_eval.reached ? 1 : 0);
 }
 
 static int api_should_stop(am_search *s)

@@ -12,6 +12,7 @@
 #include <amplan/fitness.h>
 #include <amplan/planner.h>
 #include <signal.h>
+#include <stdio.h>
 
 #include "session.h"
 
@@ -35,6 +36,9 @@ typedef struct am_search_config {
      * by the LCM broadcaster; may be NULL. */
     void (*on_report)(void *ctx, const am_search *s, const am_progress_report *r);
     void *on_report_ctx;
+    /* If set, one CSV row per progress report (generation, evaluations,
+     * best, mean, worst, best_length, best_reached); borrowed. */
+    FILE *progress_csv;
 } am_search_config;
 
 /* Build a search on an open session whose planner and fitness plugins are

@@ -1,0 +1,72 @@
+/* The paper's findings (section 3) as end-to-end checks of what amplan
+ * shows; `make paper` (tests/paper/paper.sh) runs the same experiments and
+ * prints the table. Where a finding does not hold in our model, the test
+ * asserts what we measured, and tasks/README.md and the README say so. The GA
+ * runs of findings 1, 3 and 5 are in tests/test_plans.c. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <cmocka.h>
+
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "support/run.h"
+
+static am_test_result r;
+
+#define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
+
+static void tmp_path(char *buf, size_t size, const char *name)
+{
+    snprintf(buf, size, "%s/amplan_test_paper_%ld_%s", P_tmpdir, (long)getpid(), name);
+}
+
+/* Finding 2: without 005/006 no plan climbs the modified ladder, and the
+ * complete search (sound filters only) proves it. */
+static void test_no_plan_without_rotation(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "norot.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--planner", "bfs", "--out", out,
+                         "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "planner: no plan: 8 states explored, none reaches the goal\n"));
+    /* The modules are gone from the inventory, not merely unused. */
+    assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--list-modules"), 0);
+    assert_non_null(strstr(r.out, "  005    rotate body +                    removed by filter "
+                                  "'exclude'"));
+    unlink(out);
+}
+
+/* Finding 4: with 6-in body steps the complete search proves there is no
+ * plan; with 3-in steps (the largest that works, see `make paper`) there is
+ * one. */
+static void test_body_step(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "step.plan.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step6.yaml", "--planner",
+                         "bfs", "--out", out, "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "planner: no plan: 43 states explored, none reaches the goal\n"));
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner",
+                         "bfs", "--out", out, "--quiet", "--no-lcm"),
+                     0);
+    assert_non_null(strstr(r.out, "plan reaches the goal: 53 modules\n"));
+    unlink(out);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_no_plan_without_rotation),
+        cmocka_unit_test(test_body_step),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
