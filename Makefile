@@ -201,6 +201,9 @@ BENCHES := $(BENCH_SRCS:tests/bench/%.c=$(BUILD)/tests/bench/%)
 $(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
+$(BUILD)/tests/bench/bench_search: $(BUILD)/tests/bench/bench_search.o $(CORE_LIB)
+	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
 bench: deps-run
 	$(MAKE) all $(BENCHES)
 	@for b in $(BENCHES); do $$b || exit 1; done
