@@ -62,11 +62,34 @@ static void test_body_step(void **state)
     unlink(out);
 }
 
+/* Finding 6, as far as it goes: the human plan for the H task is
+ * unfinished; it replays to SG1 (1 of 3 stages) with the peak torque
+ * `make paper` reports. Until it reaches B the GA is not run on the H task
+ * (the human plan is written before any GA result). */
+static void test_h_task_human_plan(void **state)
+{
+    (void)state;
+    char out[256];
+    tmp_path(out, sizeof out, "human.replay.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
+                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "plan does not reach the goal: 47 modules, 1 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 559 oz-in (3.948 N*m)"));
+    /* The same on the task itself: 559 oz-in is within its 1500 limit. */
+    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
+                         "--out", out, "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "1 of 3 stages reached"));
+    unlink(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_plan_without_rotation),
         cmocka_unit_test(test_body_step),
+        cmocka_unit_test(test_h_task_human_plan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

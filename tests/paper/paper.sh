@@ -99,25 +99,33 @@ shape=$(awk -F, 'NR == 2 { first = $3 } NR > 1 { g[NR] = $1; b[NR] = $3; n = NR;
         printf "best %.2f to %.2f over %d generations; longest flat stretch generations %d-%d (%d); largest jump +%.1f at generation %d (the goal first reached at %d)", first, b[n], g[n], bs, be, best, j, jg, reach }' "$csv")
 add "5 fitness curve: long flat, then large jumps" "Figure 9" "$shape; CSV: $csv" "partly"
 
-# 6. The H task.
+# 6. The H task. The human plan must be finished, and kept as written, before
+# any GA run on the H task (the issue's rule), so the GA runs only once the
+# human plan reaches the goal.
 if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
     run -t tests/fixtures/tasks/h_task_3000.yaml --replay tasks/h_task_human.plan.yaml \
         --out "$out/h_task_human.replay.yaml" > "$out/h_task_human.txt" || true
-    run -t tasks/h_task.yaml --seed 1 --out "$out/h_task.plan.yaml" > "$out/h_task.txt" || true
-    run -t tasks/h_task_nosub.yaml --seed 1 --out "$out/h_task_nosub.plan.yaml" \
-        > "$out/h_task_nosub.txt" || true
     ph=$(result "$out/h_task_human.replay.yaml" peak_torque)
     rh=$(result "$out/h_task_human.replay.yaml" reached)
-    pg=$(result "$out/h_task.plan.yaml" peak_torque)
-    rg=$(result "$out/h_task.plan.yaml" reached)
-    rn=$(result "$out/h_task_nosub.plan.yaml" reached)
-    pn=$(result "$out/h_task_nosub.plan.yaml" peak_torque)
-    h6=no
-    if [ "$rg" = true ] && [ "$(ozin "$pg")" -le 1500 ]; then
-        if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
+    sh=$(result "$out/h_task_human.replay.yaml" stages_reached)
+    if [ "$rh" = true ]; then
+        run -t tasks/h_task.yaml --seed 1 --out "$out/h_task.plan.yaml" > "$out/h_task.txt" || true
+        run -t tasks/h_task_nosub.yaml --seed 1 --out "$out/h_task_nosub.plan.yaml" \
+            > "$out/h_task_nosub.txt" || true
+        pg=$(result "$out/h_task.plan.yaml" peak_torque)
+        rg=$(result "$out/h_task.plan.yaml" reached)
+        rn=$(result "$out/h_task_nosub.plan.yaml" reached)
+        pn=$(result "$out/h_task_nosub.plan.yaml" peak_torque)
+        h6=no
+        if [ "$rg" = true ] && [ "$(ozin "$pg")" -le 1500 ]; then
+            if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
+        fi
+        add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
+            "human plan (3000 oz-in limit): peak $(ozin "$ph") oz-in; GA seed 1 with sub-goals: reached $rg, peak $(ozin "$pg") oz-in; without sub-goals: reached $rn, peak $(ozin "$pn") oz-in" "$h6"
+    else
+        add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
+            "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
     fi
-    add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-        "human plan (3000 oz-in limit): reached $rh, peak $(ozin "$ph") oz-in; GA seed 1 with sub-goals: reached $rg, peak $(ozin "$pg") oz-in; without sub-goals: reached $rn, peak $(ozin "$pn") oz-in" "$h6"
 else
     add "6 H task" "human ~1900, GA < 1500" "not run: tasks/h_task.yaml or the human plan is missing" "no"
 fi
