@@ -145,6 +145,7 @@ static void test_bfs_no_longer_than_ga(void **state)
     long lb = result_field(tb, "length");
     print_message("ladder: bfs %ld modules, ga (seed 1) %ld\n", lb, ga_seed1_length);
     assert_true(lb > 0 && lb <= ga_seed1_length);
+    assert_non_null(strstr(r.out, "planner: a shortest plan: 46 modules; "));
     assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
     free(tb);
     unlink(b);

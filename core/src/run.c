@@ -270,7 +270,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
         fprintf(f, "goal first reached: generation %llu, after %llu evaluations\n",
                 (unsigned long long)am_search_goal_generation(s),
                 (unsigned long long)am_search_goal_evaluations(s));
-    if (pst != AM_OK && perr.msg[0])
+    if (perr.msg[0])
         fprintf(f, "planner: %s\n", perr.msg);
     size_t kept = am_search_n_primitive(s);
     if (len > 0 && kept > 1) {

@@ -273,6 +273,9 @@ static am_status bfs_search(const bfs *b, bfs_run *r, uint32_t *plan, size_t cap
                     bfs_path(r, from, depth, plan);
                     plan[depth] = m;
                     *length = depth + 1;
+                    snprintf(err->msg, sizeof err->msg,
+                             "a shortest plan: %zu modules; %llu states explored", depth + 1,
+                             (unsigned long long)r->set.count);
                     bfs_report(r, depth + 1, plan, 1);
                     return AM_OK;
                 }

@@ -101,7 +101,10 @@ typedef struct am_planner_def {
      * when stopped early. Returns AM_OK if the plan reaches the goal,
      * AM_NO_PLAN if it does not (err says why in one line, e.g.
      * "no plan: 812344 states explored, none reaches the goal" or "budget
-     * spent: 500 generations"), another status on an error. */
+     * spent: 500 generations"), another status on an error. On AM_OK
+     * err->msg may hold one line about the result, which the core prints
+     * (e.g. "a shortest plan: 46 modules; 12345 states explored"), or be
+     * empty. */
     am_status (*run)(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
                      size_t cap, size_t *length, am_error *err);
 } am_planner_def;
