@@ -162,7 +162,6 @@ static size_t cache_find(const am_cache *c, const uint32_t *plan, size_t len, ui
 typedef struct worker_scratch {
     uint64_t *hash;        /* max_len + 1 */
     unsigned char *a, *b;  /* robot states */
-    uint32_t mods[256];
 } worker_scratch;
 
 static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t len,
@@ -203,26 +202,12 @@ static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t
     }
 
     int failed = 0;
-    size_t used = from, applied = 0;
+    size_t used = from;
     am_status st = AM_OK;
     for (size_t i = from; i < len && !acc.goal && !failed; i++) {
-        size_t n = am_search_slot_expand(s, plan[i], ws->mods, 256);
-        for (size_t k = 0; k < n && !acc.goal; k++) {
-            am_step step;
-            st = s->def->apply(robot, ws->a, ws->mods[k], ws->b, &step);
-            applied++;
-            if (st != AM_OK) {
-                st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
-                             s->def->header.name, s->ses->modules[ws->mods[k]].id);
-                goto done;
-            }
-            if (!step.ok) {
-                failed = 1;
-                break;
-            }
-            memcpy(ws->a, ws->b, s->robot_size);
-            am_search_add_step(s, robot, ws->a, &step, &acc);
-        }
+        if ((st = am_search_apply_slot(s, robot, plan[i], ws->a, ws->b, &acc, &failed, err)) !=
+            AM_OK)
+            goto done;
         used = i + 1;
         if (!failed && rec) {
             unsigned char *cp = rec->cps + i * cps;
@@ -231,18 +216,15 @@ static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t
             rec->n = i + 1;
         }
     }
-    if (from == len && hit)
-        used = len;
 
     memset(out, 0, sizeof *out);
     am_search_terms(s, robot, ws->a, &acc, failed, &out->terms);
     out->fitness = s->fitness_def->score(s->fitness, &out->terms);
-    out->used = acc.goal && !failed ? used : failed ? used : len;
+    out->used = used; /* through the failing or goal-reaching entry, else len */
     out->failed = failed;
     out->reached = (int)acc.goal;
     out->peak_torque = acc.peak;
 done:
-    atomic_fetch_add(&s->steps, applied);
     if (rec && rec->n == 0) {
         rec_free(rec);
         rec = NULL;
@@ -359,13 +341,12 @@ am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, 
             return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu",
                            plan[i], s->n_slots);
     uint64_t *hash = malloc((len + 1) * sizeof *hash);
-    unsigned char *a = malloc(s->robot_size), *b = malloc(s->robot_size);
-    if (!hash || !a || !b) {
-        free(hash), free(a), free(b);
+    if (!hash)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    }
+    unsigned char *a = s->work_a;
     const cache_rec *hit = NULL;
     size_t from = cache_find(s->cache, plan, len, hash, &hit);
+    free(hash);
     am_acc acc;
     if (hit) {
         const unsigned char *cp = hit->cps + (from - 1) * cp_size(s);
@@ -376,29 +357,14 @@ am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, 
         memcpy(a, s->start, s->robot_size);
     }
     am_status st = AM_OK;
-    uint32_t mods[256];
-    for (size_t i = from; i < len && *ok && !acc.goal; i++) {
-        size_t n = am_search_slot_expand(s, plan[i], mods, 256);
-        for (size_t k = 0; k < n && *ok && !acc.goal; k++) {
-            am_step step;
-            if ((st = s->def->apply(s->robot[0], a, mods[k], b, &step)) != AM_OK) {
-                st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
-                             s->def->header.name, s->ses->modules[mods[k]].id);
-                goto out;
-            }
-            atomic_fetch_add(&s->steps, 1);
-            if (!step.ok) {
-                *ok = 0;
-                break;
-            }
-            memcpy(a, b, s->robot_size);
-            am_search_add_step(s, s->robot[0], a, &step, &acc);
-        }
-    }
+    int failed = 0;
+    for (size_t i = from; i < len && !failed && !acc.goal; i++)
+        if ((st = am_search_apply_slot(s, s->robot[0], plan[i], a, s->work_b, &acc, &failed,
+                                       err)) != AM_OK)
+            return st;
+    *ok = !failed;
     memset(state, 0, s->state_size);
     memcpy(state, a, s->robot_size);
-    memcpy((unsigned char *)state + s->state_size - sizeof(uint32_t), &acc.stage, sizeof acc.stage);
-out:
-    free(hash), free(a), free(b);
-    return st;
+    *am_search_stage_of(s, state) = acc.stage;
+    return AM_OK;
 }

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "macros.h"
 #include "tree.h"
 
 static double now_since(const struct timespec *t0)
@@ -57,6 +58,36 @@ void am_search_add_step(const am_search *s, void *robot, const void *rs, const a
     am_search_advance(s, robot, rs, acc);
 }
 
+am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigned char *a,
+                               unsigned char *b, am_acc *acc, int *failed, am_error *err)
+{
+    uint32_t mods[AM_MACRO_MAX_LENGTH];
+    size_t n = am_search_slot_expand(s, slot, mods, AM_MACRO_MAX_LENGTH);
+    *failed = 0;
+    if (n > AM_MACRO_MAX_LENGTH)
+        return am_fail(err, AM_ERR_INTERNAL, "macro of %zu modules; at most %d", n,
+                       AM_MACRO_MAX_LENGTH);
+    uint64_t applied = 0;
+    am_status st = AM_OK;
+    for (size_t k = 0; k < n && !acc->goal; k++) {
+        am_step step;
+        applied++;
+        if ((st = s->def->apply(robot, a, mods[k], b, &step)) != AM_OK) {
+            st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
+                         s->def->header.name, s->ses->modules[mods[k]].id);
+            break;
+        }
+        if (!step.ok) {
+            *failed = 1;
+            break;
+        }
+        memcpy(a, b, s->robot_size);
+        am_search_add_step(s, robot, a, &step, acc);
+    }
+    atomic_fetch_add(&s->steps, applied);
+    return st;
+}
+
 void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
                      int failed, am_fitness_terms *t)
 {
@@ -102,11 +133,6 @@ static uint64_t api_seed(am_search *s) { return s->cfg.seed; }
 static size_t api_state_size(am_search *s) { return s->state_size; }
 static size_t api_key_size(am_search *s) { return s->key_size; }
 
-static uint32_t *stage_of(am_search *s, void *state)
-{
-    return (uint32_t *)((unsigned char *)state + s->state_size - sizeof(uint32_t));
-}
-
 static am_status api_start(am_search *s, void *state, am_error *err)
 {
     (void)err;
@@ -122,49 +148,21 @@ static am_status api_step(am_search *s, const void *state, uint32_t slot, void *
     if (slot >= s->n_slots)
         return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu", slot,
                        s->n_slots);
-    uint32_t mods[256];
-    size_t n = am_search_slot_expand(s, slot, mods, 256);
-    if (n > 256)
-        return am_fail(err, AM_ERR_INTERNAL, "macro longer than 256 modules");
-    unsigned char *a = malloc(s->state_size), *b = malloc(s->state_size);
-    if (!a || !b) {
-        free(a);
-        free(b);
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    }
+    unsigned char *a = s->work_a;
     memcpy(a, state, s->state_size);
     am_acc acc;
     memset(&acc, 0, sizeof acc);
-    acc.stage = *stage_of(s, a);
-    am_status st = AM_OK;
-    int feasible = 1;
-    for (size_t i = 0; i < n && feasible; i++) {
-        am_step step;
-        st = s->def->apply(s->robot[0], a, mods[i], b, &step);
-        if (st != AM_OK) {
-            st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
-                         s->def->header.name, s->ses->modules[mods[i]].id);
-            break;
-        }
-        atomic_fetch_add(&s->steps, 1);
-        feasible = step.ok;
-        if (feasible) {
-            memcpy(a, b, s->robot_size);
-            am_search_advance(s, s->robot[0], a, &acc);
-            if (acc.goal)
-                break;
-        }
-    }
-    if (st == AM_OK && feasible) {
+    acc.stage = *am_search_stage_of(s, a);
+    int failed = 0;
+    am_status st = am_search_apply_slot(s, s->robot[0], slot, a, s->work_b, &acc, &failed, err);
+    if (st == AM_OK && !failed) {
         memcpy(next, a, s->state_size);
-        *stage_of(s, next) = acc.stage;
+        *am_search_stage_of(s, next) = acc.stage;
         *ok = 1;
         *goal = acc.stage >= s->n_stages;
     } else {
         memcpy(next, state, s->state_size);
     }
-    free(a);
-    free(b);
     return st;
 }
 
@@ -172,16 +170,14 @@ static void api_key(am_search *s, const void *state, void *key)
 {
     size_t rk = s->key_size - sizeof(uint32_t);
     s->def->state_key(s->robot[0], state, key);
-    uint32_t stage = *stage_of(s, (void *)state);
+    uint32_t stage = *am_search_stage_of(s, (void *)state);
     memcpy((unsigned char *)key + rk, &stage, sizeof stage);
 }
 
 static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
 {
     am_session *ses = s->ses;
-    uint8_t *keep = malloc(ses->n_modules ? ses->n_modules : 1);
-    if (!keep)
-        return 0;
+    uint8_t *keep = s->work_keep;
     memcpy(keep, ses->keep, ses->n_modules);
     am_state_desc desc;
     s->def->describe(s->robot[0], state, &desc);
@@ -196,7 +192,6 @@ static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
         if (keep[first])
             out[n++] = slot;
     }
-    free(keep);
     return n;
 }
 
@@ -285,7 +280,11 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
     s->module_slot = calloc(ses->n_modules + 1, sizeof *s->module_slot);
     s->slot_macro = calloc(cfg->n_macros + 1, sizeof *s->slot_macro);
     s->start = calloc(1, s->state_size);
-    if (!s->robot || !s->slot_module || !s->module_slot || !s->slot_macro || !s->start)
+    s->work_a = calloc(1, s->state_size);
+    s->work_b = calloc(1, s->state_size);
+    s->work_keep = calloc(ses->n_modules + 1, 1);
+    if (!s->robot || !s->slot_module || !s->module_slot || !s->slot_macro || !s->start ||
+        !s->work_a || !s->work_b || !s->work_keep)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
     s->robot[0] = ses->robot;
     for (unsigned j = 1; j < s->jobs; j++) {
@@ -303,7 +302,7 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
     s->n_slots = s->n_primitive;
     for (size_t i = 0; i < cfg->n_macros; i++) {
         const am_macro *m = &cfg->macros[i];
-        int ok = m->n > 0;
+        int ok = m->n > 0 && m->n <= AM_MACRO_MAX_LENGTH;
         for (size_t k = 0; k < m->n && ok; k++)
             ok = m->module[k] < ses->n_modules && ses->keep[m->module[k]];
         if (ok)
@@ -314,7 +313,7 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
 
     memcpy(s->start, ses->start, s->robot_size);
     am_search_acc_init(s, ses->robot, ses->start, &s->start_acc);
-    *stage_of(s, s->start) = s->start_acc.stage;
+    *am_search_stage_of(s, s->start) = s->start_acc.stage;
 
     s->fitness_def = (const am_fitness_def *)ses->fitness_plugin->header;
     s->fitness_host_ctx.plugin = s->fitness_def->header.name;
@@ -348,6 +347,9 @@ void am_search_free(am_search *s)
     free(s->module_slot);
     free(s->slot_macro);
     free(s->start);
+    free(s->work_a);
+    free(s->work_b);
+    free(s->work_keep);
     free(s);
 }
 

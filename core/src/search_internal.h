@@ -45,6 +45,11 @@ struct am_search {
     am_host_ctx fitness_host_ctx;
 
     unsigned char *start; /* the start search state */
+    /* Work space of the planner's thread (step, admitted, state_after run
+     * only there, never during an evaluate call): two search states and the
+     * configuration filters' verdict. */
+    unsigned char *work_a, *work_b;
+    uint8_t *work_keep;
     am_acc start_acc;
 
     am_cache *cache;
@@ -65,6 +70,21 @@ void am_search_acc_init(const am_search *s, void *robot, const void *rs, am_acc 
 /* Account for a feasible step that led to robot state rs. */
 void am_search_add_step(const am_search *s, void *robot, const void *rs, const am_step *step,
                         am_acc *acc);
+/* Apply slot's inventory modules to robot state a (b is scratch of the same
+ * size) in order, until one is infeasible or every stage is reached; a is
+ * left as the state after the last feasible one, and acc accounts for them.
+ * *failed: a module was infeasible. Counts the robot applications in
+ * s->steps. The one loop behind evaluation, search steps and state_after.
+ * Fails only when the robot plugin does. */
+am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigned char *a,
+                               unsigned char *b, am_acc *acc, int *failed, am_error *err);
+
+/* The goal stage stored at the end of a search state. */
+static inline uint32_t *am_search_stage_of(const am_search *s, void *state)
+{
+    return (uint32_t *)((unsigned char *)state + s->state_size - sizeof(uint32_t));
+}
+
 /* The terms of a finished prefix ending in robot state rs. */
 void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
                      int failed, am_fitness_terms *t);
