@@ -31,11 +31,6 @@
 
 static am_test_result r;
 
-static void tmp_path(char *buf, size_t size, const char *name)
-{
-    snprintf(buf, size, "%s/amplan_test_lcm_%ld_%s", P_tmpdir, (long)getpid(), name);
-}
-
 #define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
 
 static char *slurp(const char *path)
@@ -257,8 +252,8 @@ static void test_file_log_matches_the_run(void **state)
 {
     (void)state;
     char log[256], url[300], planf[256];
-    tmp_path(log, sizeof log, "run.log");
-    tmp_path(planf, sizeof planf, "run.plan.yaml");
+    am_test_tmp_path(log, sizeof log, "run.log");
+    am_test_tmp_path(planf, sizeof planf, "run.plan.yaml");
     snprintf(url, sizeof url, "file://%s?mode=w", log);
     int st = RUN("-t", "tasks/ladder.yaml", "--param", "ga.generations=20", "--seed", "1",
                  "--jobs", "2", "--quiet", "--out", planf, "--lcm-url", url, "--lcm-rate", "0");
@@ -309,8 +304,8 @@ static void test_rate_limits_progress(void **state)
 {
     (void)state;
     char log[256], url[300], planf[256];
-    tmp_path(log, sizeof log, "rate.log");
-    tmp_path(planf, sizeof planf, "rate.plan.yaml");
+    am_test_tmp_path(log, sizeof log, "rate.log");
+    am_test_tmp_path(planf, sizeof planf, "rate.plan.yaml");
     snprintf(url, sizeof url, "file://%s?mode=w", log);
     int st = RUN("-t", "tasks/ladder.yaml", "--param", "ga.generations=30", "--seed", "2",
                  "--quiet", "--out", planf, "--lcm-url", url, "--lcm-rate", "20");
@@ -334,9 +329,9 @@ static void test_replay_publishes_states(void **state)
 {
     (void)state;
     char log[256], url[300], planf[256], replayf[256];
-    tmp_path(log, sizeof log, "replay.log");
-    tmp_path(planf, sizeof planf, "replay.plan.yaml");
-    tmp_path(replayf, sizeof replayf, "replay.out.yaml");
+    am_test_tmp_path(log, sizeof log, "replay.log");
+    am_test_tmp_path(planf, sizeof planf, "replay.plan.yaml");
+    am_test_tmp_path(replayf, sizeof replayf, "replay.out.yaml");
     snprintf(url, sizeof url, "file://%s?mode=w", log);
     int st = RUN("-t", "tasks/ladder.yaml", "--param", "ga.generations=10", "--quiet", "--out",
                  planf, "--no-lcm");
@@ -392,8 +387,8 @@ static void test_bad_url_warns_once(void **state)
 {
     (void)state;
     char a[256], b[256];
-    tmp_path(a, sizeof a, "bad.plan.yaml");
-    tmp_path(b, sizeof b, "nolcm.plan.yaml");
+    am_test_tmp_path(a, sizeof a, "bad.plan.yaml");
+    am_test_tmp_path(b, sizeof b, "nolcm.plan.yaml");
     int st_bad = RUN("-t", "tasks/ladder.yaml", "--param", "ga.generations=5", "--seed", "3",
                      "--quiet", "--out", a, "--lcm-url", "nosuch://x");
     char err_bad[sizeof r.err];

@@ -20,18 +20,13 @@ static am_test_result r;
 
 #define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
 
-static void tmp_path(char *buf, size_t size, const char *name)
-{
-    snprintf(buf, size, "%s/amplan_test_paper_%ld_%s", P_tmpdir, (long)getpid(), name);
-}
-
 /* Finding 2: without 005/006 no plan climbs the modified ladder, and the
  * complete search (sound filters only) proves it. */
 static void test_no_plan_without_rotation(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "norot.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "norot.plan.yaml");
     assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--planner", "bfs", "--out", out,
                          "--quiet", "--no-lcm"),
                      1);
@@ -50,7 +45,7 @@ static void test_body_step(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "step.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "step.plan.yaml");
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step6.yaml", "--planner",
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      1);
@@ -70,7 +65,7 @@ static void test_h_task_human_plan(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "human.replay.yaml");
+    am_test_tmp_path(out, sizeof out, "human.replay.yaml");
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
                          "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
                      1);

@@ -56,11 +56,6 @@ static long result_field(const char *text, const char *key)
     return strtol(at + strlen(pat), NULL, 10);
 }
 
-static void tmp_path(char *buf, size_t size, const char *name)
-{
-    snprintf(buf, size, "%s/amplan_test_%ld_%s", P_tmpdir, (long)getpid(), name);
-}
-
 /* Filled by test_ladder_seeds_and_replay for the tests after it. */
 static long ga_seed1_length = -1;
 static char learned_lib[256];
@@ -71,9 +66,9 @@ static void test_ladder_seeds_and_replay(void **state)
 {
     (void)state;
     char out[256], trace[256];
-    tmp_path(out, sizeof out, "ladder.plan.yaml");
-    tmp_path(trace, sizeof trace, "ladder.replay.yaml");
-    tmp_path(learned_lib, sizeof learned_lib, "macros.yaml");
+    am_test_tmp_path(out, sizeof out, "ladder.plan.yaml");
+    am_test_tmp_path(trace, sizeof trace, "ladder.replay.yaml");
+    am_test_tmp_path(learned_lib, sizeof learned_lib, "macros.yaml");
     unlink(learned_lib);
     for (int seed = 1; seed <= 5; seed++) {
         char s[16];
@@ -111,9 +106,9 @@ static void test_same_seed_any_jobs(void **state)
 {
     (void)state;
     char a[256], b[256], c[256];
-    tmp_path(a, sizeof a, "j1.plan.yaml");
-    tmp_path(b, sizeof b, "j2.plan.yaml");
-    tmp_path(c, sizeof c, "j1b.plan.yaml");
+    am_test_tmp_path(a, sizeof a, "j1.plan.yaml");
+    am_test_tmp_path(b, sizeof b, "j2.plan.yaml");
+    am_test_tmp_path(c, sizeof c, "j1b.plan.yaml");
     /* A short budget keeps it quick; the files need not reach the goal. */
     const char *budget = "ga.generations=150";
     int sa = RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", a, "--quiet",
@@ -138,7 +133,7 @@ static void test_bfs_no_longer_than_ga(void **state)
     (void)state;
     assert_true(ga_seed1_length > 0); /* from test_ladder_seeds_and_replay */
     char b[256];
-    tmp_path(b, sizeof b, "bfs.plan.yaml");
+    am_test_tmp_path(b, sizeof b, "bfs.plan.yaml");
     assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--out", b, "--quiet"),
                      0);
     char *tb = slurp(b);
@@ -158,8 +153,8 @@ static void test_modified_ladder_default_command(void **state)
 {
     (void)state;
     char path[256], csv[256];
-    tmp_path(path, sizeof path, "modified_ladder.plan.yaml");
-    tmp_path(csv, sizeof csv, "modified_ladder.csv");
+    am_test_tmp_path(path, sizeof path, "modified_ladder.plan.yaml");
+    am_test_tmp_path(csv, sizeof csv, "modified_ladder.csv");
     int st = RUN("-r", "libra", "-t", "tasks/modified_ladder.yaml", "--quiet", "--out", path,
                  "--progress-csv", csv);
     if (st != 0)
@@ -220,7 +215,7 @@ static void test_start_at_goal(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "at_goal.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "at_goal.plan.yaml");
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_at_goal.yaml", "--out", out,
                          "--quiet"),
                      0);
@@ -240,7 +235,7 @@ static void test_sigint_leaves_a_plan_file(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "int.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "int.plan.yaml");
     int po[2];
     assert_int_equal(pipe(po), 0);
     pid_t pid = fork();
@@ -321,7 +316,7 @@ static void test_replay_failing_plan(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "fail.replay.yaml");
+    am_test_tmp_path(out, sizeof out, "fail.replay.yaml");
     assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", PLANS "release_all.plan.yaml",
                          "--out", out),
                      1);
@@ -340,7 +335,7 @@ static void test_learn_then_use(void **state)
 {
     (void)state;
     char out[256];
-    tmp_path(out, sizeof out, "learn.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "learn.plan.yaml");
     char *text = slurp(learned_lib);
     assert_non_null(strstr(text, "format: amplan-modules/1\n"));
     assert_non_null(strstr(text, "  - id: \"M1\"\n"));

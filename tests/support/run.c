@@ -93,3 +93,8 @@ char *am_test_slurp(const char *path)
         buf[n] = '\0';
     return buf;
 }
+
+void am_test_tmp_path(char *buf, size_t size, const char *name)
+{
+    snprintf(buf, size, "%s/amplan_test_%ld_%s", P_tmpdir, (long)getpid(), name);
+}

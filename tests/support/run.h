@@ -23,6 +23,10 @@ const char *am_test_amplan(void);
  * be started. */
 int am_test_amplan_run(const char *const *args, am_test_result *r);
 
+/* A path for a scratch file called name in the temporary folder, unique to
+ * this test process, into buf (size bytes). */
+void am_test_tmp_path(char *buf, size_t size, const char *name);
+
 /* The whole of file path (at most 4 MiB), malloc'ed and NUL-terminated; NULL
  * if it cannot be read. */
 char *am_test_slurp(const char *path);
