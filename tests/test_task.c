@@ -230,6 +230,14 @@ static const bad_case bad_cases[] = {
     {"bad_two_documents.yaml", ":13:1: only one YAML document is supported"},
     {"bad_not_mapping.yaml", ":1:1: expected a mapping"},
     {"bad_world_empty.yaml", ":4:7: 'world' must not be empty"},
+    {"bad_robot_path.yaml", ":3:8: 'robot' must be a plugin name, not a path ('./evil.so'); "
+                            "tasks name plugins, and only -r on the command line takes a path"},
+    {"bad_planner_path.yaml", ":14:17: 'planner.name' must be a plugin name, not a path "
+                              "('../../tmp/ga'); tasks name plugins, and only -r on the command "
+                              "line takes a path"},
+    {"bad_filter_path.yaml", ":12:22: 'filters' must be a plugin name, not a path "
+                             "('/tmp/evil/filter.so'); tasks name plugins, and only -r on the "
+                             "command line takes a path"},
 };
 
 static void test_bad_fixture(void **state)

@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "tree.h"
 
@@ -154,7 +155,66 @@ static void library_release(am_library *lib)
     free(lib);
 }
 
-static am_status library_open(am_loader *l, const char *path, am_library **out, am_error *err)
+/* A plugin runs as the user: whoever can change its file, or a folder on the
+ * way to it, chooses that code. Refuse a file or folder writable by others
+ * than its owner, or owned by someone but root or this user. A sticky
+ * folder (like /tmp) lets others add only files of their own, which the
+ * owner check refuses, so it passes. what is "the plugin file" or "its
+ * folder DIR". */
+static am_status check_owner_only(const char *file, const char *path, const char *what,
+                                  am_error *err)
+{
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return loader_fail(err, AM_ERR_PLUGIN, file, "refused: cannot check %s: %s", what,
+                           strerror(errno));
+    if (st.st_uid != 0 && st.st_uid != geteuid())
+        return loader_fail(err, AM_ERR_PLUGIN, file,
+                           "refused: %s is owned by uid %u, neither root nor you (uid %u); a "
+                           "plugin runs as you, so only you or root may own it and its folders",
+                           what, (unsigned)st.st_uid, (unsigned)geteuid());
+    mode_t w = st.st_mode & (S_IWGRP | S_IWOTH);
+    if (w && !(S_ISDIR(st.st_mode) && (st.st_mode & S_ISVTX)))
+        return loader_fail(err, AM_ERR_PLUGIN, file,
+                           "refused: %s is writable by %s (mode %04o), and whoever can change "
+                           "it chooses the code amplan runs; make it writable by its owner "
+                           "only (chmod go-w %s)",
+                           what,
+                           w == (S_IWGRP | S_IWOTH) ? "its group and others"
+                           : w == S_IWGRP           ? "its group"
+                                                    : "others",
+                           (unsigned)(st.st_mode & 07777), path);
+    return AM_OK;
+}
+
+/* Check path and the folders from its own up to root (a search-path folder),
+ * or only its own folder when root is NULL (a path from the command line). */
+static am_status check_permissions(const char *path, const char *root, am_error *err)
+{
+    am_status st = check_owner_only(path, path, "the plugin file", err);
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    size_t stop = root ? strlen(root) : 0;
+    while (st == AM_OK) {
+        char *slash = strrchr(dir, '/');
+        if (!slash) {
+            snprintf(dir, sizeof dir, ".");
+        } else if (slash == dir) {
+            dir[1] = '\0';
+        } else {
+            *slash = '\0';
+        }
+        char what[4200];
+        snprintf(what, sizeof what, "its folder %s", dir);
+        st = check_owner_only(path, dir, what, err);
+        if (!root || strlen(dir) <= stop || !slash || slash == dir)
+            break;
+    }
+    return st;
+}
+
+static am_status library_open(am_loader *l, const char *path, const char *root, am_library **out,
+                              am_error *err)
 {
     for (am_library *lib = l->libs; lib; lib = lib->next)
         if (strcmp(lib->path, path) == 0) {
@@ -162,6 +222,10 @@ static am_status library_open(am_loader *l, const char *path, am_library **out, 
             *out = lib;
             return AM_OK;
         }
+    /* Before dlopen: opening a file runs its constructors. */
+    am_status st = check_permissions(path, root, err);
+    if (st != AM_OK)
+        return st;
     void *dl = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!dl)
         return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
@@ -444,14 +508,14 @@ static int has_suffix(const char *s, const char *suffix)
 }
 
 /* Every *.so in dir and its direct sub-folders, sorted, for a stable order. */
-typedef void (*file_fn)(void *ctx, const char *path);
+typedef void (*file_fn)(void *ctx, const char *root, const char *path);
 
 static int cmp_str(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
 }
 
-static void for_each_so(const char *dir, int depth, file_fn fn, void *ctx)
+static void for_each_so(const char *root, const char *dir, int depth, file_fn fn, void *ctx)
 {
     DIR *d = opendir(dir);
     if (!d)
@@ -473,9 +537,9 @@ static void for_each_so(const char *dir, int depth, file_fn fn, void *ctx)
         struct stat st;
         if (stat(path, &st) == 0) {
             if (S_ISREG(st.st_mode) && has_suffix(names[i], ".so"))
-                fn(ctx, path);
+                fn(ctx, root, path);
             else if (S_ISDIR(st.st_mode) && depth > 0)
-                for_each_so(path, depth - 1, fn, ctx);
+                for_each_so(root, path, depth - 1, fn, ctx);
         }
         free(names[i]);
     }
@@ -491,6 +555,7 @@ typedef struct find_ctx {
     am_status status;
     am_error *err;
     char seen[1024]; /* names of this kind, for the "no plugin" message */
+    am_error refused; /* the first file refused for its permissions */
 } find_ctx;
 
 static int find_descriptor(void *vctx, am_library *lib, uint32_t index,
@@ -520,15 +585,20 @@ static int find_descriptor(void *vctx, am_library *lib, uint32_t index,
     return 1;
 }
 
-static void find_in_file(void *vctx, const char *path)
+static void find_in_file(void *vctx, const char *root, const char *path)
 {
     find_ctx *c = vctx;
     if (c->found || c->status != AM_OK)
         return;
     am_library *lib;
     am_error ignored;
-    if (library_open(c->loader, path, &lib, &ignored) != AM_OK)
-        return; /* not loadable: --list-plugins says why; a name lookup skips it */
+    if (library_open(c->loader, path, root, &lib, &ignored) != AM_OK) {
+        /* Not loadable: --list-plugins says why; a name lookup skips it, but
+         * says so if the name is then not found, as the file may hold it. */
+        if (!c->refused.msg[0] && strncmp(ignored.msg, "refused: ", 9) == 0)
+            c->refused = ignored;
+        return;
+    }
     /* A file without an entry point cannot provide the name; skip it. */
     (void)library_walk(lib, find_descriptor, c, &ignored);
     library_release(lib);
@@ -537,9 +607,9 @@ static void find_in_file(void *vctx, const char *path)
 am_status am_loader_find(am_loader *l, am_kind kind, const char *name, am_plugin **out,
                          am_error *err)
 {
-    find_ctx c = {l, kind, name, NULL, AM_OK, err, ""};
+    find_ctx c = {l, kind, name, NULL, AM_OK, err, "", {0}};
     for (size_t i = 0; i < l->n_dirs && !c.found && c.status == AM_OK; i++)
-        for_each_so(l->dirs[i], 1, find_in_file, &c);
+        for_each_so(l->dirs[i], l->dirs[i], 1, find_in_file, &c);
     if (c.status != AM_OK)
         return c.status;
     if (!c.found) {
@@ -548,13 +618,17 @@ am_status am_loader_find(am_loader *l, am_kind kind, const char *name, am_plugin
             size_t used = strlen(dirs);
             snprintf(dirs + used, sizeof dirs - used, "%s%s", i ? ":" : "", l->dirs[i]);
         }
+        char refused[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 32] = "";
+        if (c.refused.msg[0])
+            snprintf(refused, sizeof refused, "; %s was %s", c.refused.file,
+                     c.refused.msg); /* "refused: why" */
         if (!*c.seen)
             return loader_fail(err, AM_ERR_PLUGIN, NULL,
-                               "no %s plugin named '%s' (no %s plugin found; search path: %s)",
-                               am_kind_name(kind), name, am_kind_name(kind), dirs);
+                               "no %s plugin named '%s' (no %s plugin found; search path: %s)%s",
+                               am_kind_name(kind), name, am_kind_name(kind), dirs, refused);
         return loader_fail(err, AM_ERR_PLUGIN, NULL,
-                           "no %s plugin named '%s' (found: %s; search path: %s)",
-                           am_kind_name(kind), name, c.seen, dirs);
+                           "no %s plugin named '%s' (found: %s; search path: %s)%s",
+                           am_kind_name(kind), name, c.seen, dirs, refused);
     }
     *out = c.found;
     return AM_OK;
@@ -589,7 +663,7 @@ am_status am_loader_open(am_loader *l, const char *path, am_kind kind, am_plugin
                          am_error *err)
 {
     am_library *lib;
-    am_status st = library_open(l, path, &lib, err);
+    am_status st = library_open(l, path, NULL, &lib, err);
     if (st != AM_OK)
         return st;
     open_ctx c = {kind, NULL, AM_OK, err};
@@ -630,11 +704,11 @@ static int scan_descriptor(void *vctx, am_library *lib, uint32_t index,
     return 0;
 }
 
-static void scan_file(void *vctx, const char *path)
+static void scan_file(void *vctx, const char *root, const char *path)
 {
     scan_ctx *c = vctx;
     am_library *lib;
-    if (library_open(c->loader, path, &lib, &c->err) != AM_OK) {
+    if (library_open(c->loader, path, root, &lib, &c->err) != AM_OK) {
         c->fn(c->ctx, path, NULL, &c->err);
         return;
     }
@@ -647,7 +721,7 @@ void am_loader_scan(am_loader *l, am_loader_visit_fn fn, void *ctx)
 {
     scan_ctx c = {l, fn, ctx, {0}};
     for (size_t i = 0; i < l->n_dirs; i++)
-        for_each_so(l->dirs[i], 1, scan_file, &c);
+        for_each_so(l->dirs[i], l->dirs[i], 1, scan_file, &c);
 }
 
 /* ---- parameters -------------------------------------------------------------------- */

@@ -7,6 +7,13 @@
  * the build tree (AM_BUILD_DIR: its plugins/ and robots/ folders), then the
  * installed plugin folder (AM_PLUGIN_INSTALL_DIR). A folder is searched for
  * *.so files in it and in its direct sub-folders.
+ *
+ * Permissions: before a file is opened (dlopen runs its code), the file and
+ * every folder from its own up to the search-path folder (only its own
+ * folder for an explicit path) must be owned by root or this user and
+ * writable by no one but the owner (a sticky folder such as /tmp passes).
+ * A refusal says "refused: ..." with the file or folder, its mode and the
+ * chmod that fixes it.
  */
 #ifndef AMPLAN_CORE_LOADER_H
 #define AMPLAN_CORE_LOADER_H
@@ -40,13 +47,15 @@ const char *const *am_loader_dirs(const am_loader *loader);
 
 /* Find the plugin of the given kind and name on the search path. Returns
  * AM_ERR_PLUGIN with "no KIND plugin named 'NAME' (found: a, b; search path:
- * ...)" when there is none, or the refusal of a file that does provide the
- * name but fails its checks. *out is the caller's to release. */
+ * ...)" when there is none (followed by "; FILE was refused: why" if a file
+ * was skipped for its permissions), or the refusal of a file that does
+ * provide the name but fails its checks. *out is the caller's to release. */
 am_status am_loader_find(am_loader *loader, am_kind kind, const char *name,
                          am_plugin **out, am_error *err);
 
 /* Open the file at path (an explicit path from the command line) and take its
- * first descriptor of kind. */
+ * first descriptor of kind. Refuses (AM_ERR_PLUGIN, "refused: ...") a file
+ * or folder others may write, as above. */
 am_status am_loader_open(am_loader *loader, const char *path, am_kind kind,
                          am_plugin **out, am_error *err);
 

@@ -4,6 +4,7 @@
 #include "task.h"
 
 #include <assert.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -57,6 +58,21 @@ static am_status optional(const am_node *map, const char *path, const char *key,
     return AM_OK;
 }
 
+/* Tasks name plugins, never files: a path in a task would let whoever wrote
+ * the task choose the code that runs. Only -r on the command line takes a
+ * path (DESIGN.md, "Names are names"). */
+static am_status plugin_name(const am_node *n, const char *key, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    const char *name = t->text(n);
+    if (strchr(name, '/'))
+        return t->fail(n, err,
+                       "'%s' must be a plugin name, not a path ('%s'); tasks name plugins, "
+                       "and only -r on the command line takes a path",
+                       key, name);
+    return AM_OK;
+}
+
 /* planner: and fitness: name a plugin; the other keys are its parameters. */
 static am_status plugin_section(const am_node *root, const char *key, const char **name,
                                 const am_node **node, am_error *err)
@@ -70,6 +86,10 @@ static am_status plugin_section(const am_node *root, const char *key, const char
         return t->fail(*node, err, "missing required key '%s.name'", key);
     if (t->type(n) != AM_NODE_SCALAR || !t->text(n)[0])
         return t->fail(n, err, "'%s.name' must be a non-empty scalar", key);
+    char what[32];
+    snprintf(what, sizeof what, "%s.name", key);
+    if ((st = plugin_name(n, what, err)) != AM_OK)
+        return st;
     *name = t->text(n);
     return AM_OK;
 }
@@ -99,6 +119,8 @@ static am_status read_filters(am_task *task, const am_node *root, am_error *err)
         }
         if (t->type(name) != AM_NODE_SCALAR || !t->text(name)[0])
             return t->fail(name, err, "a filter is a name or a map with 'name' and parameters");
+        if ((st = plugin_name(name, "filters", err)) != AM_OK)
+            return st;
         task->filter[i] = t->text(name);
         task->filter_name_node[i] = name;
     }
@@ -179,7 +201,8 @@ static am_status check(am_task *task, am_error *err)
         return st;
     if (n)
         task->description = t->text(n);
-    if ((st = required_scalar(root, "robot", &task->robot_node, &task->robot, err)) != AM_OK)
+    if ((st = required_scalar(root, "robot", &task->robot_node, &task->robot, err)) != AM_OK ||
+        (st = plugin_name(task->robot_node, "robot", err)) != AM_OK)
         return st;
 
     static const char *const parts[] = {"world", "start", "goal"};
