@@ -1,12 +1,12 @@
 /* Macro-module libraries: loading, finding repeated sequences, learning. */
 #include "macros.h"
 
-#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "plan_file.h"
 #include "tree.h"
 
@@ -314,27 +314,11 @@ am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t
     free(old);
     am_doc_free(doc);
 
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 32);
-    FILE *f = NULL;
-    if (tmp) {
-        snprintf(tmp, len + 32, "%s.tmp.%ld", path, (long)getpid());
-        f = fopen(tmp, "w");
+    am_atomic_file af;
+    if ((st = am_atomic_open(&af, path, "the module library", err)) == AM_OK) {
+        write_lib(af.f, ses->robot_def->header.name, all, total);
+        st = am_atomic_commit(&af, err);
     }
-    if (!f) {
-        st = am_fail(err, AM_ERR_IO, "%s: cannot write the module library: %s", path,
-                     strerror(errno));
-    } else {
-        write_lib(f, ses->robot_def->header.name, all, total);
-        int bad = ferror(f);
-        bad |= fclose(f) != 0;
-        if (bad || rename(tmp, path) != 0) {
-            st = am_fail(err, AM_ERR_IO, "%s: cannot write the module library: %s", path,
-                         strerror(errno));
-            unlink(tmp);
-        }
-    }
-    free(tmp);
     free(all);
     return st;
 }

@@ -1,12 +1,11 @@
 /* Writing and reading plan files (amplan-plan/1). */
 #include "plan_file.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
+#include "atomic_file.h"
 #include "tree.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -231,30 +230,12 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
                         const am_plan_meta *meta, const am_trace *t, am_error *err)
 {
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 32);
-    if (!tmp)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    snprintf(tmp, len + 32, "%s.tmp.%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        am_status st = am_fail(err, AM_ERR_IO, "%s: cannot write the plan file: %s", path,
-                               strerror(errno));
-        free(tmp);
+    am_atomic_file af;
+    am_status st = am_atomic_open(&af, path, "the plan file", err);
+    if (st != AM_OK)
         return st;
-    }
-    write_body(f, ses, s, meta, t);
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        am_status st = am_fail(err, AM_ERR_IO, "%s: cannot write the plan file: %s", path,
-                               strerror(errno));
-        unlink(tmp);
-        free(tmp);
-        return st;
-    }
-    free(tmp);
-    return AM_OK;
+    write_body(af.f, ses, s, meta, t);
+    return am_atomic_commit(&af, err);
 }
 
 /* ---- reading ------------------------------------------------------------------ */

@@ -2,6 +2,7 @@
 #include "run.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -62,22 +63,62 @@ int am_test_run(const char *const *argv, const char *plugin_path, am_test_result
     }
     r->out[no] = r->err[ne] = '\0';
     close(po[0]), close(pe[0]);
-    int ws;
-    while (waitpid(pid, &ws, 0) < 0)
-        if (errno != EINTR)
-            return -1;
-    r->status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
-    return 0;
+    r->status = am_test_wait((int)pid);
+    return r->status < 0 ? -1 : 0;
+}
+
+/* argv for the amplan under test: its path, then args. */
+static void amplan_argv(const char *const *args, const char *argv[32])
+{
+    size_t n = 0;
+    argv[n++] = am_test_amplan();
+    for (size_t i = 0; args[i] && n < 31; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
 }
 
 int am_test_amplan_run(const char *const *args, am_test_result *r)
 {
-    const char *argv[32] = {am_test_amplan()};
-    size_t n = 1;
-    for (size_t i = 0; args[i] && n < 31; i++)
-        argv[n++] = args[i];
-    argv[n] = NULL;
+    const char *argv[32];
+    amplan_argv(args, argv);
     return am_test_run(argv, NULL, r) == 0 ? r->status : -1;
+}
+
+int am_test_amplan_spawn(const char *const *args)
+{
+    const char *argv[32];
+    amplan_argv(args, argv);
+    pid_t pid = fork();
+    if (pid != 0)
+        return (int)pid;
+    int null = open("/dev/null", O_RDWR);
+    if (null < 0 || dup2(null, 0) < 0 || dup2(null, 1) < 0 || dup2(null, 2) < 0 ||
+        chdir(AM_SRC_DIR) != 0)
+        _exit(126);
+    unsetenv("AMPLAN_PLUGIN_PATH");
+    execv(argv[0], (char *const *)argv);
+    _exit(127);
+}
+
+int am_test_wait(int pid)
+{
+    int ws;
+    while (waitpid((pid_t)pid, &ws, 0) < 0)
+        if (errno != EINTR)
+            return -1;
+    return WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+}
+
+char *am_test_plan_body(const char *path)
+{
+    char *text = am_test_slurp(path);
+    char *run = text ? strstr(text, "\n# What measures the machine") : NULL;
+    if (!run) {
+        free(text);
+        return NULL;
+    }
+    run[1] = '\0';
+    return text;
 }
 
 char *am_test_slurp(const char *path)

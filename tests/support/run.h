@@ -23,6 +23,19 @@ const char *am_test_amplan(void);
  * be started. */
 int am_test_amplan_run(const char *const *args, am_test_result *r);
 
+/* Start the amplan under test with the NULL-terminated args (at most 30),
+ * as am_test_amplan_run does, without waiting; its output goes to
+ * /dev/null. Returns its pid, or -1. */
+int am_test_amplan_spawn(const char *const *args);
+
+/* Wait for child pid; returns its exit status, or 128 + signal, or -1. */
+int am_test_wait(int pid);
+
+/* A plan file without its `run:` section (what measures the machine), for
+ * byte-for-byte comparisons; malloc'ed, NULL if it cannot be read or has no
+ * `run:` section. */
+char *am_test_plan_body(const char *path);
+
 /* A path for a scratch file called name in the temporary folder, unique to
  * this test process, into buf (size bytes). */
 void am_test_tmp_path(char *buf, size_t size, const char *name);
