@@ -104,7 +104,9 @@ void am_cli_help(FILE *f)
           "Plugin search path: $AMPLAN_PLUGIN_PATH, then the build tree, then the\n"
           "installed plugin folder.\n"
           "Exit status: 0 a plan reaching the goal; 1 no such plan within the budget;\n"
-          "2 usage or input error; 3 plugin error.\n",
+          "2 usage or input error; 3 plugin error; 130 (SIGINT) or 143 (SIGTERM):\n"
+          "stopped by that signal, the best plan so far written (a second signal\n"
+          "ends amplan at once).\n",
           f);
 }
 

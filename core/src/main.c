@@ -10,20 +10,20 @@
 #include "tree.h"
 
 /* The one mutable global: a signal handler can only talk through one. The
- * search polls it and stops with its best plan, which is then written. */
+ * search polls it and stops with its best plan, which is then written; it
+ * holds the signal's number. */
 static volatile sig_atomic_t stop_requested;
 
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
+static void on_signal(int sig) { stop_requested = sig; }
 
+/* SIGINT and SIGTERM stop the search; a second one ends amplan at once
+ * (SA_RESETHAND), which the atomic outputs make safe. */
 static void catch_signals(void)
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESETHAND;
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
@@ -86,6 +86,13 @@ int main(int argc, char **argv)
     }
     am_session_close(&s);
     fflush(stdout); /* the plan table first, then the verdict on stderr */
+    /* Stopped by a signal with the best plan written: the shell's status
+     * for that signal, 130 for SIGINT and 143 for SIGTERM. */
+    if (stop_requested && (st == AM_OK || st == AM_NO_PLAN)) {
+        fprintf(stderr, "amplan: stopped by %s; %s\n", stop_requested == SIGINT ? "SIGINT" : "SIGTERM",
+                st == AM_OK ? "the best plan so far reaches the goal" : err.msg);
+        return 128 + stop_requested;
+    }
     if (st == AM_NO_PLAN) {
         fprintf(stderr, "amplan: %s\n", err.msg);
         return exit_code(st);

@@ -230,6 +230,9 @@ static void api_report(am_search *s, const am_progress_report *r)
                 (unsigned long long)r->generation,
                 (unsigned long long)am_search_evaluations(s), r->best, r->mean, r->worst,
                 r->best_length, r->best_eval.reached ? 1 : 0);
+    /* A row at a time, so a watcher (or a test) sees the run's progress. */
+    if (s->cfg.progress_csv)
+        fflush(s->cfg.progress_csv);
 }
 
 static int api_should_stop(am_search *s)
