@@ -45,6 +45,13 @@ struct am_search {
     double best[W_MAX_CALLS];
     int best_reached[W_MAX_CALLS];
     uint64_t hash; /* over every plan evaluated, in order */
+    /* checkpoints: save once at generation ckpt_at (0: never), into saved;
+     * resume from resume[0..resume_size) if set */
+    uint64_t ckpt_at, saved_at;
+    unsigned char *saved;
+    size_t saved_size;
+    const void *resume;
+    size_t resume_size;
 };
 
 /* One module applied; 0 if infeasible (out of bounds, +2 from an odd position). */
@@ -209,10 +216,35 @@ static am_status m_state_after(am_search *s, const uint32_t *plan, size_t len, v
     return AM_OK;
 }
 
+static int m_checkpoint_due(am_search *s, uint64_t generation)
+{
+    return s->ckpt_at && generation == s->ckpt_at;
+}
+
+static am_status m_checkpoint(am_search *s, uint64_t generation, const void *blob, size_t size,
+                              am_error *err)
+{
+    (void)err;
+    free(s->saved);
+    s->saved = malloc(size);
+    assert_non_null(s->saved);
+    memcpy(s->saved, blob, size);
+    s->saved_size = size;
+    s->saved_at = generation;
+    return AM_OK;
+}
+
+static const void *m_resume_blob(am_search *s, size_t *size)
+{
+    *size = s->resume_size;
+    return s->resume;
+}
+
 static const am_search_api mock_api = {
     sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
     m_state_size,          m_key_size,  m_start,       m_step,        m_key,
     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
+    m_checkpoint_due,      m_checkpoint, m_resume_blob,
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
@@ -306,6 +338,7 @@ static void test_descriptor(void **state)
     assert_int_equal(h->kind, AM_KIND_PLANNER);
     assert_string_equal(h->name, "ga");
     assert_int_equal(h->size, sizeof(am_planner_def));
+    assert_int_equal(((const am_planner_def *)h)->caps, AM_PLANNER_CHECKPOINTS);
     static const char *const names[] = {"population", "generations", "evaluations",
                                         "max_length", "init_length", "init_tries",
                                         "elite",      "mutation",    "window",
@@ -851,6 +884,56 @@ static void test_evaluation_budget(void **state)
     free(s);
 }
 
+/* A run resumed from the blob it saved at generation 6 goes on exactly as
+ * the uninterrupted run: the same reports after 6, the same plan. A blob
+ * cut short or of another planner is refused. */
+static void test_checkpoint_resume(void **state)
+{
+    (void)state;
+    ga_setup g;
+    setup_defaults(&g);
+    set_param(&g, "population", 20);
+    set_param(&g, "patience", 30);
+    am_search *a = mock_new(11, 17);
+    a->ckpt_at = 6;
+    ga_result ra;
+    run_ga(&g, a, &ra);
+    assert_int_equal(ra.st, AM_OK);
+    assert_int_equal(a->saved_at, 6);
+    assert_true(a->reports > 6);
+
+    am_search *b = mock_new(11, 17);
+    b->resume = a->saved;
+    b->resume_size = a->saved_size;
+    ga_result rb;
+    run_ga(&g, b, &rb);
+    assert_int_equal(rb.st, AM_OK);
+    assert_int_equal(rb.len, ra.len);
+    assert_memory_equal(rb.plan, ra.plan, ra.len * sizeof ra.plan[0]);
+    assert_int_equal(b->reports, a->reports - 6);
+    for (size_t i = 0; i < b->reports; i++) {
+        assert_int_equal(b->gen[i], a->gen[i + 6]);
+        assert_true(b->best[i] == a->best[i + 6]);
+    }
+
+    am_search *c = mock_new(11, 17);
+    c->resume = a->saved;
+    c->resume_size = a->saved_size - 1;
+    ga_result rc;
+    run_ga(&g, c, &rc);
+    assert_int_equal(rc.st, AM_ERR_INPUT);
+    assert_non_null(strstr(rc.err.msg, "planner ga: the checkpoint's population is damaged"));
+    a->saved[0] ^= 1;
+    c->resume_size = a->saved_size;
+    run_ga(&g, c, &rc);
+    assert_int_equal(rc.st, AM_ERR_INPUT);
+    assert_non_null(strstr(rc.err.msg, "was not saved by this planner ga"));
+    free(a->saved);
+    free(a);
+    free(b);
+    free(c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -865,6 +948,7 @@ int main(void)
         cmocka_unit_test(test_initial_plans),
         cmocka_unit_test(test_same_seed_same_plan),
         cmocka_unit_test(test_solves_walker),
+        cmocka_unit_test(test_checkpoint_resume),
         cmocka_unit_test(test_should_stop),
         cmocka_unit_test(test_one_evaluate_per_generation),
         cmocka_unit_test(test_evaluation_budget),

@@ -29,7 +29,10 @@ enum {
     OPT_LEARN,
     OPT_MODULES,
     OPT_PLANNER,
-    OPT_PROGRESS_CSV
+    OPT_PROGRESS_CSV,
+    OPT_CHECKPOINT,
+    OPT_CHECKPOINT_EVERY,
+    OPT_RESUME
 };
 
 static const struct option long_options[] = {
@@ -56,6 +59,9 @@ static const struct option long_options[] = {
     {"modules", required_argument, NULL, OPT_MODULES},
     {"planner", required_argument, NULL, OPT_PLANNER},
     {"progress-csv", required_argument, NULL, OPT_PROGRESS_CSV},
+    {"checkpoint", required_argument, NULL, OPT_CHECKPOINT},
+    {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
+    {"resume", required_argument, NULL, OPT_RESUME},
     {NULL, 0, NULL, 0},
 };
 
@@ -83,6 +89,12 @@ void am_cli_help(FILE *f)
           "                        simulation and compare joint torques\n"
           "      --progress-csv FILE  write each generation's best, mean and worst\n"
           "                        fitness as CSV (default: none)\n"
+          "      --checkpoint FILE  save the planner's state to FILE every\n"
+          "                        --checkpoint-every generations (default: none)\n"
+          "      --checkpoint-every K  generations between checkpoints (default: 10)\n"
+          "      --resume FILE     continue the run saved in checkpoint FILE; the plan\n"
+          "                        is the one the uninterrupted run finds (same task,\n"
+          "                        plugins, parameters and seed, or it is refused)\n"
           "      --learn FILE      append the found plan's repeated sequences to the\n"
           "                        macro-module library FILE (created if missing)\n"
           "      --modules FILE    add the macro modules of library FILE to the\n"
@@ -128,6 +140,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     memset(o, 0, sizeof *o);
     o->seed = -1;
     o->lcm_rate = 10.0;
+    o->checkpoint_every = 10;
     optind = 1;
     opterr = 0;
     for (;;) {
@@ -193,6 +206,12 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         case OPT_PLANNER: o->planner = optarg; break;
         case OPT_PROGRESS_CSV: o->progress_csv = optarg; break;
         case OPT_LEARN: o->learn = optarg; break;
+        case OPT_CHECKPOINT: o->checkpoint = optarg; break;
+        case OPT_CHECKPOINT_EVERY:
+            st = parse_long("--checkpoint-every", optarg, 1, 1000000000L, &v, err);
+            o->checkpoint_every = v;
+            break;
+        case OPT_RESUME: o->resume = optarg; break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
                 return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
@@ -213,6 +232,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
     if (o->dynamic && !o->replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
+    if ((o->checkpoint || o->resume) && o->replay)
+        return am_fail(err, AM_ERR_INPUT, "--checkpoint and --resume go with a search, not --replay");
     if (o->learn && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;

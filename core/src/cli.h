@@ -30,6 +30,9 @@ typedef struct am_options {
     int dynamic;             /* --dynamic (with --replay) */
     const char *learn;       /* --learn FILE */
     const char *progress_csv; /* --progress-csv FILE */
+    const char *checkpoint;  /* --checkpoint FILE */
+    long checkpoint_every;   /* --checkpoint-every K generations; default 10 */
+    const char *resume;      /* --resume FILE */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

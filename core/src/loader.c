@@ -11,6 +11,7 @@
 #include <dlfcn.h>
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -75,9 +76,15 @@ size_t am_kind_min_size(am_kind kind)
     case AM_KIND_SIM: return sizeof(am_sim_def);
     case AM_KIND_FILTER: return sizeof(am_filter_def);
     case AM_KIND_FITNESS: return sizeof(am_fitness_def);
-    case AM_KIND_PLANNER: return sizeof(am_planner_def);
+    case AM_KIND_PLANNER: return offsetof(am_planner_def, caps); /* caps came in 1.1 */
     }
     return 0;
+}
+
+uint32_t am_planner_caps(const am_plugin *p)
+{
+    const am_planner_def *d = (const am_planner_def *)p->header;
+    return d->header.size >= offsetof(am_planner_def, caps) + sizeof d->caps ? d->caps : 0;
 }
 
 static int add_dir(am_loader *l, const char *dir)

@@ -70,6 +70,9 @@ void am_loader_scan(am_loader *loader, am_loader_visit_fn fn, void *ctx);
 am_plugin *am_plugin_retain(am_plugin *p);
 void am_plugin_release(am_plugin *p); /* NULL is a no-op */
 
+/* A planner plugin's AM_PLANNER_* caps (0 for an ABI 1.0 descriptor). */
+uint32_t am_planner_caps(const am_plugin *planner);
+
 /* The kind's name ("robot", ...) and the minimum descriptor size the ABI
  * needs for it (0 for an unknown kind). */
 const char *am_kind_name(am_kind kind);

@@ -33,7 +33,7 @@ static void num(FILE *f, double v)
     fprintf(f, "%.9g", v);
 }
 
-static void params(FILE *f, const am_plugin *p)
+void am_plan_write_params(FILE *f, const am_plugin *p)
 {
     const am_plugin_header *h = p->header;
     fprintf(f, "{name: ");
@@ -119,28 +119,28 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
         fputc('\n', f);
     } else {
         fprintf(f, "planner: ");
-        params(f, ses->planner_plugin);
+        am_plan_write_params(f, ses->planner_plugin);
         fprintf(f, "\nseed: %llu\n", (unsigned long long)m->seed);
     }
     if (ses->fitness_plugin) {
         fprintf(f, "fitness: ");
-        params(f, ses->fitness_plugin);
+        am_plan_write_params(f, ses->fitness_plugin);
         fputc('\n', f);
     }
     fprintf(f, "filters: [");
     for (size_t i = 0; i < ses->n_filters; i++) {
         if (i)
             fputs(", ", f);
-        params(f, ses->filter_plugin[i]);
+        am_plan_write_params(f, ses->filter_plugin[i]);
     }
     fprintf(f, "]\n");
     if (ses->sim_plugin) {
         fprintf(f, "sim: ");
-        params(f, ses->sim_plugin);
+        am_plan_write_params(f, ses->sim_plugin);
         fputc('\n', f);
     }
     fprintf(f, "robot_params: ");
-    params(f, ses->robot_plugin);
+    am_plan_write_params(f, ses->robot_plugin);
     fprintf(f, "\nunits: {length: m, angle: deg, torque: N*m, power: W}\n");
 
     const am_trace_step *last = t->n ? &t->step[t->n - 1] : NULL;

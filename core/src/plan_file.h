@@ -46,6 +46,10 @@ typedef struct am_plan_in {
 am_status am_plan_read(const char *path, const am_session *ses, am_plan_in *out, am_error *err);
 void am_plan_in_free(am_plan_in *p);
 
+/* Write plugin p's name and parameter values as a YAML flow map, as the
+ * plan file records them: {name: "ga", population: 100, ...}. */
+void am_plan_write_params(FILE *f, const am_plugin *p);
+
 /* Write a YAML double-quoted scalar. */
 void am_yaml_quote(FILE *f, const char *s);
 

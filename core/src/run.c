@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include "broadcast.h"
+#include "checkpoint.h"
+#include "loader.h"
 #include "macros.h"
 #include "plan_file.h"
 #include "search.h"
@@ -157,6 +159,28 @@ static void close_broadcast(am_broadcast *b)
     am_broadcast_free(b);
 }
 
+/* --checkpoint and --resume: the run's identity, and the checkpoint read
+ * back and checked against it, into cfg. */
+static am_status setup_checkpoints(const am_session *ses, const am_options *o,
+                                   am_search_config *cfg, char **identity, am_checkpoint *resume,
+                                   am_error *err)
+{
+    if (!o->checkpoint && !o->resume)
+        return AM_OK;
+    const char *planner = ses->planner_plugin->header->name;
+    if (!(am_planner_caps(ses->planner_plugin) & AM_PLANNER_CHECKPOINTS))
+        return am_fail(err, AM_ERR_INPUT, "%s: planner '%s' cannot save or resume checkpoints",
+                       o->resume ? "--resume" : "--checkpoint", planner);
+    am_status st = am_checkpoint_identity(ses, cfg->seed, o->libraries, o->n_libraries,
+                                          identity, err);
+    if (st == AM_OK && o->resume && (st = am_checkpoint_read(o->resume, *identity, resume, err)) == AM_OK)
+        cfg->resume = resume;
+    cfg->checkpoint_path = o->checkpoint;
+    cfg->checkpoint_every = (uint64_t)o->checkpoint_every;
+    cfg->checkpoint_identity = *identity;
+    return st;
+}
+
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
@@ -196,7 +220,10 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     void *planner = NULL;
     am_trace t = {0};
     const am_planner_def *pd = (const am_planner_def *)ses->planner_plugin->header;
-    if ((st = am_search_new(ses, &cfg, &s, &dropped, err)) != AM_OK)
+    char *identity = NULL;
+    am_checkpoint resume = {0};
+    if ((st = setup_checkpoints(ses, o, &cfg, &identity, &resume, err)) != AM_OK ||
+        (st = am_search_new(ses, &cfg, &s, &dropped, err)) != AM_OK)
         goto out;
     if (bc)
         am_broadcast_bind(bc, ses, s, pd->header.name);
@@ -210,6 +237,9 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     fprintf(f, "planner %s, fitness %s, seed %llu, %u evaluation thread%s\n",
             pd->header.name, ses->fitness_plugin->header->name, (unsigned long long)cfg.seed,
             cfg.jobs, cfg.jobs == 1 ? "" : "s");
+    if (cfg.resume)
+        fprintf(f, "resuming %s from generation %llu\n", o->resume,
+                (unsigned long long)resume.counters.generation);
     fflush(f);
     am_broadcast_start(bc, cfg.seed, cfg.jobs, lib.n - dropped);
 
@@ -321,6 +351,8 @@ out:
     free(mods);
     free(slot_of);
     am_search_free(s);
+    free(identity);
+    am_checkpoint_free(&resume);
     am_macro_lib_free(&lib);
     close_broadcast(bc);
     if (cfg.progress_csv && fclose(cfg.progress_csv) != 0 && st == AM_OK)

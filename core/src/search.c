@@ -246,11 +246,45 @@ static int api_should_stop(am_search *s)
 
 static uint64_t api_evaluations(am_search *s) { return am_search_evaluations(s); }
 
+/* ---- checkpoints (checkpoint.h) ---- */
+
+static int api_checkpoint_due(am_search *s, uint64_t generation)
+{
+    return s->cfg.checkpoint_path && s->cfg.checkpoint_every &&
+           generation % s->cfg.checkpoint_every == 0;
+}
+
+static am_status api_checkpoint(am_search *s, uint64_t generation, const void *blob, size_t size,
+                                am_error *err)
+{
+    (void)err;
+    if (!s->cfg.checkpoint_path)
+        return AM_OK;
+    am_checkpoint_counters c = {generation, am_search_evaluations(s), s->generations,
+                                s->goal_generation, s->goal_evaluations};
+    am_error werr = {0};
+    /* A checkpoint helps a run; failing to write one must not end it. */
+    if (am_checkpoint_write(s->cfg.checkpoint_path, s->cfg.checkpoint_identity, &c, blob, size,
+                            &werr) != AM_OK &&
+        !s->checkpoint_warned) {
+        fprintf(stderr, "%samplan: warning: %s; the run goes on\n",
+                s->cfg.show_progress ? "\n" : "", werr.msg);
+        s->checkpoint_warned = 1;
+    }
+    return AM_OK;
+}
+
+static const void *api_resume_blob(am_search *s, size_t *size)
+{
+    *size = s->cfg.resume ? s->cfg.resume->size : 0;
+    return s->cfg.resume ? s->cfg.resume->blob : NULL;
+}
+
 static const am_search_api table = {
     sizeof(am_search_api), api_n_modules, api_module_info, api_seed, am_search_evaluate,
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
-    am_search_state_after,
+    am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
 };
 
 const am_search_api *am_search_table(void) { return &table; }
@@ -270,6 +304,14 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
     clock_gettime(CLOCK_MONOTONIC, &s->t0);
     s->ses = ses;
     s->cfg = *cfg;
+    /* A resumed run counts on from where its checkpoint was taken, so its
+     * plan file says what an uninterrupted run's says. */
+    if (cfg->resume) {
+        atomic_store(&s->evaluations, cfg->resume->counters.evaluations);
+        s->generations = cfg->resume->counters.generations;
+        s->goal_generation = cfg->resume->counters.goal_generation;
+        s->goal_evaluations = cfg->resume->counters.goal_evaluations;
+    }
     s->def = ses->robot_def;
     s->jobs = cfg->jobs ? cfg->jobs : 1;
     s->robot_size = s->def->state_size(ses->robot);

@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <stdio.h>
 
+#include "checkpoint.h"
 #include "session.h"
 
 /* A macro module: a named sequence of inventory modules. */
@@ -39,6 +40,14 @@ typedef struct am_search_config {
     /* If set, one CSV row per progress report (generation, evaluations,
      * best, mean, worst, best_length, best_reached); borrowed. */
     FILE *progress_csv;
+    /* --checkpoint: the file, every how many generations, and the run's
+     * identity lines (am_checkpoint_identity); path NULL: none. Borrowed. */
+    const char *checkpoint_path;
+    uint64_t checkpoint_every;
+    const char *checkpoint_identity;
+    /* --resume: the checkpoint read back (its counters are restored by
+     * am_search_new; the planner gets its blob), or NULL. Borrowed. */
+    const am_checkpoint *resume;
 } am_search_config;
 
 /* Build a search on an open session whose planner and fitness plugins are

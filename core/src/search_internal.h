@@ -60,6 +60,7 @@ struct am_search {
     uint64_t generations;
     uint64_t goal_generation, goal_evaluations; /* first report reaching the goal; 0: none */
     int interrupted, timed_out;
+    int checkpoint_warned; /* said once that a checkpoint could not be written */
     double last_print;
 };
 

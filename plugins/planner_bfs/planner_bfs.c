@@ -337,6 +337,7 @@ static const am_planner_def bfs_def = {
     bfs_create,
     bfs_destroy,
     bfs_run_search,
+    0, /* caps: a breadth-first frontier is not saved */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -8,11 +8,13 @@
 #include <inttypes.h>
 #include <stdarg.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "ga_blob.h"
 #include "ga_ops.h"
 #include "ga_rng.h"
 
@@ -502,6 +504,116 @@ static void ga_write_plan(const ga_work *w, uint32_t *plan, size_t cap, size_t *
     *length = n;
 }
 
+/* ---- checkpoints ----------------------------------------------------------
+ * The state between two generations: the population about to be evaluated
+ * (from its first not-yet-evaluated plan on), the random-number state, the
+ * counters and the best plan. Binary, for the same build of amplan: the
+ * magic and sizeof(am_eval) refuse anything else. */
+
+#define GA_BLOB_MAGIC "amplan-ga/1"
+
+typedef struct ga_counters {
+    uint64_t gen, stale, from;
+} ga_counters;
+
+static void ga_put_u64(ga_blob *b, uint64_t v) { ga_blob_put(b, &v, sizeof v); }
+
+static uint64_t ga_get_u64(ga_cursor *c)
+{
+    uint64_t v;
+    ga_cursor_get(c, &v, sizeof v);
+    return v;
+}
+
+static void ga_put_plan(ga_blob *b, const uint32_t *m, size_t len, const am_eval *e)
+{
+    ga_put_u64(b, len);
+    ga_blob_put(b, e, sizeof *e);
+    ga_blob_put(b, m, len * sizeof *m);
+}
+
+/* A plan from the blob: its length and modules must fit this run. */
+static int ga_get_plan(ga_cursor *c, const ga_work *w, uint32_t *m, size_t *len, am_eval *e)
+{
+    uint64_t n = ga_get_u64(c);
+    ga_cursor_get(c, e, sizeof *e);
+    if (c->failed || n > w->max_len)
+        return 0;
+    ga_cursor_get(c, m, (size_t)n * sizeof *m);
+    for (uint64_t i = 0; i < n; i++)
+        if (m[i] >= w->n_modules)
+            return 0;
+    *len = (size_t)n;
+    return !c->failed;
+}
+
+static am_status ga_save(const ga_work *w, const ga_rng *rng, const ga_counters *k,
+                         const am_search_api *api, am_search *s, am_error *err)
+{
+    ga_blob b = {0};
+    uint32_t eval_size = sizeof(am_eval);
+    ga_blob_put(&b, GA_BLOB_MAGIC, sizeof GA_BLOB_MAGIC);
+    ga_blob_put(&b, &eval_size, sizeof eval_size);
+    ga_put_u64(&b, w->pop_n);
+    ga_put_u64(&b, w->max_len);
+    ga_put_u64(&b, w->n_modules);
+    ga_put_u64(&b, k->gen);
+    ga_put_u64(&b, k->stale);
+    ga_put_u64(&b, k->from);
+    ga_blob_put(&b, rng->s, sizeof rng->s);
+    ga_put_u64(&b, (uint64_t)w->has_best);
+    ga_put_plan(&b, w->best, w->has_best ? w->best_len : 0, &w->best_eval);
+    for (size_t i = 0; i < w->pop_n; i++)
+        ga_put_plan(&b, w->pop[i].m, w->pop[i].len, &w->pop[i].eval);
+    am_status st = b.failed ? ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory")
+                            : api->checkpoint(s, k->gen, b.data, b.size, err);
+    free(b.data);
+    return st;
+}
+
+static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void *data,
+                            size_t size, am_error *err)
+{
+    ga_cursor c = {data, size, 0};
+    char magic[sizeof GA_BLOB_MAGIC];
+    uint32_t eval_size;
+    ga_cursor_get(&c, magic, sizeof magic);
+    ga_cursor_get(&c, &eval_size, sizeof eval_size);
+    if (c.failed || memcmp(magic, GA_BLOB_MAGIC, sizeof magic) != 0 ||
+        eval_size != sizeof(am_eval))
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: the checkpoint was not saved by this planner ga (another "
+                       "version or build)");
+    uint64_t pop_n = ga_get_u64(&c), max_len = ga_get_u64(&c), n_modules = ga_get_u64(&c);
+    if (c.failed || pop_n != w->pop_n || max_len != w->max_len || n_modules != w->n_modules)
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: the checkpoint holds %llu plans of at most %llu of %llu "
+                       "modules; this run has %zu of at most %zu of %zu",
+                       (unsigned long long)pop_n, (unsigned long long)max_len,
+                       (unsigned long long)n_modules, w->pop_n, w->max_len, w->n_modules);
+    k->gen = ga_get_u64(&c);
+    k->stale = ga_get_u64(&c);
+    k->from = ga_get_u64(&c);
+    ga_cursor_get(&c, rng->s, sizeof rng->s);
+    w->has_best = ga_get_u64(&c) != 0;
+    int ok = !c.failed && k->from <= w->pop_n &&
+             ga_get_plan(&c, w, w->best, &w->best_len, &w->best_eval);
+    for (size_t i = 0; ok && i < w->pop_n; i++)
+        ok = ga_get_plan(&c, w, w->pop[i].m, &w->pop[i].len, &w->pop[i].eval);
+    if (!ok || c.left != 0)
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: the checkpoint's population is damaged (a length, module "
+                       "or count out of range, or bytes missing or left over)");
+    return AM_OK;
+}
+
+/* The search API has the ABI 1.1 checkpoint functions. */
+static int ga_api_checkpoints(const am_search_api *api)
+{
+    return api->size >= offsetof(am_search_api, resume_blob) + sizeof api->resume_blob &&
+           api->checkpoint_due && api->checkpoint && api->resume_blob;
+}
+
 static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
                         size_t cap, size_t *length, am_error *err)
 {
@@ -530,6 +642,16 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     ga_stop why = GA_STOP_NONE;
     size_t built = 0;
     ga_init_buffers buf = {w.state, w.state_next, w.admitted};
+    int checkpoints = ga_api_checkpoints(api);
+    size_t blob_size = 0;
+    const void *blob = checkpoints ? api->resume_blob(s, &blob_size) : NULL;
+    ga_counters k = {0, 0, 0};
+    if (blob) {
+        /* Resumed: the population saved between two generations. */
+        if ((st = ga_restore(&w, &rng, &k, blob, blob_size, err)) != AM_OK)
+            goto out;
+        built = w.pop_n;
+    }
     for (; built < w.pop_n; built++) {
         if (built > 0 && api->should_stop(s)) {
             why = GA_STOP_SIGNAL_INIT;
@@ -541,8 +663,8 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             goto out;
     }
 
-    size_t n = built, from = 0;
-    uint64_t gen = 0, stale = 0;
+    size_t n = built, from = (size_t)k.from;
+    uint64_t gen = k.gen, stale = k.stale;
     for (;;) {
         st = ga_evaluate(&w, api, s, from, n - from, err);
         if (st != AM_OK)
@@ -574,6 +696,12 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             stale = 0;
         }
         n = w.pop_n;
+        /* Between two generations: all the next one needs is saved. */
+        if (checkpoints && api->checkpoint_due(s, gen)) {
+            ga_counters now = {gen, stale, from};
+            if ((st = ga_save(&w, &rng, &now, api, s, err)) != AM_OK)
+                goto out;
+        }
     }
     if (c->polish && w.has_best && w.best_eval.reached &&
         (st = ga_polish(&w, api, s, &gen, err)) != AM_OK)
@@ -596,6 +724,7 @@ static const am_planner_def ga_def = {
     ga_create,
     ga_destroy,
     ga_run,
+    AM_PLANNER_CHECKPOINTS,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -88,7 +88,30 @@ typedef struct am_search_api {
      * state before the first infeasible one. */
     am_status (*state_after)(am_search *s, const uint32_t *plan, size_t length, void *state,
                              int *ok, am_error *err);
+
+    /* ---- ABI 1.1: checkpoints (a planner checks size before using them) --
+     * A planner with AM_PLANNER_CHECKPOINTS in its caps asks, between two
+     * generations, whether a checkpoint is due; if so it hands the core a
+     * blob in its own format holding all it needs to continue exactly as it
+     * would have (population, random-number state, counters). The core
+     * writes it, with its own counters and what identifies the run, to the
+     * --checkpoint file. */
+    /* Nonzero when a checkpoint is due after this many generations. */
+    int (*checkpoint_due)(am_search *s, uint64_t generation);
+    /* Save blob[0..size) (borrowed for the call). A file that cannot be
+     * written is the core's warning, not the planner's failure: returns
+     * AM_OK then too; another status only on an internal error. */
+    am_status (*checkpoint)(am_search *s, uint64_t generation, const void *blob, size_t size,
+                            am_error *err);
+    /* With --resume: the blob the planner saved (borrowed until run()
+     * returns; the core has restored its own counters), else NULL. *size
+     * gets its length. The blob comes from a file: the planner checks it
+     * and fails with AM_ERR_INPUT if it does not fit this run. */
+    const void *(*resume_blob)(am_search *s, size_t *size);
 } am_search_api;
+
+/* am_planner_def.caps (ABI 1.1): what a planner can do beyond run(). */
+#define AM_PLANNER_CHECKPOINTS 1u /* saves checkpoints and resumes from them */
 
 typedef struct am_planner_def {
     am_plugin_header header; /* kind AM_KIND_PLANNER */
@@ -107,6 +130,9 @@ typedef struct am_planner_def {
      * empty. */
     am_status (*run)(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
                      size_t cap, size_t *length, am_error *err);
+
+    /* ABI 1.1; absent (an ABI 1.0 descriptor is shorter) means 0. */
+    uint32_t caps; /* AM_PLANNER_* flags */
 } am_planner_def;
 
 #ifdef __cplusplus

@@ -25,7 +25,9 @@ extern "C" {
 #endif
 
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 0
+/* Minor 1 appended checkpoints: am_search_api's checkpoint_due, checkpoint
+ * and resume_blob, and am_planner_def's caps (planner.h). */
+#define AM_ABI_MINOR 1
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))

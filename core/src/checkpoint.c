@@ -1,0 +1,265 @@
+/* Checkpoint files (checkpoint.h). */
+#include "checkpoint.h"
+
+#include <errno.h>
+#include <glib.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "atomic_file.h"
+#include "plan_file.h"
+#include "tree.h"
+
+/* The whole of path, malloc'ed, into *data and *len; -1 with errno set. */
+static int read_whole(const char *path, char **data, size_t *len)
+{
+    *data = NULL;
+    *len = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return -1;
+    size_t cap = 0;
+    for (;;) {
+        if (*len == cap) {
+            size_t ncap = cap ? 2 * cap : 65536;
+            char *grown = realloc(*data, ncap);
+            if (!grown) {
+                fclose(f);
+                free(*data);
+                *data = NULL;
+                errno = ENOMEM;
+                return -1;
+            }
+            *data = grown;
+            cap = ncap;
+        }
+        size_t got = fread(*data + *len, 1, cap - *len, f);
+        *len += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(*data);
+        *data = NULL;
+        errno = EIO;
+        return -1;
+    }
+    return 0;
+}
+
+/* SHA-256 of the files' bytes, in order, as hex into out (65 bytes). */
+static am_status hash_files(const char *const *paths, size_t n, char out[65], am_error *err)
+{
+    GChecksum *sum = g_checksum_new(G_CHECKSUM_SHA256);
+    am_status st = AM_OK;
+    for (size_t i = 0; i < n && st == AM_OK; i++) {
+        char *data;
+        size_t len;
+        if (read_whole(paths[i], &data, &len) != 0) {
+            st = am_fail(err, AM_ERR_IO, "%s: cannot read it to identify the run: %s", paths[i],
+                         strerror(errno));
+            break;
+        }
+        g_checksum_update(sum, (const guchar *)data, (gssize)len);
+        free(data);
+    }
+    snprintf(out, 65, "%s", g_checksum_get_string(sum));
+    g_checksum_free(sum);
+    return st;
+}
+
+am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
+                                 const char *const *libraries, size_t n_libraries, char **out,
+                                 am_error *err)
+{
+    *out = NULL;
+    char task_hash[65], lib_hash[65];
+    am_status st = hash_files(&ses->task->path, 1, task_hash, err);
+    if (st == AM_OK && n_libraries)
+        st = hash_files(libraries, n_libraries, lib_hash, err);
+    if (st != AM_OK)
+        return st;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    if (!f)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    fprintf(f, "task_sha256: %s\nseed: %llu\nrobot: ", task_hash, (unsigned long long)seed);
+    am_plan_write_params(f, ses->robot_plugin);
+    fputs("\nsim: ", f);
+    if (ses->sim_plugin)
+        am_plan_write_params(f, ses->sim_plugin);
+    else
+        fputc('~', f);
+    fputs("\nfilters: [", f);
+    for (size_t i = 0; i < ses->n_filters; i++) {
+        fputs(i ? ", " : "", f);
+        am_plan_write_params(f, ses->filter_plugin[i]);
+    }
+    fputs("]\nplanner: ", f);
+    am_plan_write_params(f, ses->planner_plugin);
+    fputs("\nfitness: ", f);
+    am_plan_write_params(f, ses->fitness_plugin);
+    fprintf(f, "\nmodules_sha256: %s\n", n_libraries ? lib_hash : "~");
+    if (fclose(f) != 0) {
+        free(text);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    *out = text;
+    return AM_OK;
+}
+
+static const char *const counter_keys[] = {"generation", "evaluations", "generations",
+                                           "goal_generation", "goal_evaluations"};
+
+static uint64_t *counter_field(am_checkpoint_counters *c, size_t i)
+{
+    uint64_t *fields[] = {&c->generation, &c->evaluations, &c->generations,
+                          &c->goal_generation, &c->goal_evaluations};
+    return fields[i];
+}
+
+am_status am_checkpoint_write(const char *path, const char *identity,
+                              const am_checkpoint_counters *c, const void *blob, size_t size,
+                              am_error *err)
+{
+    am_atomic_file af;
+    am_status st = am_atomic_open(&af, path, "the checkpoint", err);
+    if (st != AM_OK)
+        return st;
+    am_checkpoint_counters copy = *c;
+    fprintf(af.f, "%s\n%s", AM_CHECKPOINT_FORMAT, identity);
+    for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
+        fprintf(af.f, "%s: %llu\n", counter_keys[i],
+                (unsigned long long)*counter_field(&copy, i));
+    fprintf(af.f, "blob: %zu\n", size);
+    if (size)
+        fwrite(blob, 1, size, af.f);
+    return am_atomic_commit(&af, err);
+}
+
+/* ---- reading ------------------------------------------------------------- */
+
+typedef struct reader {
+    const char *name, *p, *end;
+    int line;
+    am_error *err;
+} reader;
+
+static am_status at_line(const reader *r, am_error *err, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+static am_status at_line(const reader *r, am_error *err, const char *fmt, ...)
+{
+    memset(err, 0, sizeof *err);
+    err->code = AM_ERR_INPUT;
+    snprintf(err->file, sizeof err->file, "%s", r->name);
+    err->line = r->line;
+    err->col = 1;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    return AM_ERR_INPUT;
+}
+
+/* The next line (without its newline) as [*s, *s + *n); 0 at the end. */
+static int next_line(reader *r, const char **s, size_t *n)
+{
+    if (r->p >= r->end)
+        return 0;
+    const char *nl = memchr(r->p, '\n', (size_t)(r->end - r->p));
+    if (!nl)
+        return 0; /* a header line always ends in a newline */
+    *s = r->p;
+    *n = (size_t)(nl - r->p);
+    r->p = nl + 1;
+    r->line++;
+    return 1;
+}
+
+/* "key: digits" into *v. */
+static int read_number(const char *s, size_t n, const char *key, uint64_t *v)
+{
+    size_t k = strlen(key);
+    if (n < k + 3 || memcmp(s, key, k) != 0 || s[k] != ':' || s[k + 1] != ' ')
+        return 0;
+    uint64_t x = 0;
+    for (size_t i = k + 2; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9' || x > (UINT64_MAX - 9) / 10)
+            return 0;
+        x = x * 10 + (uint64_t)(s[i] - '0');
+    }
+    *v = x;
+    return 1;
+}
+
+am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
+                              const char *identity, am_checkpoint *out, am_error *err)
+{
+    memset(out, 0, sizeof *out);
+    reader r = {name, text, text + len, 0, err};
+    const char *s;
+    size_t n;
+    if (!next_line(&r, &s, &n) || n != strlen(AM_CHECKPOINT_FORMAT) ||
+        memcmp(s, AM_CHECKPOINT_FORMAT, n) != 0) {
+        r.line = 1;
+        return at_line(&r, err, "not an amplan checkpoint (expected '%s' on its first line)",
+                       AM_CHECKPOINT_FORMAT);
+    }
+    /* The identity, line for line. */
+    for (const char *want = identity; *want;) {
+        const char *nl = strchr(want, '\n');
+        size_t wn = nl ? (size_t)(nl - want) : strlen(want);
+        if (!next_line(&r, &s, &n))
+            return at_line(&r, err, "the checkpoint is truncated (it ends before '%.*s')",
+                           (int)wn, want);
+        if (n != wn || memcmp(s, want, n) != 0)
+            return at_line(&r, err,
+                           "the checkpoint was made with '%.*s', this run has '%.*s'; resume "
+                           "with the same task file, plugins, parameters, seed and --modules",
+                           (int)(n < 300 ? n : 300), s, (int)(wn < 300 ? wn : 300), want);
+        want += wn + (nl ? 1 : 0);
+    }
+    for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
+        if (!next_line(&r, &s, &n) ||
+            !read_number(s, n, counter_keys[i], counter_field(&out->counters, i)))
+            return at_line(&r, err, "expected '%s: N' (a whole number)", counter_keys[i]);
+    uint64_t size;
+    if (!next_line(&r, &s, &n) || !read_number(s, n, "blob", &size))
+        return at_line(&r, err, "expected 'blob: N' (its size in bytes)");
+    size_t left = (size_t)(r.end - r.p);
+    if (size != left)
+        return at_line(&r, err, "the checkpoint is %s: the blob should have %llu bytes, %zu follow",
+                       size > left ? "truncated" : "malformed", (unsigned long long)size, left);
+    out->blob = malloc(left ? left : 1);
+    if (!out->blob)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    memcpy(out->blob, r.p, left);
+    out->size = left;
+    return AM_OK;
+}
+
+am_status am_checkpoint_read(const char *path, const char *identity, am_checkpoint *out,
+                             am_error *err)
+{
+    memset(out, 0, sizeof *out);
+    char *data;
+    size_t len;
+    if (read_whole(path, &data, &len) != 0)
+        return am_fail(err, AM_ERR_IO, "%s: cannot read the checkpoint: %s", path,
+                       strerror(errno));
+    am_status st = am_checkpoint_parse(path, data, len, identity, out, err);
+    free(data);
+    return st;
+}
+
+void am_checkpoint_free(am_checkpoint *c)
+{
+    free(c->blob);
+    memset(c, 0, sizeof *c);
+}
