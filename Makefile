@@ -7,6 +7,8 @@
 #   make bench    measure speed (see README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
+#   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
+#   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -70,6 +72,8 @@ LDFLAGS_ALL = $(SANFLAGS)
 # ---- Debian packages ------------------------------------------------------
 PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
 PKGS_TEST := libcmocka-dev libglpk-dev binutils
+PKGS_FUZZ := clang
+PKGS_VALGRIND := valgrind
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
 
 # ---- sources ----------------------------------------------------------------
@@ -103,7 +107,8 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build \
+        fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind
 .DEFAULT_GOAL := all
 
 all: $(BUILD)/amplan $(PLUGINS) amplan-link
@@ -236,6 +241,44 @@ spy: deps-spy
 	$(MAKE) $(SPY_JAR)
 	CLASSPATH=$(ROOT)/$(SPY_JAR) JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions lcm-spy $(SPY_ARGS)
 
+# ---- fuzzing (tests/fuzz/README.md) -------------------------------------------
+# clang's libFuzzer with ASan+UBSan: the harnesses and the core (and the LIBRA
+# task reader) they drive are built with coverage under $(FUZZ_DIR); the
+# plan harness dlopens the release plugins of $(BUILD).
+FUZZ_CC ?= clang
+FUZZ_TIME ?= 60
+FUZZ_DIR := $(BUILD)/fuzz
+FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+FUZZ_CFLAGS = -std=c17 -O1 -g $(WARN) $(FUZZ_SAN) -Icore/include -Icore/src $(DEFS) \
+              $(YAML_CFLAGS) $(LCM_INC)
+FUZZ_HARNESSES := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
+FUZZ_BINS := $(FUZZ_HARNESSES:%=$(FUZZ_DIR)/%)
+FUZZ_LIB_SRCS := $(CORE_SRCS) robots/libra/libra_task.c
+FUZZ_LIB_OBJS := $(FUZZ_LIB_SRCS:%.c=$(FUZZ_DIR)/%.o)
+
+$(FUZZ_DIR)/%.o: %.c Makefile | $(LCM_GEN_H)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -c $< -o $@
+
+$(FUZZ_DIR)/libfuzzcore.a: $(FUZZ_LIB_OBJS) $(LCM_GEN_OBJS)
+	rm -f $@ && ar rcs $@ $^
+
+$(FUZZ_DIR)/fuzz_%: tests/fuzz/fuzz_%.c $(FUZZ_DIR)/libfuzzcore.a Makefile
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -rdynamic -o $@ $< $(FUZZ_DIR)/libfuzzcore.a \
+	    $(CORE_LIBS)
+
+fuzz-build: $(FUZZ_BINS)
+
+fuzz: deps-fuzz
+	$(MAKE) all fuzz-build
+	tests/fuzz/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_TIME) $(FUZZ_HARNESSES)
+
+# ---- valgrind -------------------------------------------------------------------
+# The end-to-end runs (tests/valgrind_runs.sh) on the release build.
+test-valgrind: deps-valgrind
+	$(MAKE) all
+	tests/valgrind_runs.sh $(BUILD)/amplan
+
 install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
@@ -274,5 +317,11 @@ deps: deps-run deps-test
 
 deps-spy: deps-run
 	$(call INSTALL_PKGS,$(PKGS_SPY))
+
+deps-fuzz: deps-run
+	$(call INSTALL_PKGS,$(PKGS_FUZZ))
+
+deps-valgrind: deps-run
+	$(call INSTALL_PKGS,$(PKGS_VALGRIND))
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -240,14 +240,31 @@ am_status am_plan_write(const char *path, const am_session *ses, const am_search
 
 /* ---- reading ------------------------------------------------------------------ */
 
+static am_status plan_check(am_doc *doc, const am_session *ses, am_plan_in *out,
+                            am_error *err);
+
 am_status am_plan_read(const char *path, const am_session *ses, am_plan_in *out, am_error *err)
 {
     memset(out, 0, sizeof *out);
-    const am_tree *t = am_tree_reader();
     am_doc *doc = NULL;
     am_status st = am_doc_load(path, &doc, err);
-    if (st != AM_OK)
-        return st;
+    return st != AM_OK ? st : plan_check(doc, ses, out, err);
+}
+
+am_status am_plan_parse(const char *name, const char *text, size_t len, const am_session *ses,
+                        am_plan_in *out, am_error *err)
+{
+    memset(out, 0, sizeof *out);
+    am_doc *doc = NULL;
+    am_status st = am_doc_parse(name, text ? text : "", len, &doc, err);
+    return st != AM_OK ? st : plan_check(doc, ses, out, err);
+}
+
+/* Check doc as a plan file for ses's task; frees doc. */
+static am_status plan_check(am_doc *doc, const am_session *ses, am_plan_in *out, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    am_status st = AM_OK;
     const am_node *root = am_doc_root(doc);
     const am_node *fmt = t->get(root, "format"), *robot = t->get(root, "robot"),
                   *task = t->get(root, "task"), *mods = t->get(root, "modules");

@@ -44,6 +44,9 @@ typedef struct am_plan_in {
  * file:line:col) a file of another format or robot, a module id the task's
  * inventory does not have, and one the task excludes. */
 am_status am_plan_read(const char *path, const am_session *ses, am_plan_in *out, am_error *err);
+/* The same on text[0..len) in memory, as if it were the file name. */
+am_status am_plan_parse(const char *name, const char *text, size_t len, const am_session *ses,
+                        am_plan_in *out, am_error *err);
 void am_plan_in_free(am_plan_in *p);
 
 /* Write plugin p's name and parameter values as a YAML flow map, as the

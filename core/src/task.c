@@ -239,7 +239,9 @@ static am_status check(am_task *task, am_error *err)
     return optional(root, "sim", "sim", AM_NODE_MAP, &task->sim_node, err);
 }
 
-am_status am_task_load(const char *path, am_task **out, am_error *err)
+/* Load path's task, from text[0..len) if text is set, else from the file. */
+static am_status task_load(const char *path, const char *text, size_t len, am_task **out,
+                           am_error *err)
 {
     assert(path && out);
     *out = NULL;
@@ -251,7 +253,8 @@ am_status am_task_load(const char *path, am_task **out, am_error *err)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
     }
     task->path = copy;
-    am_status st = am_doc_load(path, &task->doc, err);
+    am_status st = text ? am_doc_parse(path, text, len, &task->doc, err)
+                        : am_doc_load(path, &task->doc, err);
     if (st == AM_OK)
         st = check(task, err);
     if (st != AM_OK) {
@@ -260,6 +263,17 @@ am_status am_task_load(const char *path, am_task **out, am_error *err)
     }
     *out = task;
     return AM_OK;
+}
+
+am_status am_task_load(const char *path, am_task **out, am_error *err)
+{
+    return task_load(path, NULL, 0, out, err);
+}
+
+am_status am_task_parse(const char *name, const char *text, size_t len, am_task **out,
+                        am_error *err)
+{
+    return task_load(name, text ? text : "", len, out, err);
 }
 
 void am_task_free(am_task *task)

@@ -55,6 +55,10 @@ typedef struct am_task {
 /* Load and check path. On any schema violation returns AM_ERR_INPUT with
  * "file:line:col: message"; *out is the caller's to free with am_task_free. */
 am_status am_task_load(const char *path, am_task **out, am_error *err);
+/* The same on text[0..len) in memory, as if it were the file name (used by
+ * the fuzz harnesses; name is also the task's path). */
+am_status am_task_parse(const char *name, const char *text, size_t len, am_task **out,
+                        am_error *err);
 void am_task_free(am_task *task); /* NULL is a no-op */
 
 #endif /* AMPLAN_CORE_TASK_H */

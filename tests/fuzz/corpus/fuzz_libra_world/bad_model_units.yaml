@@ -1,0 +1,2 @@
+units: {mass: stone}
+mass: 1

@@ -1,0 +1,2 @@
+- task: fixture_ladder
+- robot: libra

@@ -1,0 +1,4 @@
+format: amplan-plan/1
+robot: libra
+task: ladder
+modules: ["005", "005", "003"]

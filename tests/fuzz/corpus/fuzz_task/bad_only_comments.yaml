@@ -1,0 +1,3 @@
+# Nothing but comments is an empty file too.
+
+# task: fixture_ladder
