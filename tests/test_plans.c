@@ -274,7 +274,7 @@ static void test_sigint_leaves_a_plan_file(void **state)
         assert_int_equal(errno, EINTR);
     assert_true(sent);
     assert_true(WIFEXITED(ws));
-    assert_int_equal(WEXITSTATUS(ws), 1);
+    assert_int_equal(WEXITSTATUS(ws), 130); /* 128 + SIGINT: stopped, the plan written */
     assert_non_null(strstr(buf, "interrupted"));
     char *text = slurp(out);
     assert_non_null(strstr(text, "format: amplan-plan/1\n"));
@@ -348,6 +348,29 @@ static void test_learn_then_use(void **state)
     unlink(learned_lib);
 }
 
+/* A run that learns nothing writes an empty library that reads back (it
+ * once wrote `modules:` alone, a null that --modules refused). */
+static void test_learn_nothing_reads_back(void **state)
+{
+    (void)state;
+    char out[256], lib[256];
+    am_test_tmp_path(out, sizeof out, "nothing.plan.yaml");
+    am_test_tmp_path(lib, sizeof lib, "nothing.lib.yaml");
+    unlink(lib);
+    int st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--learn", lib,
+                 "--param", "ga.generations=6", "--param", "ga.population=12");
+    assert_int_equal(st, 1);
+    assert_non_null(strstr(r.out, "learned: 0 macro modules appended"));
+    char *text = slurp(lib);
+    assert_non_null(strstr(text, "\nmodules: []\n"));
+    free(text);
+    st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--modules", lib,
+             "--learn", lib, "--param", "ga.generations=6", "--param", "ga.population=12");
+    assert_int_equal(st, 1);
+    unlink(out);
+    unlink(lib);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -361,6 +384,7 @@ int main(void)
         cmocka_unit_test(test_bfs_no_longer_than_ga),
         cmocka_unit_test(test_modified_ladder_default_command),
         cmocka_unit_test(test_learn_then_use),
+        cmocka_unit_test(test_learn_nothing_reads_back),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -237,7 +237,8 @@ static void write_lib(FILE *f, const char *robot, const raw_macro *r, size_t n)
     fprintf(f, "# amplan macro-module library; the format is documented in tasks/README.md.\n");
     fprintf(f, "format: %s\nrobot: ", AM_MACRO_FORMAT);
     am_yaml_quote(f, robot);
-    fprintf(f, "\nmodules:\n");
+    /* An empty library is an empty sequence, not a null the reader refuses. */
+    fprintf(f, "\nmodules:%s\n", n ? "" : " []");
     for (size_t i = 0; i < n; i++) {
         fprintf(f, "  - id: ");
         am_yaml_quote(f, r[i].id);
