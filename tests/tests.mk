@@ -24,3 +24,6 @@ TEST_LIBS_test_planner_ga := -lm
 # --- core broadcaster (LCM) ---
 # test_lcm includes the lcm-gen headers, which the Makefile generates.
 $(BUILD)/tests/test_lcm.o: | $(LCM_GEN_H)
+
+# --- fuzz harnesses on the committed inputs (the LIBRA task reader) ---
+TEST_DEPS_test_fuzz_inputs := $(BUILD)/robots/libra/liblibra.a

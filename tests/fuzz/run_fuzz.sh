@@ -1,6 +1,7 @@
 #!/bin/sh
 # Run each libFuzzer harness for SECONDS (make fuzz: FUZZ_TIME, default 60)
-# on its committed seed corpus (tests/fuzz/corpus/NAME, read only) and a
+# on its committed seed corpus (tests/fuzz/corpus/NAME) and regression
+# fixtures (tests/fixtures/fuzz/NAME), both read only, and a
 # working corpus under DIR (what the fuzzer finds stays out of the tree).
 # Crashes, leaks and sanitizer reports are saved as DIR/artifacts/NAME/*;
 # turn each into a regression fixture (tests/fixtures/fuzz/, README.md).
@@ -21,7 +22,9 @@ for name in "$@"; do
     # -detect_leaks: a leak is a finding, as a crash is.
     "$dir/$name" -max_total_time="$secs" -print_final_stats=1 -detect_leaks=1 \
         -timeout=10 -rss_limit_mb=2048 -dict="$here/yaml.dict" \
-        -artifact_prefix="$art/" "$work" "$here/corpus/$name" >"$log" 2>&1
+        -artifact_prefix="$art/" "$work" "$here/corpus/$name" \
+        $( [ -d "$here/../fixtures/fuzz/$name" ] && echo "$here/../fixtures/fuzz/$name" ) \
+        >"$log" 2>&1
     rc=$?
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
     rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
