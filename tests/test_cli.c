@@ -72,6 +72,13 @@ static void test_usage_errors(void **state)
     assert_int_equal(RUN_BARE("-t", "no_such_task.yaml"), 2);
     assert_string_equal(r.err, "amplan: no_such_task.yaml: no such task file (looked here and "
                                "under tasks/)\n");
+    assert_int_equal(RUN_BARE("-t", "ladder.yaml", "--checkpoint-every", "5"), 2);
+    assert_string_equal(r.err, "amplan: --checkpoint-every needs --checkpoint FILE\n");
+    assert_int_equal(RUN_BARE("-t", "ladder.yaml", "--checkpoint-every", "0", "--checkpoint", "x"), 2);
+    assert_string_equal(r.err, "amplan: --checkpoint-every must be an integer between 1 and "
+                               "1000000000, got '0'\n");
+    assert_int_equal(RUN_BARE("-t", "ladder.yaml", "--replay", "p", "--resume", "x"), 2);
+    assert_string_equal(r.err, "amplan: --checkpoint and --resume go with a search, not --replay\n");
 }
 
 /* Every bad task fixture fails through the command exactly as the loader

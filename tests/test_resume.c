@@ -180,7 +180,7 @@ static void test_resume_refusals(void **state)
     free(text);
     const char *trunc[] = {GA_ARGS("10"), "--out", out, "--resume", cut, NULL};
     snprintf(want, sizeof want,
-             ":15:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
+             ":16:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
              full);
     expect_refusal(trunc, 2, want);
 

@@ -105,6 +105,17 @@ am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
     fputs("\nfitness: ", f);
     am_plan_write_params(f, ses->fitness_plugin);
     fprintf(f, "\nmodules_sha256: %s\n", n_libraries ? lib_hash : "~");
+    /* Another build of a plugin may search differently from the same state. */
+    fprintf(f, "versions: amplan %s", AM_VERSION);
+    const am_plugin *all[] = {ses->robot_plugin, ses->sim_plugin, ses->planner_plugin,
+                              ses->fitness_plugin};
+    for (size_t i = 0; i < sizeof all / sizeof *all; i++)
+        if (all[i])
+            fprintf(f, ", %s %s", all[i]->header->name, all[i]->header->version);
+    for (size_t i = 0; i < ses->n_filters; i++)
+        fprintf(f, ", %s %s", ses->filter_plugin[i]->header->name,
+                ses->filter_plugin[i]->header->version);
+    fputc('\n', f);
     if (fclose(f) != 0) {
         free(text);
         return am_fail(err, AM_ERR_NOMEM, "out of memory");

@@ -11,7 +11,8 @@
  *   robot: {name: ...}     |  seed, every plugin with its parameters (as
  *   sim: ... filters: ...  |  the plan file records them), the --modules
  *   planner: ... fitness:  |  libraries' bytes; a resume must match it line
- *   modules_sha256: ...   /   for line
+ *   modules_sha256: ...    |  for line
+ *   versions: amplan 0.1.0, libra 0.1.0, ...  /  (amplan's and each plugin's)
  *   generation: G            the planner's generations when saved
  *   evaluations: E           the core's counters then
  *   generations: G

@@ -141,6 +141,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     o->seed = -1;
     o->lcm_rate = 10.0;
     o->checkpoint_every = 10;
+    int every_given = 0;
     optind = 1;
     opterr = 0;
     for (;;) {
@@ -210,6 +211,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         case OPT_CHECKPOINT_EVERY:
             st = parse_long("--checkpoint-every", optarg, 1, 1000000000L, &v, err);
             o->checkpoint_every = v;
+            every_given = 1;
             break;
         case OPT_RESUME: o->resume = optarg; break;
         case OPT_MODULES:
@@ -232,6 +234,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
     if (o->dynamic && !o->replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
+    if (every_given && !o->checkpoint)
+        return am_fail(err, AM_ERR_INPUT, "--checkpoint-every needs --checkpoint FILE");
     if ((o->checkpoint || o->resume) && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--checkpoint and --resume go with a search, not --replay");
     if (o->learn && o->replay)
