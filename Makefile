@@ -236,11 +236,22 @@ spy: deps-spy
 	$(MAKE) $(SPY_JAR)
 	CLASSPATH=$(ROOT)/$(SPY_JAR) JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions lcm-spy $(SPY_ARGS)
 
+# Installs the command, the plugins, the public headers (the plugin SDK),
+# the LCM types and amplan.pc, so a plugin outside the tree builds with
+#   cc -shared -fPIC $(pkg-config --cflags amplan) myrobot.c -o myrobot.so
+# DESTDIR stages the whole tree (packaging); PREFIX is where it will run.
+LCM_INSTALL_DIR := $(PREFIX)/share/amplan/lcm
+PC_INSTALL_DIR := $(PREFIX)/lib/pkgconfig
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
+	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(PLUGIN_INSTALL_DIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|' core/amplan.pc.in > $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+	chmod 644 $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 
 clean:
 	rm -rf build amplan
