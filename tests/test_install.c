@@ -77,7 +77,7 @@ static void test_install_layout(void **state)
         snprintf(rel, sizeof rel, "include/amplan/%s.h", headers[i]);
         assert_installed(rel);
     }
-    static const char *const plugins[] = {"libra", "sim_box2d", "planner_ga",
+    static const char *const plugins[] = {"libra", "rover", "sim_box2d", "planner_ga",
                                           "planner_bfs", "fitness_weighted", "filter_reach"};
     for (size_t i = 0; i < sizeof plugins / sizeof plugins[0]; i++) {
         char rel[128];
