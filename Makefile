@@ -128,6 +128,15 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
 
+# The installed plugin folder is compiled into the loader: rebuild it when
+# PREFIX changes (make install PREFIX=... after a plain make).
+$(BUILD)/plugin_dir.txt: FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(PLUGIN_INSTALL_DIR)' | cmp -s - $@ || echo '$(PLUGIN_INSTALL_DIR)' > $@
+$(BUILD)/core/src/loader.o: $(BUILD)/plugin_dir.txt
+.PHONY: FORCE
+FORCE:
+
 $(CORE_LIB): $(CORE_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
@@ -249,6 +258,8 @@ install: all
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
+	install -d $(DESTDIR)$(PREFIX)/share/amplan/examples/cart
+	install -m 644 examples/cart/cart.c examples/cart/cart.yaml $(DESTDIR)$(PREFIX)/share/amplan/examples/cart/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(PLUGIN_INSTALL_DIR)|' \
 	    -e 's|@VERSION@|$(VERSION)|' core/amplan.pc.in > $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 	chmod 644 $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc

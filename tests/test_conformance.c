@@ -1,6 +1,6 @@
 /* The conformance suite (DESIGN.md, "Tests and benchmarks"): every plugin the
  * build makes (plugins/<kind>_<name>/, robots/<name>/) and the out-of-tree
- * example robot (tests/fixtures/out_of_tree/cart.c, built here with nothing
+ * example robot (examples/cart/cart.c, built here with nothing
  * but the public headers) passes the same checks:
  *
  * - descriptor sanity: ABI, size, name, version, one-line description;
@@ -100,8 +100,8 @@ static int setup(void **state)
         return -1;
     char cmd[2048];
     snprintf(cmd, sizeof cmd,
-             "cp '%s/tests/fixtures/out_of_tree/cart.yaml' '%s/' && cc -shared -fPIC "
-             "-I'%s/core/include' '%s/tests/fixtures/out_of_tree/cart.c' -o '%s/cart.so'",
+             "cp '%s/examples/cart/cart.yaml' '%s/' && cc -shared -fPIC "
+             "-I'%s/core/include' '%s/examples/cart/cart.c' -o '%s/cart.so'",
              AM_SRC_DIR, tmp, AM_SRC_DIR, AM_SRC_DIR, tmp);
     if (system(cmd) != 0)
         return -1;

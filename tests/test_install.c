@@ -1,7 +1,7 @@
 /* `make install` and the out-of-tree plugin path (robots/README.md, step 1):
- * stage an install with DESTDIR, build tests/fixtures/out_of_tree/cart.c in a
- * temporary folder with nothing but `cc -shared -fPIC $(pkg-config --cflags
- * amplan)`, and plan with it by name through AMPLAN_PLUGIN_PATH using the
+ * stage an install with DESTDIR, build the installed example robot
+ * (examples/cart/cart.c) in a temporary folder with nothing but
+ * `cc -shared -fPIC $(pkg-config --cflags amplan)`, and plan with it by name through AMPLAN_PLUGIN_PATH using the
  * installed amplan and the installed plugins.
  *
  * It installs from the release build (build/), which `make test` builds
@@ -86,6 +86,8 @@ static void test_install_layout(void **state)
     }
     assert_installed("share/amplan/lcm/plan_t.lcm");
     assert_installed("share/amplan/lcm/progress_t.lcm");
+    assert_installed("share/amplan/examples/cart/cart.c");
+    assert_installed("share/amplan/examples/cart/cart.yaml");
 
     char pc[1024];
     snprintf(pc, sizeof pc, "%s" PREFIX "/lib/pkgconfig/amplan.pc", stage);
@@ -110,11 +112,12 @@ static void test_out_of_tree_plugin_builds_loads_and_plans(void **state)
     (void)state;
     char env[1024], cmd[4096];
     pkg_env(env, sizeof env);
-    /* The author's folder holds only the plugin and its task. */
+    /* The author's folder holds only the installed example: its plugin and
+     * its task (robots/README.md, step 1). */
     snprintf(cmd, sizeof cmd,
-             "mkdir -p '%s' && cp '%s/tests/fixtures/out_of_tree/cart.c' "
-             "'%s/tests/fixtures/out_of_tree/cart.yaml' '%s'/",
-             work, AM_SRC_DIR, AM_SRC_DIR, work);
+             "mkdir -p '%s' && cp '%s" PREFIX "/share/amplan/examples/cart/cart.c' '%s" PREFIX
+             "/share/amplan/examples/cart/cart.yaml' '%s'/",
+             work, stage, stage, work);
     assert_int_equal(sh(cmd), 0);
     snprintf(cmd, sizeof cmd,
              "cd '%s' && cc -shared -fPIC $(%s pkg-config --cflags amplan) cart.c -o cart.so", work,
