@@ -7,6 +7,8 @@
 #   make bench    measure speed (see README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
+#   make install  install amplan, the plugins, the headers, the LCM types and
+#                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/

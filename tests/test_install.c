@@ -137,6 +137,8 @@ static void test_out_of_tree_plugin_builds_loads_and_plans(void **state)
     char want[1200];
     snprintf(want, sizeof want, "%s/cart.so", work);
     assert_non_null(strstr(r.out, want));
+    /* The installed folder is compiled in from PREFIX, last on the path. */
+    assert_non_null(strstr(r.out, " " PREFIX "/lib/amplan/plugins\n"));
     /* The staged plugins come before the build tree's on the search path. */
     snprintf(want, sizeof want, "file: %s" PREFIX "/lib/amplan/plugins/planner_bfs.so", stage);
     assert_non_null(strstr(r.out, want));
