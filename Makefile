@@ -7,6 +7,8 @@
 #   make bench    measure speed (see README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
+#   make install  install amplan, the plugins, the headers, the LCM types and
+#                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -128,6 +130,15 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
 
+# The installed plugin folder is compiled into the loader: rebuild it when
+# PREFIX changes (make install PREFIX=... after a plain make).
+$(BUILD)/plugin_dir.txt: FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(PLUGIN_INSTALL_DIR)' | cmp -s - $@ || echo '$(PLUGIN_INSTALL_DIR)' > $@
+$(BUILD)/core/src/loader.o: $(BUILD)/plugin_dir.txt
+.PHONY: FORCE
+FORCE:
+
 $(CORE_LIB): $(CORE_OBJS)
 	@mkdir -p $(dir $@)
 	rm -f $@ && ar rcs $@ $^
@@ -236,11 +247,24 @@ spy: deps-spy
 	$(MAKE) $(SPY_JAR)
 	CLASSPATH=$(ROOT)/$(SPY_JAR) JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions lcm-spy $(SPY_ARGS)
 
+# Installs the command, the plugins, the public headers (the plugin SDK),
+# the LCM types and amplan.pc, so a plugin outside the tree builds with
+#   cc -shared -fPIC $(pkg-config --cflags amplan) myrobot.c -o myrobot.so
+# DESTDIR stages the whole tree (packaging); PREFIX is where it will run.
+LCM_INSTALL_DIR := $(PREFIX)/share/amplan/lcm
+PC_INSTALL_DIR := $(PREFIX)/lib/pkgconfig
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
+	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
+	install -d $(DESTDIR)$(PREFIX)/share/amplan/examples/cart
+	install -m 644 examples/cart/cart.c examples/cart/cart.yaml $(DESTDIR)$(PREFIX)/share/amplan/examples/cart/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(PLUGIN_INSTALL_DIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|' core/amplan.pc.in > $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+	chmod 644 $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 
 clean:
 	rm -rf build amplan
