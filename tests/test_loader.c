@@ -83,7 +83,8 @@ static void test_descriptor_too_small(void **state)
     snprintf(want, sizeof want,
              "%s: robot plugin 'small': descriptor size %zu is smaller than the %zu bytes an ABI "
              "%d.%d robot descriptor needs",
-             FIXTURES "/small_descriptor.so", sizeof(am_plugin_header), sizeof(am_robot_def),
+             FIXTURES "/small_descriptor.so", sizeof(am_plugin_header),
+             offsetof(am_robot_def, draw),
              AM_ABI_MAJOR, AM_ABI_MINOR);
     assert_int_equal(st, AM_ERR_PLUGIN);
     assert_string_equal(msg, want);

@@ -29,7 +29,8 @@ enum {
     OPT_LEARN,
     OPT_MODULES,
     OPT_PLANNER,
-    OPT_PROGRESS_CSV
+    OPT_PROGRESS_CSV,
+    OPT_COMPARE
 };
 
 static const struct option long_options[] = {
@@ -56,6 +57,7 @@ static const struct option long_options[] = {
     {"modules", required_argument, NULL, OPT_MODULES},
     {"planner", required_argument, NULL, OPT_PLANNER},
     {"progress-csv", required_argument, NULL, OPT_PROGRESS_CSV},
+    {"compare", required_argument, NULL, OPT_COMPARE},
     {NULL, 0, NULL, 0},
 };
 
@@ -77,7 +79,11 @@ void am_cli_help(FILE *f)
           "      --jobs N          evaluation threads (default: the number of cores)\n"
           "      --time-limit S    stop searching after S seconds (default: no limit)\n"
           "      --out FILE        plan file (default: <task>.plan.yaml here)\n"
-          "      --report DIR      write an HTML/SVG report to DIR (default: none)\n"
+          "      --report DIR      write an HTML/SVG report to DIR (default: none):\n"
+          "                        DIR/index.html (animation, strobe, fitness and\n"
+          "                        torque plots) and plan.svg, fitness.svg, torque.svg\n"
+          "      --compare PLAN    with --report: add plan file PLAN's torque curve\n"
+          "                        to torque.svg (e.g. a human plan)\n"
           "      --replay PLAN     evaluate a plan file instead of planning\n"
           "      --dynamic         with --replay: also replay it in the dynamic\n"
           "                        simulation and compare joint torques\n"
@@ -157,6 +163,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         }
         case OPT_OUT: o->out = optarg; break;
         case OPT_REPORT: o->report = optarg; break;
+        case OPT_COMPARE: o->compare = optarg; break;
         case OPT_REPLAY: o->replay = optarg; break;
         case OPT_PARAM:
             if (o->n_params == AM_CLI_MAX_PARAMS)
@@ -211,6 +218,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
     if (o->dynamic && !o->replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
+    if (o->compare && !o->report)
+        return am_fail(err, AM_ERR_INPUT, "--compare PLAN draws into a report: it needs --report DIR");
     if (o->learn && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;

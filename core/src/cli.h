@@ -17,6 +17,7 @@ typedef struct am_options {
     double time_limit;       /* --time-limit s; 0: none */
     const char *out;         /* --out FILE */
     const char *report;      /* --report DIR */
+    const char *compare;     /* --compare PLAN (with --report) */
     const char *replay;      /* --replay PLAN */
     const char *lcm_url;     /* --lcm-url; NULL: LCM's default */
     int no_lcm;              /* --no-lcm */

@@ -70,7 +70,7 @@ const char *am_kind_name(am_kind kind)
 size_t am_kind_min_size(am_kind kind)
 {
     switch (kind) {
-    case AM_KIND_ROBOT: return sizeof(am_robot_def);
+    case AM_KIND_ROBOT: return offsetof(am_robot_def, draw); /* 1.1 appended draw */
     case AM_KIND_SIM: return sizeof(am_sim_def);
     case AM_KIND_FILTER: return sizeof(am_filter_def);
     case AM_KIND_FITNESS: return sizeof(am_fitness_def);

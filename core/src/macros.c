@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "plan_file.h"
 #include "tree.h"
 
@@ -256,6 +257,18 @@ static void write_lib(FILE *f, const char *robot, const raw_macro *r, size_t n)
     }
 }
 
+typedef struct lib_body {
+    const char *robot;
+    const raw_macro *r;
+    size_t n;
+} lib_body;
+
+static void write_lib_body(FILE *f, void *ctx)
+{
+    const lib_body *b = ctx;
+    write_lib(f, b->robot, b->r, b->n);
+}
+
 am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t *plan, size_t n,
                          size_t *added, am_error *err)
 {
@@ -314,27 +327,8 @@ am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t
     free(old);
     am_doc_free(doc);
 
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 32);
-    FILE *f = NULL;
-    if (tmp) {
-        snprintf(tmp, len + 32, "%s.tmp.%ld", path, (long)getpid());
-        f = fopen(tmp, "w");
-    }
-    if (!f) {
-        st = am_fail(err, AM_ERR_IO, "%s: cannot write the module library: %s", path,
-                     strerror(errno));
-    } else {
-        write_lib(f, ses->robot_def->header.name, all, total);
-        int bad = ferror(f);
-        bad |= fclose(f) != 0;
-        if (bad || rename(tmp, path) != 0) {
-            st = am_fail(err, AM_ERR_IO, "%s: cannot write the module library: %s", path,
-                         strerror(errno));
-            unlink(tmp);
-        }
-    }
-    free(tmp);
+    lib_body b = {ses->robot_def->header.name, all, total};
+    st = am_write_atomic(path, "module library", write_lib_body, &b, err);
     free(all);
     return st;
 }

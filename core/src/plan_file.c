@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "atomic_file.h"
 #include "tree.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -228,33 +229,24 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
             (unsigned long long)m->cached_steps);
 }
 
+typedef struct plan_body {
+    const am_session *ses;
+    const am_search *s;
+    const am_plan_meta *meta;
+    const am_trace *t;
+} plan_body;
+
+static void write_plan_body(FILE *f, void *ctx)
+{
+    const plan_body *b = ctx;
+    write_body(f, b->ses, b->s, b->meta, b->t);
+}
+
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
                         const am_plan_meta *meta, const am_trace *t, am_error *err)
 {
-    size_t len = strlen(path);
-    char *tmp = malloc(len + 32);
-    if (!tmp)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    snprintf(tmp, len + 32, "%s.tmp.%ld", path, (long)getpid());
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        am_status st = am_fail(err, AM_ERR_IO, "%s: cannot write the plan file: %s", path,
-                               strerror(errno));
-        free(tmp);
-        return st;
-    }
-    write_body(f, ses, s, meta, t);
-    int bad = ferror(f);
-    bad |= fclose(f) != 0;
-    if (bad || rename(tmp, path) != 0) {
-        am_status st = am_fail(err, AM_ERR_IO, "%s: cannot write the plan file: %s", path,
-                               strerror(errno));
-        unlink(tmp);
-        free(tmp);
-        return st;
-    }
-    free(tmp);
-    return AM_OK;
+    plan_body b = {ses, s, meta, t};
+    return am_write_atomic(path, "plan file", write_plan_body, &b, err);
 }
 
 /* ---- reading ------------------------------------------------------------------ */

@@ -12,6 +12,7 @@
 #include "broadcast.h"
 #include "macros.h"
 #include "plan_file.h"
+#include "report.h"
 #include "search.h"
 #include "tree.h"
 
@@ -157,6 +158,20 @@ static void close_broadcast(am_broadcast *b)
     am_broadcast_free(b);
 }
 
+/* --report: write it and say where. */
+static am_status report(const am_options *o, am_session *ses, am_search *s, const am_trace *t,
+                        const am_plan_meta *meta, const am_fitness_log *log, const char *path,
+                        FILE *f, am_error *err)
+{
+    if (!o->report)
+        return AM_OK;
+    am_report_in in = {ses, s, t, meta, log, path, o->compare};
+    am_status st = am_report_write(o->report, &in, err);
+    if (st == AM_OK)
+        fprintf(f, "report: %s/index.html\n", o->report);
+    return st;
+}
+
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
@@ -168,6 +183,11 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     cfg.stop = stop;
     cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
 
+    if (o->compare) {
+        am_status st = am_report_check_compare(ses, o->compare, err);
+        if (st != AM_OK)
+            return st;
+    }
     am_macro_lib lib;
     am_status st = am_macro_lib_load(&lib, ses, o->libraries, o->n_libraries, err);
     if (st != AM_OK)
@@ -185,6 +205,14 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     if (bc) {
         cfg.on_report = am_broadcast_report;
         cfg.on_report_ctx = bc;
+    }
+    /* The report's fitness curve records every progress report first. */
+    am_fitness_log log = {0};
+    if (o->report) {
+        log.next = cfg.on_report;
+        log.next_ctx = cfg.on_report_ctx;
+        cfg.on_report = am_fitness_log_add;
+        cfg.on_report_ctx = &log;
     }
     cfg.n_macros = lib.n;
     cfg.macros = lib.macro;
@@ -301,6 +329,8 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
         goto out;
     fprintf(f, "plan file: %s\n", path);
+    if ((st = report(o, ses, s, &t, &meta, &log, path, f, err)) != AM_OK)
+        goto out;
     if (o->learn) {
         size_t added = 0;
         if ((st = am_macro_learn(o->learn, ses, mods, t.failed ? t.n - 1 : t.n, &added, err)) !=
@@ -322,6 +352,7 @@ out:
     free(slot_of);
     am_search_free(s);
     am_macro_lib_free(&lib);
+    am_fitness_log_free(&log);
     close_broadcast(bc);
     if (cfg.progress_csv && fclose(cfg.progress_csv) != 0 && st == AM_OK)
         st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV", o->progress_csv);
@@ -420,6 +451,8 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
         goto out;
     fprintf(f, "trace file: %s\n", path);
+    if ((st = report(o, ses, s, &t, &meta, NULL, path, f, err)) != AM_OK)
+        goto out;
     st = t.reached ? AM_OK : AM_NO_PLAN;
     if (!t.reached)
         am_fail(err, AM_NO_PLAN, "the replayed plan does not reach the goal");

@@ -643,6 +643,18 @@ static am_status libra_dynamic(void *inst, const void *const *states, size_t n, 
     return libra_dynamic_replay(&w, states, n, peak, held, err);
 }
 
+/* The pegs and the robot in a state, drawn by the simulation plugin from
+ * the same model its interference query uses. */
+static am_status libra_draw(void *inst, const void *state, const am_draw_sink *sink)
+{
+    libra *r = inst;
+    libra_state s;
+    memcpy(&s, state, sizeof s);
+    am_pose poses[LIBRA_N_BODIES];
+    libra_geometry_poses(&r->model, &s.body, s.q, poses);
+    return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
+}
+
 static const am_robot_def libra_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
                      "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
@@ -666,6 +678,7 @@ static const am_robot_def libra_def = {
     libra_reach,
     libra_stage_target,
     libra_dynamic,
+    libra_draw,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -25,7 +25,7 @@ extern "C" {
 #endif
 
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 0
+#define AM_ABI_MINOR 1
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))

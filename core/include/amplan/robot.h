@@ -172,6 +172,16 @@ typedef struct am_robot_def {
      * entries. Fails on a simulation error. */
     am_status (*dynamic_replay)(void *inst, const void *const *states, size_t n, double *peak,
                                 int *held, am_error *err);
+
+    /* ---- ABI 1.1: optional drawing (may be NULL; absent from a 1.0
+     * descriptor, whose header.size ends before it) ---- */
+
+    /* Draw the world (contacts, obstacles) and the robot in state into sink,
+     * in m (world), through the simulation plugin's draw service, so a
+     * picture shows the geometry the checks use. state is borrowed; sink's
+     * callbacks run before it returns. Fails (AM_ERR_PLUGIN) if the
+     * simulation cannot draw. */
+    am_status (*draw)(void *inst, const void *state, const am_draw_sink *sink);
 } am_robot_def;
 
 #ifdef __cplusplus

@@ -1,0 +1,679 @@
+/* The HTML report: the page, its animation data, and the three pictures
+ * (strobe, fitness, torque) also written as SVG files. */
+#include "report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "report_page.h"
+#include "report_plot.h"
+#include "report_scene.h"
+#include "tree.h"
+
+/* The scene's canvas in px: fits beside the summary at 1280x800. */
+#define SCENE_W 560.0
+#define SCENE_H 600.0
+#define PLOT_W 620.0
+#define PLOT_H 360.0
+/* Snapshots in the strobe picture, at most. */
+#define STROBE_MAX 12
+
+/* ---- the fitness log ------------------------------------------------------------ */
+
+void am_fitness_log_add(void *ctx, const am_search *s, const am_progress_report *r)
+{
+    am_fitness_log *log = ctx;
+    if (log->n == log->cap && !log->nomem) {
+        size_t cap = log->cap ? 2 * log->cap : 256;
+        am_fitness_point *p = realloc(log->point, cap * sizeof *p);
+        if (p) {
+            log->point = p;
+            log->cap = cap;
+        } else {
+            log->nomem = 1;
+        }
+    }
+    if (log->n < log->cap)
+        log->point[log->n++] = (am_fitness_point){r->generation, r->best, r->mean};
+    if (log->next)
+        log->next(log->next_ctx, s, r);
+}
+
+void am_fitness_log_free(am_fitness_log *log)
+{
+    free(log->point);
+    log->point = NULL;
+    log->n = log->cap = 0;
+}
+
+/* ---- units ------------------------------------------------------------------------ */
+
+/* Torque nm (N*m) in the task's torque unit; *unit its name. */
+static double task_torque(const am_session *ses, double nm, const char **unit)
+{
+    const am_units *u = &ses->task->units;
+    if (u->name[AM_Q_TORQUE] && u->factor[AM_Q_TORQUE] > 0) {
+        *unit = u->name[AM_Q_TORQUE];
+        return nm / u->factor[AM_Q_TORQUE];
+    }
+    *unit = "N*m";
+    return nm;
+}
+
+/* "1234 oz-in (8.714 N*m)", or "8.714 N*m" for a task in SI. */
+static void torque_text(FILE *f, const am_session *ses, double nm)
+{
+    const char *unit;
+    double v = task_torque(ses, nm, &unit);
+    if (strcmp(unit, "N*m") != 0)
+        fprintf(f, "%.0f %s (%.3f N*m)", v, unit, nm);
+    else
+        fprintf(f, "%.3f N*m", nm);
+}
+
+/* The peak joint torque of state i of trace t, N*m. */
+static double state_peak(const am_trace *t, size_t i)
+{
+    return i == 0 ? t->start.peak_torque : t->step[i - 1].step.peak_torque;
+}
+
+static const char *base_name(const char *path)
+{
+    const char *slash = strrchr(path, '/');
+    return slash ? slash + 1 : path;
+}
+
+/* ---- what the writers share ---------------------------------------------------------- */
+
+typedef struct report {
+    const am_report_in *in;
+    am_scene scene;
+    am_trace compare;     /* the --compare plan's trace, if any */
+    int has_compare;
+    size_t n_strobe;
+    size_t strobe[STROBE_MAX];
+} report;
+
+/* The states the strobe picture shows: the start, each state whose holds
+ * differ from the one before (a foot let go or took a peg), and the last;
+ * evenly thinned to STROBE_MAX. */
+static void pick_strobe(report *r)
+{
+    const am_trace *t = r->in->trace;
+    size_t n = t->n_states, cand = 0;
+    size_t *idx = calloc(n ? n : 1, sizeof *idx);
+    if (!idx) {
+        r->n_strobe = n ? 1 : 0;
+        r->strobe[0] = 0;
+        return;
+    }
+    for (size_t i = 0; i < n; i++) {
+        int keep = i == 0 || i + 1 == n;
+        if (!keep) {
+            const am_state_desc *a = i == 1 ? &t->start : &t->step[i - 2].desc;
+            const am_state_desc *b = &t->step[i - 1].desc;
+            for (uint32_t l = 0; l < b->n_limbs && !keep; l++)
+                keep = a->limb[l].contact != b->limb[l].contact;
+        }
+        if (keep)
+            idx[cand++] = i;
+    }
+    if (cand <= STROBE_MAX) {
+        memcpy(r->strobe, idx, cand * sizeof *idx);
+        r->n_strobe = cand;
+    } else {
+        for (size_t k = 0; k < STROBE_MAX; k++)
+            r->strobe[k] = idx[k * (cand - 1) / (STROBE_MAX - 1)];
+        r->n_strobe = STROBE_MAX;
+    }
+    free(idx);
+}
+
+/* A state's description: the start's, or the one after step i - 1. */
+static const am_state_desc *desc_of(const am_trace *t, size_t i)
+{
+    return i == 0 ? &t->start : &t->step[i - 1].desc;
+}
+
+/* Rings round the contacts state i holds (q: attribute quote). */
+static void holds_svg(FILE *f, const report *r, size_t i, char q)
+{
+    const am_robot_def *d = r->in->ses->robot_def;
+    if (!d->contact_at)
+        return;
+    const am_state_desc *s = desc_of(r->in->trace, i);
+    for (uint32_t l = 0; l < s->n_limbs; l++)
+        if (s->limb[l].contact >= 0) {
+            double xy[2], p[2];
+            d->contact_at(r->in->ses->robot, (size_t)s->limb[l].contact, xy);
+            am_scene_px(&r->scene, xy, p);
+            fprintf(f, "<circle cx=%c%.1f%c cy=%c%.1f%c r=%c7%c fill=%cnone%c stroke=%c#e08000%c "
+                       "stroke-width=%c2.5%c/>",
+                    q, p[0], q, q, p[1], q, q, q, q, q, q, q, q, q);
+        }
+}
+
+/* The paths of the body and of each limb's last point (its foot), as in the
+ * paper's Figure 7. */
+static void paths_svg(FILE *f, const report *r)
+{
+    const am_trace *t = r->in->trace;
+    static const char *const colours[] = {"#b03060", "#2e8b57", "#8a2be2", "#cd853f"};
+    for (int which = -1; which < (int)t->start.n_limbs; which++) {
+        fprintf(f, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"%s\" d=\"",
+                which < 0 ? "#222" : colours[which % 4], which < 0 ? "2" : "1.2");
+        for (size_t i = 0; i < t->n_states; i++) {
+            const am_state_desc *s = desc_of(t, i);
+            double w[2], p[2];
+            if (which < 0) {
+                w[0] = s->body.x;
+                w[1] = s->body.y;
+            } else {
+                const am_limb_desc *l = &s->limb[which];
+                if (!l->n_points)
+                    continue;
+                w[0] = l->point[l->n_points - 1][0];
+                w[1] = l->point[l->n_points - 1][1];
+            }
+            am_scene_px(&r->scene, w, p);
+            fprintf(f, "%s%.1f %.1f", i ? " L" : "M", p[0], p[1]);
+        }
+        fprintf(f, "\"/>\n");
+    }
+}
+
+/* ---- the pictures -------------------------------------------------------------------------- */
+
+static void strobe_svg(FILE *f, void *ctx)
+{
+    const report *r = ctx;
+    const am_scene *sc = &r->scene;
+    /* Wide enough for the title; the scene centred under it. */
+    double w = fmax(sc->width, 470), dx = (w - sc->width) / 2;
+    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"strobe\" viewBox=\"0 0 %.0f %.0f\" "
+               "width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">\n",
+            w, sc->height + 48, w, sc->height + 48);
+    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n");
+    fprintf(f, "<text x=\"10\" y=\"18\" font-size=\"15\" font-weight=\"bold\">The plan: ");
+    am_xml_text(f, r->in->ses->task->name);
+    fprintf(f, ", %zu of %zu states</text>\n", r->n_strobe, r->in->trace->n_states);
+    fprintf(f, "<text x=\"10\" y=\"36\" fill=\"#555\" font-size=\"12\">start, changes of holds, "
+               "end (faint to solid); paths: body black, feet coloured</text>\n");
+    fprintf(f, "<g transform=\"translate(%.1f 48)\">\n", dx);
+    am_scene_frame_svg(f, sc, r->in->ses);
+    am_scene_svg(f, sc, 0, 1, '"', 1);
+    paths_svg(f, r);
+    for (size_t k = 0; k < r->n_strobe; k++) {
+        double op = r->n_strobe > 1 ? 0.2 + 0.65 * (double)k / (double)(r->n_strobe - 1) : 0.85;
+        am_scene_svg(f, sc, r->strobe[k], 0, '"', op);
+    }
+    fprintf(f, "</g>\n</svg>\n");
+}
+
+static void fitness_svg(FILE *f, void *ctx)
+{
+    const report *r = ctx;
+    const am_fitness_log *log = r->in->log;
+    double *x = calloc(log->n ? log->n : 1, sizeof *x), *best = calloc(log->n ? log->n : 1, sizeof *best),
+           *mean = calloc(log->n ? log->n : 1, sizeof *mean);
+    if (x && best && mean) {
+        for (size_t i = 0; i < log->n; i++) {
+            x[i] = (double)log->point[i].generation;
+            best[i] = log->point[i].best;
+            mean[i] = log->point[i].mean;
+        }
+        am_plot_series s[2] = {{"best", log->n, x, best, "#1f5fbf", 0, 0},
+                               {"mean", log->n, x, mean, "#e08000", 1, 0}};
+        char xl[128];
+        snprintf(xl, sizeof xl, "generation (planner %.60s)", r->in->meta->planner);
+        am_plot p = {"fitness", "Fitness per generation", xl,
+                     "fitness (dimensionless, larger is better)", PLOT_W, PLOT_H, 2, s, 0, 0, 0,
+                     NULL};
+        am_plot_svg(f, &p);
+    }
+    free(x);
+    free(best);
+    free(mean);
+}
+
+static double *trace_torques(const report *r, const am_trace *t, double **x)
+{
+    size_t n = t->n_states;
+    double *y = calloc(n ? n : 1, sizeof *y);
+    *x = calloc(n ? n : 1, sizeof **x);
+    if (!y || !*x) {
+        free(y);
+        free(*x);
+        *x = NULL;
+        return NULL;
+    }
+    const char *unit;
+    for (size_t i = 0; i < n; i++) {
+        (*x)[i] = (double)i;
+        y[i] = task_torque(r->in->ses, state_peak(t, i), &unit);
+    }
+    return y;
+}
+
+static void torque_svg(FILE *f, void *ctx)
+{
+    const report *r = ctx;
+    const am_session *ses = r->in->ses;
+    double *x0 = NULL, *x1 = NULL;
+    double *y0 = trace_torques(r, r->in->trace, &x0);
+    double *y1 = r->has_compare ? trace_torques(r, &r->compare, &x1) : NULL;
+    const char *unit;
+    double limit = task_torque(ses, ses->task->joint_torque, &unit);
+    char ylabel[64], limit_label[96], main_label[160], cmp_label[160];
+    snprintf(ylabel, sizeof ylabel, "peak joint torque (%s)", unit);
+    snprintf(limit_label, sizeof limit_label, "the task's limit, %.0f %s", limit, unit);
+    if (r->in->meta->replay)
+        snprintf(main_label, sizeof main_label, "%.150s", base_name(r->in->meta->replayed_from));
+    else
+        snprintf(main_label, sizeof main_label, "this plan (planner %.100s)", r->in->meta->planner);
+    if (r->has_compare)
+        snprintf(cmp_label, sizeof cmp_label, "%.120s%s", base_name(r->in->compare),
+                 r->compare.failed ? " (fails part way)" : "");
+    am_plot_series s[2] = {{main_label, y0 ? r->in->trace->n_states : 0, x0, y0, "#1f5fbf", 0, 1},
+                           {cmp_label, y1 ? r->compare.n_states : 0, x1, y1, "#c05000", 1, 1}};
+    am_plot p = {"torque", "Peak joint torque per step",
+                 "step (modules applied; 0: the start state)", ylabel, PLOT_W, PLOT_H,
+                 r->has_compare ? 2 : 1, s, 1, ses->task->joint_torque > 0, limit, limit_label};
+    am_plot_svg(f, &p);
+    free(x0);
+    free(y0);
+    free(x1);
+    free(y1);
+}
+
+/* ---- the page -------------------------------------------------------------------------- */
+
+/* s as a JSON string; < written as \u003c so no "</script>" can appear. */
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char c = (unsigned char)*s;
+        if (c == '"' || c == '\\')
+            fprintf(f, "\\%c", c);
+        else if (c < 0x20 || c == '<')
+            fprintf(f, "\\u%04x", c);
+        else
+            fputc(c, f);
+    }
+    fputc('"', f);
+}
+
+/* Frame i's moving shapes and holds as markup, or NULL without memory. */
+static char *frame_markup(const report *r, size_t i)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    if (!m)
+        return NULL;
+    am_scene_svg(m, &r->scene, i, 0, '\'', 1);
+    holds_svg(m, r, i, '\'');
+    if (fclose(m) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+/* What the page shows under the animation for state i. */
+static void frame_info(FILE *f, const report *r, size_t i)
+{
+    const am_session *ses = r->in->ses;
+    const am_trace *t = r->in->trace;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *m = open_memstream(&buf, &len);
+    if (!m)
+        return;
+    if (i == 0) {
+        fprintf(m, "start state");
+    } else {
+        const am_module_info *mi = &ses->modules[t->step[i - 1].module];
+        fprintf(m, "module %s: %s", mi->id, mi->name);
+    }
+    fprintf(m, "\npeak joint torque ");
+    torque_text(m, ses, state_peak(t, i));
+    fclose(m);
+    json_string(f, buf ? buf : "");
+    free(buf);
+}
+
+static void page_data(FILE *f, const report *r)
+{
+    fprintf(f, "<script type=\"application/json\" id=\"frames\">{\"frames\": [\n");
+    for (size_t i = 0; i < r->scene.n_frames; i++) {
+        char *mk = frame_markup(r, i);
+        json_string(f, mk ? mk : "");
+        free(mk);
+        fprintf(f, "%s\n", i + 1 < r->scene.n_frames ? "," : "");
+    }
+    fprintf(f, "], \"info\": [\n");
+    for (size_t i = 0; i < r->scene.n_frames; i++) {
+        frame_info(f, r, i);
+        fprintf(f, "%s\n", i + 1 < r->scene.n_frames ? "," : "");
+    }
+    fprintf(f, "]}</script>\n");
+}
+
+static void scene_svg(FILE *f, const report *r)
+{
+    const am_scene *sc = &r->scene;
+    fprintf(f, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"scene\" viewBox=\"0 0 %.0f %.0f\" "
+               "width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">\n",
+            sc->width, sc->height, sc->width, sc->height);
+    fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n");
+    am_scene_frame_svg(f, sc, r->in->ses);
+    fprintf(f, "<g id=\"world\">");
+    am_scene_svg(f, sc, 0, 1, '"', 1);
+    fprintf(f, "</g>\n<g id=\"robot\" data-step=\"0\">");
+    /* The start is drawn here too, so the page shows it without scripts
+     * and in print. */
+    char *mk = frame_markup(r, 0);
+    if (mk)
+        fputs(mk, f);
+    free(mk);
+    fprintf(f, "</g>\n</svg>\n");
+}
+
+static void row(FILE *f, const char *key)
+{
+    fprintf(f, "<tr><th>%s</th><td>", key);
+}
+
+static void summary_table(FILE *f, const report *r)
+{
+    const am_session *ses = r->in->ses;
+    const am_trace *t = r->in->trace;
+    const am_plan_meta *m = r->in->meta;
+    size_t length = t->failed ? t->n - 1 : t->n;
+    fprintf(f, "<table class=\"kv\">\n");
+    row(f, "task");
+    am_xml_text(f, ses->task->name);
+    if (ses->task->description && *ses->task->description) {
+        fprintf(f, ": ");
+        am_xml_text(f, ses->task->description);
+    }
+    fprintf(f, "</td></tr>\n");
+    row(f, "robot");
+    am_xml_text(f, ses->robot_def->header.name);
+    if (ses->sim_plugin) {
+        fprintf(f, " (simulation ");
+        am_xml_text(f, ses->sim_plugin->header->name);
+        fprintf(f, ")");
+    }
+    fprintf(f, "</td></tr>\n");
+    if (m->replay) {
+        row(f, "replay of");
+        am_xml_text(f, m->replayed_from);
+    } else {
+        row(f, "planner");
+        am_xml_text(f, m->planner);
+        fprintf(f, ", fitness ");
+        am_xml_text(f, ses->fitness_plugin->header->name);
+        fprintf(f, ", seed %llu", (unsigned long long)m->seed);
+    }
+    fprintf(f, "</td></tr>\n");
+    row(f, "outcome");
+    fprintf(f, "<b class=\"%s\">%s</b>, %zu module%s", t->reached ? "ok" : "bad",
+            t->reached ? "reaches the goal" : "does not reach the goal", length,
+            length == 1 ? "" : "s");
+    if (t->terms.n_stages > 1)
+        fprintf(f, "; %zu of %zu stages reached", t->terms.stage, t->terms.n_stages);
+    fprintf(f, "</td></tr>\n");
+    if (t->failed) {
+        row(f, "fails at");
+        fprintf(f, "step %zu (%s): ", t->n, ses->modules[t->step[t->n - 1].module].id);
+        am_xml_text(f, t->step[t->n - 1].step.reason);
+        fprintf(f, "</td></tr>\n");
+    }
+    row(f, "peak joint torque");
+    torque_text(f, ses, t->peak_torque);
+    fprintf(f, "</td></tr>\n");
+    row(f, "torque limit");
+    if (ses->task->joint_torque > 0)
+        torque_text(f, ses, ses->task->joint_torque);
+    else
+        fprintf(f, "the task sets none (limits.joint_torque)");
+    fprintf(f, "</td></tr>\n");
+    row(f, "power");
+    fprintf(f, "%.2f W&middot;step (summed over the steps)</td></tr>\n", t->power);
+    row(f, "fitness");
+    fprintf(f, "%.6g</td></tr>\n", t->fitness);
+    if (!m->replay) {
+        row(f, "search");
+        /* A complete search evaluates no plans: it counts states instead. */
+        if (m->evaluations)
+            fprintf(f, "%llu evaluations, ", (unsigned long long)m->evaluations);
+        fprintf(f, "%llu generations", (unsigned long long)m->generations);
+        if (m->goal_generation)
+            fprintf(f, "; goal first reached in generation %llu",
+                    (unsigned long long)m->goal_generation);
+        fprintf(f, "</td></tr>\n");
+        if (m->outcome) {
+            row(f, "planner says");
+            am_xml_text(f, m->outcome);
+            fprintf(f, "</td></tr>\n");
+        }
+        row(f, "search time");
+        fprintf(f, "%.2f s on %u thread%s (measures this machine)</td></tr>\n", m->wall_s,
+                m->jobs, m->jobs == 1 ? "" : "s");
+    }
+    if (r->in->plan_path) {
+        row(f, m->replay ? "trace file" : "plan file");
+        am_xml_text(f, r->in->plan_path);
+        fprintf(f, "</td></tr>\n");
+    }
+    fprintf(f, "</table>\n");
+}
+
+static void steps_table(FILE *f, const report *r)
+{
+    const am_session *ses = r->in->ses;
+    const am_trace *t = r->in->trace;
+    fprintf(f, "<table class=\"grid\"><thead><tr><th>step</th><th>module</th><th>name</th>"
+               "<th>macro</th><th>peak joint torque</th></tr></thead><tbody>\n");
+    fprintf(f, "<tr><td>0</td><td></td><td>start state</td><td></td><td>");
+    torque_text(f, ses, t->start.peak_torque);
+    fprintf(f, "</td></tr>\n");
+    for (size_t i = 0; i < t->n; i++) {
+        const am_trace_step *ts = &t->step[i];
+        const am_module_info *mi = &ses->modules[ts->module];
+        const am_macro *mac =
+            ts->macro >= 0 ? am_search_slot_macro(r->in->search, (uint32_t)ts->macro) : NULL;
+        fprintf(f, "<tr%s><td>%zu</td><td>", ts->step.ok ? "" : " class=\"bad\"", i + 1);
+        am_xml_text(f, mi->id);
+        fprintf(f, "</td><td>");
+        am_xml_text(f, mi->name);
+        fprintf(f, "</td><td>");
+        if (mac)
+            am_xml_text(f, mac->id);
+        fprintf(f, "</td><td>");
+        if (ts->step.ok)
+            torque_text(f, ses, ts->step.peak_torque);
+        else {
+            fprintf(f, "fails: ");
+            am_xml_text(f, ts->step.reason);
+        }
+        fprintf(f, "</td></tr>\n");
+    }
+    fprintf(f, "</tbody></table>\n");
+}
+
+static void filters_table(FILE *f, const report *r)
+{
+    const am_session *ses = r->in->ses;
+    fprintf(f, "<p>%zu modules in the robot's inventory for this task.</p>\n", ses->n_modules);
+    fprintf(f, "<table class=\"grid\"><thead><tr><th>filter</th><th>kind</th><th>removes</th>"
+               "<th>leaves</th></tr></thead><tbody>\n");
+    fprintf(f, "<tr><td>exclude</td><td>the task's inventory.exclude</td><td>%zu</td>"
+               "<td>%zu</td></tr>\n",
+            ses->n_modules - ses->kept_after_excludes, ses->kept_after_excludes);
+    size_t before = ses->kept_after_excludes;
+    for (size_t i = 0; i < ses->n_filters; i++) {
+        fprintf(f, "<tr><td>");
+        am_xml_text(f, ses->filter_def[i]->header.name);
+        if (ses->filter_def[i]->stage == AM_FILTER_TASK) {
+            fprintf(f, "</td><td>task filter (once)</td><td>%zu</td><td>%zu</td></tr>\n",
+                    before - ses->kept_after[i], ses->kept_after[i]);
+            before = ses->kept_after[i];
+        } else {
+            fprintf(f, "</td><td>configuration filter (per state)</td><td colspan=\"2\">"
+                       "depends on the state</td></tr>\n");
+        }
+    }
+    fprintf(f, "</tbody></table>\n");
+    size_t removed = ses->n_modules - before;
+    if (!removed)
+        return;
+    fprintf(f, "<details><summary>the %zu modules the task filters removed, and why</summary>"
+               "<table class=\"grid\"><thead><tr><th>module</th><th>name</th><th>removed by</th>"
+               "<th>why</th></tr></thead><tbody>\n",
+            removed);
+    for (size_t m = 0; m < ses->n_modules; m++) {
+        if (ses->keep[m])
+            continue;
+        fprintf(f, "<tr><td>");
+        am_xml_text(f, ses->modules[m].id);
+        fprintf(f, "</td><td>");
+        am_xml_text(f, ses->modules[m].name);
+        fprintf(f, "</td><td>");
+        am_xml_text(f, ses->removed_by[m] ? ses->removed_by[m] : "");
+        fprintf(f, "</td><td>");
+        am_xml_text(f, ses->why[m]);
+        fprintf(f, "</td></tr>\n");
+    }
+    fprintf(f, "</tbody></table></details>\n");
+}
+
+static void page(FILE *f, void *ctx)
+{
+    const report *r = ctx;
+    const am_session *ses = r->in->ses;
+    size_t last = r->scene.n_frames ? r->scene.n_frames - 1 : 0;
+    am_page_head(f, ses->task->name);
+    fprintf(f, "<h1>amplan report: ");
+    am_xml_text(f, ses->task->name);
+    fprintf(f, "</h1>\n<div id=\"errors\" hidden></div>\n<div class=\"top\">\n");
+    /* As wide as the scene (a tall one is narrow), so the summary sits
+     * beside it, but wide enough for the controls. */
+    fprintf(f, "<figure class=\"anim\" style=\"width:%.0fpx\">\n", fmax(r->scene.width, 440));
+    scene_svg(f, r);
+    fprintf(f, "<div class=\"controls\"><button id=\"play\" type=\"button\">&#9654; play</button>"
+               "<input id=\"step\" type=\"range\" min=\"0\" max=\"%zu\" value=\"0\" "
+               "aria-label=\"step\"><span id=\"stepno\">step 0 of %zu</span></div>\n"
+               "<div id=\"info\"></div>\n",
+            last, last);
+    fprintf(f, "<figcaption>The pegs and the robot drawn to scale by the simulation plugin "
+               "(the geometry the checks use); orange rings: the pegs held. Keys: "
+               "&larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
+    fprintf(f, "<section class=\"summary\"><h2>Summary</h2>\n");
+    summary_table(f, r);
+    fprintf(f, "<figure>\n");
+    torque_svg(f, (void *)r);
+    fprintf(f, "</figure>\n<p class=\"files\">Pictures as files: <a href=\"plan.svg\">plan.svg"
+               "</a>%s, <a href=\"torque.svg\">torque.svg</a>.</p>\n",
+            r->in->log && r->in->log->n ? ", <a href=\"fitness.svg\">fitness.svg</a>" : "");
+    fprintf(f, "</section>\n</div>\n");
+
+    fprintf(f, "<div class=\"plots\">\n<figure class=\"strobe\">\n");
+    strobe_svg(f, (void *)r);
+    fprintf(f, "</figure>\n<figure>\n");
+    if (r->in->log && r->in->log->n)
+        fitness_svg(f, (void *)r);
+    else if (r->in->log)
+        fprintf(f, "<p class=\"note\" id=\"no-fitness\">No fitness curve: the planner made no "
+                   "progress report (the start state already reached the goal, or the "
+                   "search stopped at once).</p>\n");
+    else
+        fprintf(f, "<p class=\"note\" id=\"no-fitness\">No fitness curve: this report is of a "
+                   "replay (--replay), which runs no search. A planning run's report shows "
+                   "best and mean fitness per generation here.</p>\n");
+    fprintf(f, "</figure>\n</div>\n");
+    fprintf(f, "<div class=\"tables\"><section><h2>Plan steps</h2>\n");
+    steps_table(f, r);
+    fprintf(f, "</section>\n<section><h2>Inventory and filters</h2>\n");
+    filters_table(f, r);
+    fprintf(f, "</section></div>\n");
+    page_data(f, r);
+    am_page_tail(f);
+}
+
+/* ---- writing -------------------------------------------------------------------------- */
+
+am_status am_report_check_compare(const am_session *ses, const char *path, am_error *err)
+{
+    am_plan_in in;
+    am_status st = am_plan_read(path, ses, &in, err);
+    if (st == AM_OK)
+        am_plan_in_free(&in);
+    return st;
+}
+
+static am_status write_file(const char *dir, const char *name, void (*body)(FILE *, void *),
+                            report *r, am_error *err)
+{
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *path = malloc(n);
+    if (!path)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    snprintf(path, n, "%s/%s", dir, name);
+    am_status st = am_write_atomic(path, "report", body, r, err);
+    free(path);
+    return st;
+}
+
+am_status am_report_write(const char *dir, const am_report_in *in, am_error *err)
+{
+    if (mkdir(dir, 0777) != 0 && errno != EEXIST)
+        return am_fail(err, AM_ERR_IO, "%s: cannot make the report folder: %s", dir,
+                       strerror(errno));
+    report r = {0};
+    r.in = in;
+    am_status st = am_scene_capture(in->ses, in->trace, SCENE_W, SCENE_H, &r.scene, err);
+    if (st != AM_OK)
+        goto out;
+    if (in->compare) {
+        am_plan_in plan;
+        if ((st = am_plan_read(in->compare, in->ses, &plan, err)) != AM_OK)
+            goto out;
+        st = am_search_trace(in->search, plan.module, NULL, plan.n, &r.compare, err);
+        am_plan_in_free(&plan);
+        if (st != AM_OK)
+            goto out;
+        r.has_compare = 1;
+    }
+    pick_strobe(&r);
+    if ((st = write_file(dir, "plan.svg", strobe_svg, &r, err)) != AM_OK ||
+        (st = write_file(dir, "torque.svg", torque_svg, &r, err)) != AM_OK)
+        goto out;
+    if (in->log && in->log->n) {
+        if ((st = write_file(dir, "fitness.svg", fitness_svg, &r, err)) != AM_OK)
+            goto out;
+    } else {
+        /* A curve left by an earlier run would not be this plan's. */
+        size_t n = strlen(dir) + 16;
+        char *old = malloc(n);
+        if (old) {
+            snprintf(old, n, "%s/fitness.svg", dir);
+            unlink(old);
+            free(old);
+        }
+    }
+    st = write_file(dir, "index.html", page, &r, err);
+out:
+    if (r.has_compare)
+        am_trace_free(&r.compare);
+    am_scene_free(&r.scene);
+    return st;
+}
