@@ -69,7 +69,7 @@ LDFLAGS_ALL = $(SANFLAGS)
 
 # ---- Debian packages ------------------------------------------------------
 PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
-PKGS_TEST := libcmocka-dev libglpk-dev binutils
+PKGS_TEST := libcmocka-dev libglpk-dev binutils chromium
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
 
 # ---- sources ----------------------------------------------------------------

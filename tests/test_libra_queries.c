@@ -1,7 +1,7 @@
 /* The LIBRA plugin's queries for filters (robot.h): module_action for every
  * module, the contacts, the stage targets, describe's contact index and id,
  * and the reach limits, which must be necessary conditions of libra_ik:
- * every foot target the IK reaches lies within them. */
+ * every foot target the IK reaches lies within them; the draw hook. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -137,6 +137,77 @@ static void test_stages_and_describe(void **state)
     am_session_close(&f.s);
 }
 
+/* What the draw hook hands a sink, counted. */
+typedef struct drawn {
+    int polygons, circles, segments;
+    double body[2]; /* sums of the first polygon's x and y (the body, drawn first) */
+    int seen_polygon;
+} drawn;
+
+static void count_polygon(void *ctx, const double (*v)[2], uint32_t n, uint32_t colour, int filled)
+{
+    (void)colour;
+    (void)filled;
+    drawn *d = ctx;
+    if (!d->seen_polygon++)
+        for (uint32_t k = 0; k < n; k++) {
+            d->body[0] += v[k][0];
+            d->body[1] += v[k][1];
+        }
+    d->polygons++;
+}
+
+static void count_circle(void *ctx, const double c[2], double r, uint32_t colour, int filled)
+{
+    (void)c;
+    (void)colour;
+    (void)filled;
+    assert_true(fabs(r - 0.00635) < 1e-6); /* libra.yaml's peg radius */
+    ((drawn *)ctx)->circles++;
+}
+
+static void count_segment(void *ctx, const double a[2], const double b[2], uint32_t colour)
+{
+    (void)a;
+    (void)b;
+    (void)colour;
+    ((drawn *)ctx)->segments++;
+}
+
+/* The draw hook (ABI 1.1) draws every peg and the seven bodies through the
+ * simulation plugin, and a body move moves the drawing. */
+static void test_draw(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tests/fixtures/tasks/libra_ladder12.yaml");
+    assert_true(f.d->header.size >= offsetof(am_robot_def, draw) + sizeof f.d->draw);
+    assert_non_null(f.d->draw);
+    size_t ss = f.d->state_size(f.r);
+    void *s = calloc(1, ss), *next = calloc(1, ss);
+    am_error err;
+    assert_int_equal(f.d->start_state(f.r, s, &err), AM_OK);
+    drawn a = {0}, b = {0};
+    am_draw_sink sink = {&a, count_polygon, count_circle, count_segment};
+    assert_int_equal(f.d->draw(f.r, s, &sink), AM_OK);
+    assert_int_equal(a.circles, 18);  /* the pegs */
+    assert_int_equal(a.polygons, 7);  /* body and six links (capsules as outlines) */
+    /* The first feasible body move (001..004). */
+    am_step step = {0};
+    size_t m = 0;
+    for (; m < 4 && !step.ok; m++)
+        assert_int_equal(f.d->apply(f.r, s, m, next, &step), AM_OK);
+    assert_true(step.ok);
+    sink.ctx = &b;
+    assert_int_equal(f.d->draw(f.r, next, &sink), AM_OK);
+    assert_int_equal(b.circles, 18);
+    assert_int_equal(b.polygons, 7);
+    assert_true(fabs(b.body[0] - a.body[0]) + fabs(b.body[1] - a.body[1]) > 1e-3);
+    free(s);
+    free(next);
+    am_session_close(&f.s);
+}
+
 /* libra.yaml's numbers: hips 0.10 m from the centroid; the knee bends
  * 10..120 deg, so the foot is 2 * 0.16 cos(60 deg) = 0.16 m to
  * 2 * 0.16 cos(5 deg) = 0.31878 m from the hip. */
@@ -226,6 +297,7 @@ int main(void)
         cmocka_unit_test(test_stages_and_describe),
         cmocka_unit_test(test_reach_values),
         cmocka_unit_test(test_reach_is_necessary),
+        cmocka_unit_test(test_draw),
     };
     return cmocka_run_group_tests_name("libra_queries", tests, NULL, NULL);
 }

@@ -95,6 +95,7 @@ typedef struct report {
     am_scene scene;
     am_trace compare;     /* the --compare plan's trace, if any */
     int has_compare;
+    int in_page;          /* writing index.html, not a file of its own */
     size_t n_strobe;
     size_t strobe[STROBE_MAX];
 } report;
@@ -233,7 +234,7 @@ static void fitness_svg(FILE *f, void *ctx)
         snprintf(xl, sizeof xl, "generation (planner %.60s)", r->in->meta->planner);
         am_plot p = {"fitness", "Fitness per generation", xl,
                      "fitness (dimensionless, larger is better)", PLOT_W, PLOT_H, 2, s, 0, 0, 0,
-                     NULL};
+                     NULL, 0, 0};
         am_plot_svg(f, &p);
     }
     free(x);
@@ -283,7 +284,8 @@ static void torque_svg(FILE *f, void *ctx)
                            {cmp_label, y1 ? r->compare.n_states : 0, x1, y1, "#c05000", 1, 1}};
     am_plot p = {"torque", "Peak joint torque per step",
                  "step (modules applied; 0: the start state)", ylabel, PLOT_W, PLOT_H,
-                 r->has_compare ? 2 : 1, s, 1, ses->task->joint_torque > 0, limit, limit_label};
+                 r->has_compare ? 2 : 1, s, 1, ses->task->joint_torque > 0, limit, limit_label,
+                 r->in_page, 0};
     am_plot_svg(f, &p);
     free(x0);
     free(y0);
@@ -670,6 +672,7 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
             free(old);
         }
     }
+    r.in_page = 1;
     st = write_file(dir, "index.html", page, &r, err);
 out:
     if (r.has_compare)

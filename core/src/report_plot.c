@@ -162,6 +162,12 @@ void am_plot_svg(FILE *f, const am_plot *p)
             fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                     fx(&fr, ps->x[0]), fy(&fr, ps->y[0]), ps->colour);
     }
+    if (p->cursor && p->id)
+        fprintf(f, "<line id=\"%s-cursor\" x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "
+                   "stroke=\"#444\" stroke-dasharray=\"2 3\" data-x0=\"%g\" data-x1=\"%g\" "
+                   "data-l=\"%.1f\" data-r=\"%.1f\"/>\n",
+                p->id, fx(&fr, p->cursor_x), fr.t, fx(&fr, p->cursor_x), fr.b, fr.x0, fr.x1, fr.l,
+                fr.r);
     /* The legend, in a row above the plot area so it never hides a curve. */
     double lx = fr.l;
     for (size_t s = 0; s < p->n_series; s++) {

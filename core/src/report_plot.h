@@ -26,6 +26,11 @@ typedef struct am_plot {
     int has_limit;               /* draw a horizontal line at limit */
     double limit;
     const char *limit_label;
+    /* Draw a vertical cursor at x = cursor_x: <line id="ID-cursor"> with
+     * data-x0, data-x1 (the x range) and data-l, data-r (its px), so a
+     * script can move it. Needs id. */
+    int cursor;
+    double cursor_x;
 } am_plot;
 
 /* A round tick spacing (1, 2 or 5 times a power of ten) giving about n

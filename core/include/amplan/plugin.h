@@ -24,6 +24,7 @@
 extern "C" {
 #endif
 
+/* Minor versions: 1.0 the first; 1.1 appended am_robot_def.draw (robot.h). */
 #define AM_ABI_MAJOR 1
 #define AM_ABI_MINOR 1
 
