@@ -206,13 +206,14 @@ static void strobe_svg(FILE *f, void *ctx)
     fprintf(f, "<text x=\"10\" y=\"36\" fill=\"#555\" font-size=\"12\">start, changes of holds, "
                "end (faint to solid); paths: body black, feet coloured</text>\n");
     fprintf(f, "<g transform=\"translate(%.1f 48)\">\n", dx);
-    am_scene_frame_svg(f, sc, r->in->ses);
+    am_scene_axes_svg(f, sc, r->in->ses);
     am_scene_svg(f, sc, 0, 1, '"', 1);
-    paths_svg(f, r);
     for (size_t k = 0; k < r->n_strobe; k++) {
         double op = r->n_strobe > 1 ? 0.2 + 0.65 * (double)k / (double)(r->n_strobe - 1) : 0.85;
         am_scene_svg(f, sc, r->strobe[k], 0, '"', op);
     }
+    paths_svg(f, r);
+    am_scene_stages_svg(f, sc, r->in->ses);
     fprintf(f, "</g>\n</svg>\n");
 }
 
@@ -279,7 +280,9 @@ static void torque_svg(FILE *f, void *ctx)
         snprintf(main_label, sizeof main_label, "this plan (planner %.100s)", r->in->meta->planner);
     if (r->has_compare)
         snprintf(cmp_label, sizeof cmp_label, "%.120s%s", base_name(r->in->compare),
-                 r->compare.failed ? " (fails part way)" : "");
+                 r->compare.failed     ? " (fails part way)"
+                 : !r->compare.reached ? " (falls short of the goal)"
+                                       : "");
     am_plot_series s[2] = {{main_label, y0 ? r->in->trace->n_states : 0, x0, y0, "#1f5fbf", 0, 1},
                            {cmp_label, y1 ? r->compare.n_states : 0, x1, y1, "#c05000", 1, 1}};
     am_plot p = {"torque", "Peak joint torque per step",
@@ -375,7 +378,7 @@ static void scene_svg(FILE *f, const report *r)
                "width=\"%.0f\" height=\"%.0f\" font-family=\"sans-serif\" font-size=\"13\">\n",
             sc->width, sc->height, sc->width, sc->height);
     fprintf(f, "<rect width=\"100%%\" height=\"100%%\" fill=\"#fff\"/>\n");
-    am_scene_frame_svg(f, sc, r->in->ses);
+    am_scene_axes_svg(f, sc, r->in->ses);
     fprintf(f, "<g id=\"world\">");
     am_scene_svg(f, sc, 0, 1, '"', 1);
     fprintf(f, "</g>\n<g id=\"robot\" data-step=\"0\">");
@@ -385,7 +388,9 @@ static void scene_svg(FILE *f, const report *r)
     if (mk)
         fputs(mk, f);
     free(mk);
-    fprintf(f, "</g>\n</svg>\n");
+    fprintf(f, "</g>\n");
+    am_scene_stages_svg(f, sc, r->in->ses);
+    fprintf(f, "</svg>\n");
 }
 
 static void row(FILE *f, const char *key)

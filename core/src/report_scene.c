@@ -251,7 +251,7 @@ static double in_task_units(const am_session *ses, double m, const char **unit)
     return m / k;
 }
 
-void am_scene_frame_svg(FILE *f, const am_scene *sc, const am_session *ses)
+void am_scene_axes_svg(FILE *f, const am_scene *sc, const am_session *ses)
 {
     const char *unit;
     double k = in_task_units(ses, 1.0, &unit); /* task units per m */
@@ -283,7 +283,10 @@ void am_scene_frame_svg(FILE *f, const am_scene *sc, const am_session *ses)
                "y (%s)</text>\n",
             x0 - 44, (y0 + y1) / 2, unit);
     fprintf(f, "</g>\n");
+}
 
+void am_scene_stages_svg(FILE *f, const am_scene *sc, const am_session *ses)
+{
     const am_robot_def *d = ses->robot_def;
     if (!d->stage_target)
         return;
@@ -300,12 +303,16 @@ void am_scene_frame_svg(FILE *f, const am_scene *sc, const am_session *ses)
             snprintf(label, sizeof label, "goal");
         else
             snprintf(label, sizeof label, "SG%zu", s + 1);
-        fprintf(f, "<path d=\"M%.1f %.1fh16M%.1f %.1fv16\" stroke=\"%s\" stroke-width=\"2.5\"/>"
-                   "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"none\" stroke=\"%s\" "
-                   "stroke-width=\"2\"/>"
-                   "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\">%s</text>\n",
-                p[0] - 8, p[1], p[0], p[1] - 8, col, p[0], p[1], col, p[0] + 9, p[1] - 7, col,
-                label);
+        /* A white halo under marker and label keeps them readable on the robot. */
+        for (int halo = 1; halo >= 0; halo--)
+            fprintf(f, "<path d=\"M%.1f %.1fh16M%.1f %.1fv16\" stroke=\"%s\" stroke-width=\"%s\"/>"
+                       "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"5\" fill=\"none\" stroke=\"%s\" "
+                       "stroke-width=\"%s\"/>\n",
+                    p[0] - 8, p[1], p[0], p[1] - 8, halo ? "#fff" : col, halo ? "5.5" : "2.5",
+                    p[0], p[1], halo ? "#fff" : col, halo ? "5" : "2");
+        fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" fill=\"%s\" stroke=\"#fff\" stroke-width=\"3\" "
+                   "paint-order=\"stroke\">%s</text>\n",
+                p[0] + 9, p[1] - 7, col, label);
     }
     fprintf(f, "</g>\n");
 }

@@ -58,8 +58,11 @@ void am_scene_px(const am_scene *sc, const double p[2], double out[2]);
 void am_scene_svg(FILE *f, const am_scene *sc, size_t i, int fixed, char quote, double opacity);
 
 /* The axes around the scene in the task's length unit (ticks, labels
- * "x (in)", "y (in)"; x and y share one scale) and the stage targets
- * (sub-goals SG1, SG2, ..., then the goal). */
-void am_scene_frame_svg(FILE *f, const am_scene *sc, const am_session *ses);
+ * "x (in)", "y (in)"; x and y share one scale). */
+void am_scene_axes_svg(FILE *f, const am_scene *sc, const am_session *ses);
+
+/* The stage targets: sub-goals SG1, SG2, ..., then the goal; drawn last, so
+ * the robot never hides them. */
+void am_scene_stages_svg(FILE *f, const am_scene *sc, const am_session *ses);
 
 #endif /* AMPLAN_CORE_REPORT_SCENE_H */
