@@ -1,9 +1,9 @@
 /* --report end to end: the files a planning run and a replay write, what the
  * page holds (self-contained; the fitness curve, or a note on a replay; the
- * --compare curve), the usage errors, and the page in headless Chromium: no
- * console message, the slider (moved through the URL's #step=N) changes the
- * drawn robot, and a screenshot. Chromium comes from `make deps`; without it
- * the browser test fails and says so. */
+ * --compare curve), a robot that cannot draw, the usage errors, and the page
+ * in headless Chromium: no console message, the slider (moved through the
+ * URL's #step=N) changes the drawn robot, and a screenshot. Chromium comes
+ * from `make deps`; without it the browser test fails and says so. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -66,6 +66,34 @@ static const char *planned_report(void)
     if (st != 0)
         fail_msg("amplan exited %d: %s", st, r.err);
     return plan_dir;
+}
+
+/* The fixture robot "toy", which has no draw hook: a replay of three body
+ * moves, with --report (made once). */
+static char toy_dir[256];
+
+static const char *toy_report(void)
+{
+    if (toy_dir[0])
+        return toy_dir;
+    char plan[256], out[256];
+    am_test_tmp_path(plan, sizeof plan, "report_toy.plan.yaml");
+    am_test_tmp_path(out, sizeof out, "report_toy.trace.yaml");
+    am_test_tmp_path(toy_dir, sizeof toy_dir, "report_toy");
+    FILE *f = fopen(plan, "w");
+    assert_non_null(f);
+    fputs("format: amplan-plan/1\nrobot: toy\ntask: toy_good\nmodules: [\"001\", \"001\", "
+          "\"001\"]\n",
+          f);
+    fclose(f);
+    const char *const argv[] = {am_test_amplan(), "-t", "tests/fixtures/tasks/toy_good.yaml",
+                                "--replay", plan, "--no-lcm", "--out", out, "--report",
+                                toy_dir, NULL};
+    assert_int_equal(am_test_run(argv, AM_BUILD_DIR "/tests/fixtures/plugins", &r), 0);
+    /* 1: three moves fall short of the goal; the report is written all the same. */
+    if (r.status != 1)
+        fail_msg("amplan exited %d: %s", r.status, r.err);
+    return toy_dir;
 }
 
 /* Nothing the page loads comes from elsewhere: no external script, style,
@@ -148,6 +176,24 @@ static void test_replay_report_with_compare(void **state)
     assert_non_null(strstr(tq, ">ladder_bfs.plan.yaml<"));
     assert_non_null(strstr(tq, ">rotates.plan.yaml"));
     free(tq);
+}
+
+/* A robot without a draw hook still gets a report: the plots and tables,
+ * and a note where the pictures of the robot would be. */
+static void test_robot_that_cannot_draw(void **state)
+{
+    (void)state;
+    const char *dir = toy_report();
+    char *html = slurp(dir, "index.html");
+    assert_self_contained(html);
+    assert_non_null(strstr(html, "id=\"no-scene\">No picture of the robot: robot plugin 'toy' "
+                                 "offers no drawing"));
+    assert_null(strstr(html, "id=\"frames\""));
+    assert_null(strstr(html, "id=\"strobe\""));
+    assert_non_null(strstr(html, "id=\"torque\""));
+    free(html);
+    assert_false(exists(dir, "plan.svg"));
+    assert_true(exists(dir, "torque.svg"));
 }
 
 static void test_usage_errors(void **state)
@@ -291,6 +337,8 @@ static void test_page_in_chromium(void **state)
     free(g20);
     free(dom0);
     free(dom20);
+    /* The page without an animation runs its script without error too. */
+    free(dump_at(browser, toy_report(), 0));
 
     /* The screenshot: AM_BUILD/tests/report_screenshot.png (the README's
      * picture is one of these). */
@@ -322,6 +370,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planning_run_report),
         cmocka_unit_test(test_replay_report_with_compare),
+        cmocka_unit_test(test_robot_that_cannot_draw),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_page_in_chromium),
     };

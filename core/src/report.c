@@ -96,6 +96,7 @@ typedef struct report {
     am_trace compare;     /* the --compare plan's trace, if any */
     int has_compare;
     int in_page;          /* writing index.html, not a file of its own */
+    int drawn;            /* the robot can draw its states: scene and strobe */
     size_t n_strobe;
     size_t strobe[STROBE_MAX];
 } report;
@@ -288,7 +289,7 @@ static void torque_svg(FILE *f, void *ctx)
     am_plot p = {"torque", "Peak joint torque per step",
                  "step (modules applied; 0: the start state)", ylabel, PLOT_W, PLOT_H,
                  r->has_compare ? 2 : 1, s, 1, ses->task->joint_torque > 0, limit, limit_label,
-                 r->in_page, 0};
+                 r->in_page && r->drawn, 0};
     am_plot_svg(f, &p);
     free(x0);
     free(y0);
@@ -563,15 +564,10 @@ static void filters_table(FILE *f, const report *r)
     fprintf(f, "</tbody></table></details>\n");
 }
 
-static void page(FILE *f, void *ctx)
+/* The scene with its controls. */
+static void animation(FILE *f, const report *r)
 {
-    const report *r = ctx;
-    const am_session *ses = r->in->ses;
     size_t last = r->scene.n_frames ? r->scene.n_frames - 1 : 0;
-    am_page_head(f, ses->task->name);
-    fprintf(f, "<h1>amplan report: ");
-    am_xml_text(f, ses->task->name);
-    fprintf(f, "</h1>\n<div id=\"errors\" hidden></div>\n<div class=\"top\">\n");
     /* As wide as the scene (a tall one is narrow), so the summary sits
      * beside it, but wide enough for the controls. */
     fprintf(f, "<figure class=\"anim\" style=\"width:%.0fpx\">\n", fmax(r->scene.width, 440));
@@ -584,17 +580,41 @@ static void page(FILE *f, void *ctx)
     fprintf(f, "<figcaption>The pegs and the robot drawn to scale by the simulation plugin "
                "(the geometry the checks use); orange rings: the pegs held. Keys: "
                "&larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
+}
+
+/* In place of a picture of the robot, for a robot without a draw hook. */
+static void no_drawing(FILE *f, const report *r)
+{
+    fprintf(f, "<p class=\"note\" id=\"no-scene\">No picture of the robot: robot plugin '");
+    am_xml_text(f, r->in->ses->robot_def->header.name);
+    fprintf(f, "' offers no drawing (the optional draw hook of plugin ABI 1.1).</p>\n");
+}
+
+static void page(FILE *f, void *ctx)
+{
+    const report *r = ctx;
+    const am_session *ses = r->in->ses;
+    am_page_head(f, ses->task->name);
+    fprintf(f, "<h1>amplan report: ");
+    am_xml_text(f, ses->task->name);
+    fprintf(f, "</h1>\n<div id=\"errors\" hidden></div>\n<div class=\"top\">\n");
+    if (r->drawn)
+        animation(f, r);
+    else
+        no_drawing(f, r);
     fprintf(f, "<section class=\"summary\"><h2>Summary</h2>\n");
     summary_table(f, r);
     fprintf(f, "<figure>\n");
     torque_svg(f, (void *)r);
-    fprintf(f, "</figure>\n<p class=\"files\">Pictures as files: <a href=\"plan.svg\">plan.svg"
-               "</a>%s, <a href=\"torque.svg\">torque.svg</a>.</p>\n",
-            r->in->log && r->in->log->n ? ", <a href=\"fitness.svg\">fitness.svg</a>" : "");
+    fprintf(f, "</figure>\n<p class=\"files\">Pictures as files: %s%s"
+               "<a href=\"torque.svg\">torque.svg</a>.</p>\n",
+            r->drawn ? "<a href=\"plan.svg\">plan.svg</a>, " : "",
+            r->in->log && r->in->log->n ? "<a href=\"fitness.svg\">fitness.svg</a>, " : "");
     fprintf(f, "</section>\n</div>\n");
 
     fprintf(f, "<div class=\"plots\">\n<figure class=\"strobe\">\n");
-    strobe_svg(f, (void *)r);
+    if (r->drawn) /* else the note at the top says why there is none */
+        strobe_svg(f, (void *)r);
     fprintf(f, "</figure>\n<figure>\n");
     if (r->in->log && r->in->log->n)
         fitness_svg(f, (void *)r);
@@ -612,7 +632,8 @@ static void page(FILE *f, void *ctx)
     fprintf(f, "</section>\n<section><h2>Inventory and filters</h2>\n");
     filters_table(f, r);
     fprintf(f, "</section></div>\n");
-    page_data(f, r);
+    if (r->drawn)
+        page_data(f, r);
     am_page_tail(f);
 }
 
@@ -640,6 +661,23 @@ static am_status write_file(const char *dir, const char *name, void (*body)(FILE
     return st;
 }
 
+/* Write dir/name if this report has it, else remove one an earlier run
+ * left there: it would not be this plan's. */
+static am_status write_or_remove(const char *dir, const char *name, int has,
+                                 void (*body)(FILE *, void *), report *r, am_error *err)
+{
+    if (has)
+        return write_file(dir, name, body, r, err);
+    size_t n = strlen(dir) + strlen(name) + 2;
+    char *old = malloc(n);
+    if (!old)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    snprintf(old, n, "%s/%s", dir, name);
+    unlink(old);
+    free(old);
+    return AM_OK;
+}
+
 am_status am_report_write(const char *dir, const am_report_in *in, am_error *err)
 {
     if (mkdir(dir, 0777) != 0 && errno != EEXIST)
@@ -647,8 +685,10 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
                        strerror(errno));
     report r = {0};
     r.in = in;
-    am_status st = am_scene_capture(in->ses, in->trace, SCENE_W, SCENE_H, &r.scene, err);
-    if (st != AM_OK)
+    am_status st = AM_OK;
+    r.drawn = am_scene_can_draw(in->ses->robot_def);
+    if (r.drawn &&
+        (st = am_scene_capture(in->ses, in->trace, SCENE_W, SCENE_H, &r.scene, err)) != AM_OK)
         goto out;
     if (in->compare) {
         am_plan_in plan;
@@ -661,22 +701,11 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
         r.has_compare = 1;
     }
     pick_strobe(&r);
-    if ((st = write_file(dir, "plan.svg", strobe_svg, &r, err)) != AM_OK ||
-        (st = write_file(dir, "torque.svg", torque_svg, &r, err)) != AM_OK)
+    if ((st = write_or_remove(dir, "plan.svg", r.drawn, strobe_svg, &r, err)) != AM_OK ||
+        (st = write_file(dir, "torque.svg", torque_svg, &r, err)) != AM_OK ||
+        (st = write_or_remove(dir, "fitness.svg", in->log && in->log->n, fitness_svg, &r, err)) !=
+            AM_OK)
         goto out;
-    if (in->log && in->log->n) {
-        if ((st = write_file(dir, "fitness.svg", fitness_svg, &r, err)) != AM_OK)
-            goto out;
-    } else {
-        /* A curve left by an earlier run would not be this plan's. */
-        size_t n = strlen(dir) + 16;
-        char *old = malloc(n);
-        if (old) {
-            snprintf(old, n, "%s/fitness.svg", dir);
-            unlink(old);
-            free(old);
-        }
-    }
     r.in_page = 1;
     st = write_file(dir, "index.html", page, &r, err);
 out:

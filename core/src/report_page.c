@@ -39,7 +39,9 @@ static const char page_catcher[] =
 
 static const char page_script[] =
     "(function(){\n"
-    "var data=JSON.parse(document.getElementById('frames').textContent);\n"
+    "var json=document.getElementById('frames');\n"
+    "if(!json){document.body.setAttribute('data-ready','1');return;}\n"
+    "var data=JSON.parse(json.textContent);\n"
     "var robot=document.getElementById('robot'),slider=document.getElementById('step'),\n"
     "    stepno=document.getElementById('stepno'),info=document.getElementById('info'),\n"
     "    play=document.getElementById('play'),cursor=document.getElementById('torque-cursor');\n"

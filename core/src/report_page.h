@@ -8,7 +8,8 @@
 /* From <!DOCTYPE html> to <body>; title is escaped. */
 void am_page_head(FILE *f, const char *title);
 
-/* The animation script and </body></html>. The page must hold #scene's
+/* The animation script and </body></html>. A page without the JSON block
+ * #frames (a robot that cannot draw) has no animation; else it must hold #scene's
  * <g id="robot">, #step (range), #stepno, #info, #play, #errors and the
  * JSON block #frames ({"frames": [markup per state], "info": [text per
  * state]}). The script reads #step=N from the URL fragment, writes any

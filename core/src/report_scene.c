@@ -95,6 +95,8 @@ static am_status (*draw_hook(const am_robot_def *d))(void *, const void *, const
     return d->draw;
 }
 
+int am_scene_can_draw(const am_robot_def *d) { return draw_hook(d) != NULL; }
+
 am_status am_scene_capture(const am_session *ses, const am_trace *t, double width, double height,
                            am_scene *sc, am_error *err)
 {

@@ -41,6 +41,9 @@ typedef struct am_scene {
     double k, left, top, width, height;
 } am_scene;
 
+/* The robot has a draw hook (ABI 1.1 and not NULL). */
+int am_scene_can_draw(const am_robot_def *d);
+
 /* Draw every state of t through the robot's draw hook. Returns AM_ERR_PLUGIN
  * if the robot has no draw hook (ABI 1.0 robots) or drawing fails, with a
  * message saying so. The page mapping fits the scene into width x height
