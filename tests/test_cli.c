@@ -135,7 +135,7 @@ static void test_robot_mismatch_and_missing(void **state)
                                "but -r gives robot 'libra'\n");
     assert_int_equal(RUN("-t", TASKS "unknown_robot.yaml"), 3);
     char want[256];
-    snprintf(want, sizeof want, "amplan: no robot plugin named 'walker9' (found: failing, toy");
+    snprintf(want, sizeof want, "amplan: no robot plugin named 'walker9' (found: older, failing, toy");
     assert_memory_equal(r.err, want, strlen(want));
 }
 

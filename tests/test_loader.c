@@ -100,6 +100,22 @@ static void test_default_outside_range(void **state)
                                       "'reach' default 0.5 m is outside its range [0, 0.32]");
 }
 
+/* An ABI 1.0 robot: a minor version older, its descriptor shorter. */
+static void test_older_minor_abi(void **state)
+{
+    (void)state;
+    am_loader *l;
+    am_error err = {0};
+    assert_int_equal(am_loader_new(NULL, &l, &err), AM_OK);
+    am_plugin *p = NULL;
+    assert_int_equal(am_loader_open(l, FIXTURES "/abi10_robot.so", AM_KIND_ROBOT, &p, &err),
+                     AM_OK);
+    assert_int_equal(p->header->abi_minor, 0);
+    assert_true(p->header->size < sizeof(am_robot_def));
+    am_plugin_release(p);
+    am_loader_free(l);
+}
+
 static void test_create_fails(void **state)
 {
     (void)state;
@@ -258,7 +274,7 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 4); /* toy, failing, fixplan, fixfit */
+    assert_int_equal(c.good - base.good, 5); /* toy, failing, fixplan, fixfit, older */
     assert_int_equal(c.refused - base.refused, 5); /* the five broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);
@@ -272,7 +288,7 @@ int main(void)
         cmocka_unit_test(test_default_outside_range), cmocka_unit_test(test_create_fails),
         cmocka_unit_test(test_find_by_name),         cmocka_unit_test(test_search_path_order),
         cmocka_unit_test(test_parameters),           cmocka_unit_test(test_reference_counts),
-        cmocka_unit_test(test_scan),
+        cmocka_unit_test(test_scan),                 cmocka_unit_test(test_older_minor_abi),
     };
     return cmocka_run_group_tests_name("loader", tests, NULL, NULL);
 }
