@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include <ftw.h>
+#include <glob.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -247,7 +248,7 @@ static void chromium(const char *browser, const char *dir, int step, const char 
                      const char *out_path, const char *err_path)
 {
     char profile[256], cmd[2048];
-    am_test_tmp_path(profile, sizeof profile, "chromium_profile");
+    am_test_tmp_path(profile, sizeof profile, "report_chromium_profile");
     snprintf(cmd, sizeof cmd,
              "'%s' --headless --disable-gpu --no-sandbox --no-first-run --hide-scrollbars "
              "--user-data-dir='%s' --enable-logging=stderr --v=0 --window-size=1280,800 %s "
@@ -365,6 +366,20 @@ static void test_page_in_chromium(void **state)
     assert_true(size > 20000); /* a drawn page, not a blank one */
 }
 
+/* Remove this process's scratch files and folders (all named report_*). */
+static int remove_scratch(void **state)
+{
+    (void)state;
+    char pattern[256];
+    am_test_tmp_path(pattern, sizeof pattern, "report_*");
+    glob_t g;
+    if (glob(pattern, 0, NULL, &g) == 0)
+        for (size_t i = 0; i < g.gl_pathc; i++)
+            nftw(g.gl_pathv[i], remove_entry, 16, FTW_DEPTH | FTW_PHYS);
+    globfree(&g);
+    return 0;
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -374,5 +389,5 @@ int main(void)
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_page_in_chromium),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    return cmocka_run_group_tests(tests, NULL, remove_scratch);
 }
