@@ -169,6 +169,7 @@ static void paths_svg(FILE *f, const report *r)
     for (int which = -1; which < (int)t->start.n_limbs; which++) {
         fprintf(f, "<path fill=\"none\" stroke=\"%s\" stroke-width=\"%s\" d=\"",
                 which < 0 ? "#222" : colours[which % 4], which < 0 ? "2" : "1.2");
+        int first = 1;
         for (size_t i = 0; i < t->n_states; i++) {
             const am_state_desc *s = desc_of(t, i);
             double w[2], p[2];
@@ -183,7 +184,8 @@ static void paths_svg(FILE *f, const report *r)
                 w[1] = l->point[l->n_points - 1][1];
             }
             am_scene_px(&r->scene, w, p);
-            fprintf(f, "%s%.1f %.1f", i ? " L" : "M", p[0], p[1]);
+            fprintf(f, "%s%.1f %.1f", first ? "M" : " L", p[0], p[1]);
+            first = 0;
         }
         fprintf(f, "\"/>\n");
     }
@@ -222,8 +224,9 @@ static void fitness_svg(FILE *f, void *ctx)
 {
     const report *r = ctx;
     const am_fitness_log *log = r->in->log;
-    double *x = calloc(log->n ? log->n : 1, sizeof *x), *best = calloc(log->n ? log->n : 1, sizeof *best),
-           *mean = calloc(log->n ? log->n : 1, sizeof *mean);
+    size_t n = log->n ? log->n : 1;
+    double *x = calloc(n, sizeof *x), *best = calloc(n, sizeof *best),
+           *mean = calloc(n, sizeof *mean);
     if (x && best && mean) {
         for (size_t i = 0; i < log->n; i++) {
             x[i] = (double)log->point[i].generation;
@@ -332,8 +335,9 @@ static char *frame_markup(const report *r, size_t i)
     return buf;
 }
 
-/* What the page shows under the animation for state i. */
-static void frame_info(FILE *f, const report *r, size_t i)
+/* What the page shows under the animation for state i, malloc'ed; NULL
+ * without memory. */
+static char *frame_text(const report *r, size_t i)
 {
     const am_session *ses = r->in->ses;
     const am_trace *t = r->in->trace;
@@ -341,7 +345,7 @@ static void frame_info(FILE *f, const report *r, size_t i)
     size_t len = 0;
     FILE *m = open_memstream(&buf, &len);
     if (!m)
-        return;
+        return NULL;
     if (i == 0) {
         fprintf(m, "start state");
     } else {
@@ -350,9 +354,22 @@ static void frame_info(FILE *f, const report *r, size_t i)
     }
     fprintf(m, "\npeak joint torque ");
     torque_text(m, ses, state_peak(t, i));
-    fclose(m);
-    json_string(f, buf ? buf : "");
-    free(buf);
+    if (fclose(m) != 0) {
+        free(buf);
+        return NULL;
+    }
+    return buf;
+}
+
+/* That text as a JSON string (json) or as HTML text. */
+static void frame_info(FILE *f, const report *r, size_t i, int json)
+{
+    char *text = frame_text(r, i);
+    if (json)
+        json_string(f, text ? text : "");
+    else
+        am_xml_text(f, text);
+    free(text);
 }
 
 static void page_data(FILE *f, const report *r)
@@ -366,7 +383,7 @@ static void page_data(FILE *f, const report *r)
     }
     fprintf(f, "], \"info\": [\n");
     for (size_t i = 0; i < r->scene.n_frames; i++) {
-        frame_info(f, r, i);
+        frame_info(f, r, i, 1);
         fprintf(f, "%s\n", i + 1 < r->scene.n_frames ? "," : "");
     }
     fprintf(f, "]}</script>\n");
@@ -575,8 +592,10 @@ static void animation(FILE *f, const report *r)
     fprintf(f, "<div class=\"controls\"><button id=\"play\" type=\"button\">&#9654; play</button>"
                "<input id=\"step\" type=\"range\" min=\"0\" max=\"%zu\" value=\"0\" "
                "aria-label=\"step\"><span id=\"stepno\">step 0 of %zu</span></div>\n"
-               "<div id=\"info\"></div>\n",
+               "<div id=\"info\">",
             last, last);
+    frame_info(f, r, 0, 0); /* the start, for a page read without its script */
+    fprintf(f, "</div>\n");
     fprintf(f, "<figcaption>The pegs and the robot drawn to scale by the simulation plugin "
                "(the geometry the checks use); orange rings: the pegs held. Keys: "
                "&larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
