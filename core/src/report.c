@@ -635,9 +635,13 @@ static void page(FILE *f, void *ctx)
     if (r->drawn) /* else the note at the top says why there is none */
         strobe_svg(f, (void *)r);
     fprintf(f, "</figure>\n<figure>\n");
-    if (r->in->log && r->in->log->n)
+    if (r->in->log && r->in->log->n) {
         fitness_svg(f, (void *)r);
-    else if (r->in->log)
+        if (r->in->log->nomem)
+            fprintf(f, "<p class=\"note\">Out of memory while recording: the curve ends at "
+                       "generation %llu.</p>\n",
+                    (unsigned long long)r->in->log->point[r->in->log->n - 1].generation);
+    } else if (r->in->log)
         fprintf(f, "<p class=\"note\" id=\"no-fitness\">No fitness curve: the planner made no "
                    "progress report (the start state already reached the goal, or the "
                    "search stopped at once).</p>\n");
