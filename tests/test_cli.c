@@ -41,7 +41,7 @@ static void test_help_and_version(void **state)
     const char *options[] = {"--robot", "--task",   "--seed",   "--jobs",        "--time-limit",
                              "--out",   "--report", "--replay", "--param",       "--lcm-url",
                              "--no-lcm", "--quiet", "--list-plugins", "--list-modules",
-                             "--help",  "--version"};
+                             "--help",  "--version", "--compare"};
     for (size_t i = 0; i < sizeof options / sizeof options[0]; i++)
         assert_non_null(strstr(r.out, options[i]));
     assert_int_equal(RUN_BARE("--version"), 0);
