@@ -41,7 +41,7 @@ static void test_help_and_version(void **state)
     const char *options[] = {"--robot", "--task",   "--seed",   "--jobs",        "--time-limit",
                              "--out",   "--report", "--replay", "--param",       "--lcm-url",
                              "--no-lcm", "--quiet", "--list-plugins", "--list-modules",
-                             "--help",  "--version"};
+                             "--help",  "--version", "--compare"};
     for (size_t i = 0; i < sizeof options / sizeof options[0]; i++)
         assert_non_null(strstr(r.out, options[i]));
     assert_int_equal(RUN_BARE("--version"), 0);
@@ -135,7 +135,7 @@ static void test_robot_mismatch_and_missing(void **state)
                                "but -r gives robot 'libra'\n");
     assert_int_equal(RUN("-t", TASKS "unknown_robot.yaml"), 3);
     char want[256];
-    snprintf(want, sizeof want, "amplan: no robot plugin named 'walker9' (found: failing, toy");
+    snprintf(want, sizeof want, "amplan: no robot plugin named 'walker9' (found: older, failing, toy");
     assert_memory_equal(r.err, want, strlen(want));
 }
 

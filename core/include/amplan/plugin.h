@@ -24,8 +24,9 @@
 extern "C" {
 #endif
 
+/* Minor versions: 1.0 the first; 1.1 appended am_robot_def.draw (robot.h). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 0
+#define AM_ABI_MINOR 1
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))
