@@ -751,6 +751,7 @@ static const am_robot_def rover_def = {
     rover_reach,
     rover_stage_target,
     NULL, /* no dynamic replay */
+    NULL, /* no drawing: the report shows plots and tables only */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
