@@ -117,15 +117,32 @@ static void cache_commit(am_cache *c, cache_rec **fresh, size_t n_fresh, uint64_
     if (!c->table)
         return; /* an empty cache is still correct */
     c->table_mask = cap - 1;
+    /* Children share their parents' heads, so most prefixes occur in many
+     * records: each is entered once, for the first record holding it (the
+     * one a lookup would find first anyway), else the probe chains grow with
+     * the number of copies and the rebuild becomes quadratic. */
     for (size_t i = 0; i < c->n_rec; i++) {
         const cache_rec *r = c->rec[i];
         uint64_t h = 0;
+        const cache_rec *same = NULL; /* a record known to share r's prefix so far */
         for (size_t p = 1; p <= r->n; p++) {
             h = mix(h, r->plan[p - 1]);
             size_t k = h & c->table_mask;
-            while (c->table[k].hash)
-                k = (k + 1) & c->table_mask;
-            c->table[k] = (cache_entry){h, (uint32_t)i, (uint32_t)p};
+            const cache_rec *dup = NULL;
+            for (; c->table[k].hash; k = (k + 1) & c->table_mask) {
+                const cache_entry *e = &c->table[k];
+                if (e->hash != h || e->pos != p)
+                    continue;
+                const cache_rec *o = c->rec[e->rec];
+                if (o == same ? o->plan[p - 1] == r->plan[p - 1]
+                              : memcmp(o->plan, r->plan, p * sizeof *r->plan) == 0) {
+                    dup = o;
+                    break;
+                }
+            }
+            same = dup;
+            if (!dup)
+                c->table[k] = (cache_entry){h, (uint32_t)i, (uint32_t)p};
         }
     }
 }
