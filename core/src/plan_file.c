@@ -224,8 +224,15 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
     fprintf(f, "# What measures the machine, not the plan: leave it out of comparisons.\n");
     fprintf(f, "run: {amplan: \"%s\", jobs: %u, wall_s: ", AM_VERSION, m->jobs);
     num(f, m->wall_s);
-    fprintf(f, ", robot_steps: %llu, cached_steps: %llu}\n", (unsigned long long)m->steps,
+    if (m->goal_wall_s > 0) {
+        fprintf(f, ", goal_wall_s: ");
+        num(f, m->goal_wall_s);
+    }
+    fprintf(f, ", robot_steps: %llu, cached_steps: %llu", (unsigned long long)m->steps,
             (unsigned long long)m->cached_steps);
+    if (m->peak_rss_kib > 0)
+        fprintf(f, ", peak_rss_kib: %ld", m->peak_rss_kib);
+    fprintf(f, "}\n");
 }
 
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,

@@ -24,6 +24,8 @@ typedef struct am_plan_meta {
     const char *outcome;   /* the planner's one line, or NULL */
     /* run: */
     double wall_s;
+    double goal_wall_s;    /* wall_s when the goal was first reached; 0: never */
+    long peak_rss_kib;     /* the process's peak resident memory; 0: unknown */
     unsigned jobs;
     uint64_t steps, cached_steps;
 } am_plan_meta;

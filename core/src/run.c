@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "broadcast.h"
@@ -295,6 +296,10 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     meta.goal_evaluations = am_search_goal_evaluations(s);
     meta.outcome = perr.msg[0] ? perr.msg : NULL;
     meta.wall_s = wall;
+    meta.goal_wall_s = am_search_goal_elapsed(s);
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) == 0)
+        meta.peak_rss_kib = ru.ru_maxrss; /* KiB on Linux */
     meta.jobs = cfg.jobs;
     meta.steps = am_search_steps(s);
     meta.cached_steps = am_search_cached_steps(s);

@@ -220,6 +220,7 @@ static void api_report(am_search *s, const am_progress_report *r)
     if (r->best_eval.reached && !s->goal_generation) {
         s->goal_generation = r->generation ? r->generation : 1;
         s->goal_evaluations = am_search_evaluations(s);
+        s->goal_s = am_search_elapsed(s);
     }
     if (s->cfg.show_progress)
         print_progress(s, r, 0);
@@ -396,6 +397,7 @@ uint64_t am_search_cached_steps(const am_search *s)
 }
 uint64_t am_search_generations(const am_search *s) { return s->generations; }
 uint64_t am_search_goal_generation(const am_search *s) { return s->goal_generation; }
+double am_search_goal_elapsed(const am_search *s) { return s->goal_s; }
 int am_search_start_is_goal(const am_search *s) { return (int)s->start_acc.goal; }
 uint64_t am_search_goal_evaluations(const am_search *s) { return s->goal_evaluations; }
 double am_search_elapsed(const am_search *s) { return now_since(&s->t0); }

@@ -77,6 +77,8 @@ uint64_t am_search_goal_generation(const am_search *s);
 int am_search_start_is_goal(const am_search *s);
 uint64_t am_search_goal_evaluations(const am_search *s);
 double am_search_elapsed(const am_search *s);        /* s since am_search_new */
+/* am_search_elapsed at the first report reaching the goal (0 if none did). */
+double am_search_goal_elapsed(const am_search *s);
 int am_search_interrupted(const am_search *s);       /* a signal asked to stop */
 int am_search_timed_out(const am_search *s);
 

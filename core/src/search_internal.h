@@ -59,6 +59,7 @@ struct am_search {
     struct timespec t0;
     uint64_t generations;
     uint64_t goal_generation, goal_evaluations; /* first report reaching the goal; 0: none */
+    double goal_s;                              /* elapsed then */
     int interrupted, timed_out;
     double last_print;
 };
