@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "ga_fail.h"
 #include "ga_ops.h"
 #include "ga_rng.h"
 
@@ -122,20 +123,6 @@ typedef struct ga_work {
     void *state, *state_next;
     uint32_t *admitted;
 } ga_work;
-
-static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-    err->file[0] = '\0';
-    err->line = err->col = 0;
-    return err->code = code;
-}
 
 static am_status ga_create(const am_host *host, const am_params *params, void **out,
                            am_error *err)
