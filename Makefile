@@ -198,10 +198,13 @@ check: test
 BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
 BENCHES := $(BENCH_SRCS:tests/bench/%.c=$(BUILD)/tests/bench/%)
 
-$(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
+$(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/tests/bench/sim_count.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
 $(BUILD)/tests/bench/bench_search: $(BUILD)/tests/bench/bench_search.o $(CORE_LIB)
+	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
+$(BUILD)/tests/bench/bench_dynamic: $(BUILD)/tests/bench/bench_dynamic.o $(BUILD)/tests/bench/sim_count.o $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
 bench: deps-run

@@ -1,29 +1,112 @@
-/* make bench (first part): LIBRA module applications per second on one core,
- * beside the cost of the bare work one application needs: the simulation's
- * overlap query and the statics solve. Prints a table; timing only, never a
- * test. */
+/* make bench, item 1: LIBRA module applications per second on one core,
+ * beside the cost of the bare work those applications make: the Box2D
+ * interference queries and the statics solves, counted per application and
+ * timed alone on the same states. Median and spread over repeats. Prints a
+ * table; with a second argument writes the figures as JSON. Timing only,
+ * never a test.
+ *
+ *   bench_libra [TASK [JSON]]      (default tasks/modified_ladder.yaml)
+ */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "../../robots/libra/libra_geometry.h"
 #include "../../robots/libra/libra_statics.h"
-#include "support/rng.h"
+#include "bench/bench_stats.h"
+#include "bench/sim_count.h"
 #include "session.h"
+#include "support/rng.h"
 #include "tree.h"
 
-static double now(void)
+#define REPEATS 5
+#define N_RANDOM 200000L /* random applications a repeat */
+#define NF 20000         /* feasible applications collected */
+#define FEASIBLE_REPS 5  /* passes over them a repeat */
+
+/* A feasible application: the state it starts from, its module, and what
+ * the bare checks of its result need. */
+typedef struct feasible_set {
+    size_t n, size;
+    unsigned char *from; /* n states */
+    size_t *module;
+    libra_stance *stance;                 /* of each result state */
+    am_pose (*poses)[LIBRA_N_BODIES];     /* of each result state */
+    double statics_per_app;               /* mean statics solves an application makes */
+} feasible_set;
+
+static void stance_of_desc(const am_state_desc *d, libra_stance *st)
 {
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+    memset(st, 0, sizeof *st);
+    st->body = d->body;
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
+        st->q[leg][0] = d->limb[leg].q[0];
+        st->q[leg][1] = d->limb[leg].q[1];
+        st->grasp[leg] = d->limb[leg].contact >= 0;
+    }
+}
+
+/* Random walks from the start; every feasible application is kept. The walk
+ * restarts every 64 steps, so it stays near reachable states. A regrasp (a
+ * leg moving from one peg to another) solves the statics twice, once with the
+ * leg let go (libra_plugin.c, do_grab); every other feasible application
+ * once, for its result. */
+static void collect(am_session *s, const libra_model *m, uint64_t *rng, feasible_set *fs)
+{
+    const am_robot_def *d = s->robot_def;
+    size_t size = d->state_size(s->robot);
+    unsigned char *a = malloc(size), *b = malloc(size);
+    am_error err;
+    d->start_state(s->robot, a, &err);
+    unsigned char *start = malloc(size);
+    memcpy(start, a, size);
+    fs->size = size;
+    fs->from = malloc(NF * size);
+    fs->module = malloc(NF * sizeof *fs->module);
+    fs->stance = malloc(NF * sizeof *fs->stance);
+    fs->poses = malloc(NF * sizeof *fs->poses);
+    fs->n = 0;
+    size_t solves = 0;
+    am_step step;
+    for (long i = 0; fs->n < NF && i < 50L * NF; i++) {
+        if (i % 64 == 0)
+            memcpy(a, start, size);
+        size_t mod = splitmix64(rng) % s->n_modules;
+        d->apply(s->robot, a, mod, b, &step);
+        if (!step.ok)
+            continue;
+        am_state_desc before, after;
+        d->describe(s->robot, a, &before);
+        d->describe(s->robot, b, &after);
+        solves++;
+        for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+            if (before.limb[leg].contact >= 0 && after.limb[leg].contact >= 0 &&
+                before.limb[leg].contact != after.limb[leg].contact)
+                solves++;
+        memcpy(fs->from + fs->n * size, a, size);
+        fs->module[fs->n] = mod;
+        stance_of_desc(&after, &fs->stance[fs->n]);
+        libra_geometry_poses(m, &after.body, fs->stance[fs->n].q, fs->poses[fs->n]);
+        fs->n++;
+        memcpy(a, b, size);
+    }
+    fs->statics_per_app = fs->n ? (double)solves / (double)fs->n : 0;
+    free(a);
+    free(b);
+    free(start);
+}
+
+static void line(const char *what, bench_spread rate)
+{
+    printf("  %-50s %10.0f /s  %8.3f us  (%.0f..%.0f /s)\n", what, rate.median,
+           1e6 / rate.median, rate.min, rate.max);
 }
 
 int main(int argc, char **argv)
 {
-    const char *task = argc > 1 ? argv[1] : "tasks/ladder.yaml";
+    const char *task = argc > 1 ? argv[1] : "tasks/modified_ladder.yaml";
+    const char *json = argc > 2 ? argv[2] : NULL;
     am_options o;
     memset(&o, 0, sizeof o);
     o.task = task;
@@ -31,8 +114,8 @@ int main(int argc, char **argv)
     am_session s;
     am_error err = {0};
     if (am_session_open(&s, &o, &err) != AM_OK) {
-        char line[2048];
-        fprintf(stderr, "bench: %s\n", am_error_format(&err, line, sizeof line));
+        char buf[2048];
+        fprintf(stderr, "bench: %s\n", am_error_format(&err, buf, sizeof buf));
         return 2;
     }
     const am_robot_def *d = s.robot_def;
@@ -40,53 +123,6 @@ int main(int argc, char **argv)
     unsigned char *a = malloc(size), *b = malloc(size), *start = malloc(size);
     d->start_state(s.robot, start, &err);
 
-    /* A random walk: apply random modules; a feasible one moves the walk,
-     * an infeasible one is counted too (the planner pays for both). Every
-     * 64 steps the walk restarts, so it stays near reachable states. */
-    uint64_t rng = 1;
-    const long n = 400000;
-    long ok = 0;
-    am_step step;
-    memcpy(a, start, size);
-    double t0 = now();
-    for (long i = 0; i < n; i++) {
-        if (i % 64 == 0)
-            memcpy(a, start, size);
-        d->apply(s.robot, a, splitmix64(&rng) % s.n_modules, b, &step);
-        if (step.ok) {
-            memcpy(a, b, size);
-            ok++;
-        }
-    }
-    double t_apply = (now() - t0) / (double)n;
-
-    /* Feasible applications alone: these run every check (IK, interference,
-     * statics), where most random ones stop at the first. */
-    enum { NF = 20000 };
-    unsigned char *fs = malloc(NF * size);
-    size_t *fm = malloc(NF * sizeof *fm), nf = 0;
-    memcpy(a, start, size);
-    for (long i = 0; nf < NF && i < 50 * (long)NF; i++) {
-        if (i % 64 == 0)
-            memcpy(a, start, size);
-        size_t mod = splitmix64(&rng) % s.n_modules;
-        d->apply(s.robot, a, mod, b, &step);
-        if (step.ok) {
-            memcpy(fs + nf * size, a, size);
-            fm[nf++] = mod;
-            memcpy(a, b, size);
-        }
-    }
-    t0 = now();
-    const int reps = 20;
-    for (int r = 0; r < reps; r++)
-        for (size_t i = 0; i < nf; i++)
-            d->apply(s.robot, fs + i * size, fm[i], b, &step);
-    double t_feasible = (now() - t0) / (double)(reps * (long)nf);
-    free(fs);
-    free(fm);
-
-    /* The bare statics solve and overlap query, on the start stance. */
     libra_model m;
     const am_tree *t = am_tree_reader();
     const am_node *root;
@@ -94,24 +130,21 @@ int main(int argc, char **argv)
         libra_model_load(t, root, &m, &err) != AM_OK)
         return 3;
     t->release(root);
-    libra_stance st;
-    memset(&st, 0, sizeof st);
-    am_state_desc desc;
-    d->describe(s.robot, start, &desc);
-    st.body = desc.body;
-    for (int leg = 0; leg < 3; leg++) {
-        st.q[leg][0] = desc.limb[leg].q[0];
-        st.q[leg][1] = desc.limb[leg].q[1];
-        st.grasp[leg] = desc.limb[leg].contact >= 0;
-    }
-    libra_statics out;
-    const long ns = 400000;
-    t0 = now();
-    for (long i = 0; i < ns; i++) {
-        st.body.x = desc.body.x + 1e-9 * (double)(i & 7);
-        libra_statics_solve(&m, &st, &out);
-    }
-    double t_statics = (now() - t0) / (double)ns;
+
+    uint64_t rng = 1;
+    feasible_set fs;
+    collect(&s, &m, &rng, &fs);
+
+    /* Interference queries per feasible application, counted by a robot
+     * instance whose simulation calls go through a counter. */
+    bench_counted cr;
+    if (bench_counted_robot(&s, &cr, &err) != AM_OK)
+        return 3;
+    am_step step;
+    for (size_t i = 0; i < fs.n; i++)
+        d->apply(cr.robot, fs.from + i * size, fs.module[i], b, &step);
+    double overlaps_per_app = (double)cr.counts.overlaps / (double)fs.n;
+    bench_counted_free(&cr);
 
     libra_task lt;
     memset(&lt, 0, sizeof lt);
@@ -122,29 +155,92 @@ int main(int argc, char **argv)
     void *sim;
     if (s.sim_api.def->create(NULL, NULL, &g.model, &sim, &err) != AM_OK)
         return 3;
-    am_pose poses[LIBRA_N_BODIES];
-    libra_geometry_poses(&m, &st.body, st.q, poses);
-    am_sim_pair hit[64];
-    size_t n_hit;
-    t0 = now();
-    for (long i = 0; i < ns; i++) {
-        poses[0].x = desc.body.x + 1e-9 * (double)(i & 7);
-        s.sim_api.def->overlaps(sim, poses, NULL, 0, hit, 64, &n_hit);
+
+    double r_random[REPEATS], r_feasible[REPEATS], r_statics[REPEATS], r_overlap[REPEATS],
+        ratio[REPEATS];
+    long ok = 0;
+    for (int rep = 0; rep < REPEATS; rep++) {
+        /* Random modules: most fail at their first check (inverse
+         * kinematics), as in a planner's random tries. */
+        memcpy(a, start, size);
+        ok = 0;
+        double t0 = bench_now();
+        for (long i = 0; i < N_RANDOM; i++) {
+            if (i % 64 == 0)
+                memcpy(a, start, size);
+            d->apply(s.robot, a, splitmix64(&rng) % s.n_modules, b, &step);
+            if (step.ok) {
+                memcpy(a, b, size);
+                ok++;
+            }
+        }
+        r_random[rep] = (double)N_RANDOM / (bench_now() - t0);
+
+        /* Feasible ones run every check: IK, interference, statics. */
+        t0 = bench_now();
+        for (int k = 0; k < FEASIBLE_REPS; k++)
+            for (size_t i = 0; i < fs.n; i++)
+                d->apply(s.robot, fs.from + i * size, fs.module[i], b, &step);
+        double t_app = (bench_now() - t0) / (double)(FEASIBLE_REPS * fs.n);
+        r_feasible[rep] = 1 / t_app;
+
+        /* The bare work, on the same applications' result states. */
+        libra_statics out;
+        t0 = bench_now();
+        for (int k = 0; k < FEASIBLE_REPS; k++)
+            for (size_t i = 0; i < fs.n; i++)
+                libra_statics_solve(&m, &fs.stance[i], &out);
+        double t_statics = (bench_now() - t0) / (double)(FEASIBLE_REPS * fs.n);
+        r_statics[rep] = 1 / t_statics;
+
+        am_sim_pair hit[64];
+        size_t n_hit;
+        t0 = bench_now();
+        for (int k = 0; k < FEASIBLE_REPS; k++)
+            for (size_t i = 0; i < fs.n; i++)
+                s.sim_api.def->overlaps(sim, fs.poses[i], NULL, 0, hit, 64, &n_hit);
+        double t_overlap = (bench_now() - t0) / (double)(FEASIBLE_REPS * fs.n);
+        r_overlap[rep] = 1 / t_overlap;
+        ratio[rep] = t_app / (overlaps_per_app * t_overlap + fs.statics_per_app * t_statics);
     }
-    double t_overlap = (now() - t0) / (double)ns;
     s.sim_api.def->destroy(sim);
 
-    printf("LIBRA on %s, one core (%ld random module applications, %.0f%% feasible)\n", task, n,
-           100.0 * (double)ok / (double)n);
-    printf("  %-44s %10.0f /s  %8.3f us\n", "module applications", 1 / t_apply, 1e6 * t_apply);
-    printf("  %-44s %10.0f /s  %8.3f us\n", "feasible module applications (every check)",
-           1 / t_feasible, 1e6 * t_feasible);
-    printf("  %-44s %10.0f /s  %8.3f us\n", "bare statics solve (start stance)", 1 / t_statics,
-           1e6 * t_statics);
-    printf("  %-44s %10.0f /s  %8.3f us\n", "bare Box2D overlap query (7 bodies + pegs)",
-           1 / t_overlap, 1e6 * t_overlap);
-    printf("  a feasible application costs %.2f x (one statics solve + one overlap query)\n",
-           t_feasible / (t_statics + t_overlap));
+    bench_spread sr = bench_spread_of(r_random, REPEATS), sf = bench_spread_of(r_feasible, REPEATS),
+                 ss = bench_spread_of(r_statics, REPEATS), so = bench_spread_of(r_overlap, REPEATS),
+                 sq = bench_spread_of(ratio, REPEATS);
+    printf("LIBRA module applications on %s, one core, median of %d (min..max)\n", task,
+           REPEATS);
+    line("module applications (random modules)", sr);
+    printf("  %-50s %9.1f %%\n", "  of which feasible", 100.0 * (double)ok / (double)N_RANDOM);
+    line("feasible module applications (every check)", sf);
+    line("bare statics solve (feasible results' stances)", ss);
+    line("bare Box2D overlap query (same states)", so);
+    printf("  a feasible application makes %.2f overlap queries and %.2f statics solves\n",
+           overlaps_per_app, fs.statics_per_app);
+    printf("  and costs %.2f x (min %.2f, max %.2f) that bare work\n", sq.median, sq.min, sq.max);
+
+    bench_json j;
+    if (!bench_json_open(&j, json)) {
+        fprintf(stderr, "bench: cannot write %s\n", json);
+        return 2;
+    }
+    bench_json_str(&j, "task", task);
+    bench_json_spread(&j, "applications_per_s", sr, "1/s");
+    bench_json_num(&j, "random_feasible_share", (double)ok / (double)N_RANDOM);
+    bench_json_spread(&j, "feasible_applications_per_s", sf, "1/s");
+    bench_json_spread(&j, "statics_solves_per_s", ss, "1/s");
+    bench_json_spread(&j, "overlap_queries_per_s", so, "1/s");
+    bench_json_num(&j, "overlaps_per_feasible_application", overlaps_per_app);
+    bench_json_num(&j, "statics_per_feasible_application", fs.statics_per_app);
+    bench_json_spread(&j, "feasible_cost_over_bare_work", sq, "x");
+    if (!bench_json_close(&j)) {
+        fprintf(stderr, "bench: cannot write %s\n", json);
+        return 2;
+    }
+    free(fs.from);
+    free(fs.module);
+    free(fs.stance);
+    free(fs.poses);
     free(a);
     free(b);
     free(start);

@@ -1,13 +1,17 @@
-/* make bench (second part): plan evaluations per second for 60-module
+/* make bench, items 2 and 4: plan evaluations per second for 60-module
  * plans on LIBRA, without and with the evaluator's prefix reuse, on one and
  * two threads. Children are built the way tail crossover builds them: a
- * parent's head up to a cut near its end, then a new tail. Timing only,
- * never a test. */
+ * parent's head up to a cut near its end, then a new tail. Prints a table;
+ * with a second argument writes the figures as JSON. Timing only, never a
+ * test.
+ *
+ *   bench_search [TASK [JSON]]      (default tasks/modified_ladder.yaml)
+ */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "bench/bench_stats.h"
 #include "search.h"
 #include "session.h"
 #include "support/rng.h"
@@ -16,13 +20,6 @@
 #define N_PLANS 200
 #define LEN 60
 #define REPEATS 5
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
 
 /* Random walks: at each step the admitted modules are tried in random
  * order until one is feasible, so a walk is feasible until a dead end. */
@@ -66,33 +63,35 @@ static double evaluate(am_search *s, uint32_t (*plans)[LEN], uint64_t *steps)
     static am_eval out[N_PLANS];
     am_error err;
     uint64_t before = am_search_steps(s);
-    double t0 = now();
+    double t0 = bench_now();
     am_search_table()->evaluate(s, N_PLANS, ptr, len, out, &err);
-    double t = now() - t0;
+    double t = bench_now() - t0;
     *steps = am_search_steps(s) - before;
     return t;
 }
 
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 /* Median and spread (min..max) of REPEATS timings, as evaluations per second. */
-static void line(const char *what, const double *t, uint64_t steps)
+static bench_spread line(const char *what, const double *t, uint64_t steps)
 {
     double v[REPEATS];
     for (int i = 0; i < REPEATS; i++)
         v[i] = N_PLANS / t[i];
-    qsort(v, REPEATS, sizeof *v, cmp);
-    printf("  %-46s %9.0f /s  (%.0f..%.0f)  %6.1f robot steps a plan\n", what, v[REPEATS / 2],
-           v[0], v[REPEATS - 1], (double)steps / N_PLANS);
+    bench_spread r = bench_spread_of(v, REPEATS);
+    printf("  %-46s %9.0f /s  (%.0f..%.0f)  %6.1f robot steps a plan\n", what, r.median, r.min,
+           r.max, (double)steps / N_PLANS);
+    return r;
 }
 
 int main(int argc, char **argv)
 {
-    const char *task = argc > 1 ? argv[1] : "tasks/ladder.yaml";
+    const char *task = argc > 1 ? argv[1] : "tasks/modified_ladder.yaml";
+    bench_json j;
+    if (!bench_json_open(&j, argc > 2 ? argv[2] : NULL)) {
+        fprintf(stderr, "bench: cannot write %s\n", argv[2]);
+        return 2;
+    }
+    bench_json_str(&j, "task", task);
+    bench_json_num(&j, "plan_length", LEN);
     am_options o;
     memset(&o, 0, sizeof o);
     o.task = task;
@@ -138,10 +137,19 @@ int main(int argc, char **argv)
             memcpy(parents, kids, sizeof parents);
         }
         printf(" --jobs %u\n", jobs);
-        line("without prefix reuse (fresh cache)", cold, cold_steps);
-        line("with prefix reuse (children cut in the last 10)", warm, warm_steps);
+        bench_spread c = line("without prefix reuse (fresh cache)", cold, cold_steps);
+        bench_spread w = line("with prefix reuse (children cut in the last 10)", warm, warm_steps);
+        char key[64];
+        snprintf(key, sizeof key, "evaluations_per_s_jobs%u_no_reuse", jobs);
+        bench_json_spread(&j, key, c, "1/s");
+        snprintf(key, sizeof key, "evaluations_per_s_jobs%u_reuse", jobs);
+        bench_json_spread(&j, key, w, "1/s");
         am_search_free(s);
     }
     am_session_close(&ses);
+    if (!bench_json_close(&j)) {
+        fprintf(stderr, "bench: cannot write %s\n", argv[2]);
+        return 2;
+    }
     return 0;
 }
