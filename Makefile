@@ -4,7 +4,7 @@
 #   make run      install missing packages, build, plan the default task
 #   make test     install missing packages, build under ASan+UBSan, run every test
 #   make deps     install the Debian 12 packages that are missing
-#   make bench    measure speed (see README, "Performance")
+#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make clean    remove build outputs
@@ -207,9 +207,11 @@ $(BUILD)/tests/bench/bench_search: $(BUILD)/tests/bench/bench_search.o $(CORE_LI
 $(BUILD)/tests/bench/bench_dynamic: $(BUILD)/tests/bench/bench_dynamic.o $(BUILD)/tests/bench/sim_count.o $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
+# tests/bench/bench.sh runs them and ./amplan (README, "Performance"): the
+# table on stdout, the figures in $(BUILD)/bench/bench.json and bench.md.
 bench: deps-run
 	$(MAKE) all $(BENCHES)
-	@for b in $(BENCHES); do $$b || exit 1; done
+	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run
