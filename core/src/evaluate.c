@@ -20,6 +20,7 @@
 typedef struct cache_rec {
     uint32_t *plan;     /* the plan's first n entries */
     size_t n;           /* checkpoints for positions 1..n */
+    size_t from;        /* positions 1..from came from the cache when it was made */
     unsigned char *cps; /* n checkpoints of cp_size bytes */
     atomic_uint_fast64_t last_batch;
 } cache_rec;
@@ -34,6 +35,7 @@ struct am_cache {
     size_t n_rec, cap_rec;
     cache_entry *table;
     size_t table_mask; /* capacity - 1, a power of two minus one; table NULL when empty */
+    size_t n_unique;   /* entries in the table: the distinct prefixes */
 };
 
 am_status am_cache_new(am_cache **out)
@@ -76,6 +78,53 @@ static size_t cp_size(const am_search *s)
     return (sizeof(am_acc) + s->robot_size + 7) / 8 * 8;
 }
 
+/* Enter the records' prefixes into a zeroed table of cap entries (a power
+ * of two). Children share their parents' heads, so most prefixes occur in
+ * many records: each is entered once, for the first record holding it (the
+ * one a lookup would find first anyway), else the probe chains grow with the
+ * number of copies and the rebuild becomes quadratic. A record's prefixes go
+ * in longest first and stop at the first already entered: its shorter
+ * prefixes were entered with it. Returns the entries made, or 0 if the table
+ * would be more than half full (or out of memory). */
+static size_t cache_fill(am_cache *c, cache_entry *table, size_t cap)
+{
+    size_t mask = cap - 1, made = 0, hash_cap = 0;
+    uint64_t *hash = NULL;
+    for (size_t i = 0; i < c->n_rec; i++) {
+        const cache_rec *r = c->rec[i];
+        if (r->n > hash_cap) {
+            free(hash);
+            hash_cap = 2 * r->n;
+            if (!(hash = malloc((hash_cap + 1) * sizeof *hash)))
+                return 0;
+        }
+        uint64_t h = 0;
+        for (size_t p = 1; p <= r->n; p++)
+            hash[p] = h = mix(h, r->plan[p - 1]);
+        for (size_t p = r->n; p >= 1; p--) {
+            size_t k = hash[p] & mask;
+            int dup = 0;
+            for (; table[k].hash; k = (k + 1) & mask) {
+                const cache_entry *e = &table[k];
+                if (e->hash == hash[p] && e->pos == p &&
+                    memcmp(c->rec[e->rec]->plan, r->plan, p * sizeof *r->plan) == 0) {
+                    dup = 1;
+                    break;
+                }
+            }
+            if (dup)
+                break;
+            if (2 * ++made > cap) {
+                free(hash);
+                return 0;
+            }
+            table[k] = (cache_entry){hash[p], (uint32_t)i, (uint32_t)p};
+        }
+    }
+    free(hash);
+    return made;
+}
+
 /* Rebuild the table from the records still in use. Single-threaded. */
 static void cache_commit(am_cache *c, cache_rec **fresh, size_t n_fresh, uint64_t batch)
 {
@@ -99,51 +148,40 @@ static void cache_commit(am_cache *c, cache_rec **fresh, size_t n_fresh, uint64_
             c->cap_rec = cap;
         }
     }
+    /* The distinct prefixes are at most those of the last table (the kept
+     * records were all in it) and each fresh record's past the cached prefix
+     * it continued (that prefix is in the last table too). */
+    size_t bound = c->n_unique;
     for (size_t i = 0; i < n_fresh; i++)
-        if (fresh[i])
+        if (fresh[i]) {
             c->rec[c->n_rec++] = fresh[i];
-
+            bound += fresh[i]->n - fresh[i]->from;
+        }
     size_t entries = 0;
     for (size_t i = 0; i < c->n_rec; i++)
         entries += c->rec[i]->n;
+    if (bound > entries)
+        bound = entries;
     free(c->table);
     c->table = NULL;
-    if (entries == 0)
-        return;
-    size_t cap = 16;
-    while (cap < 2 * entries)
-        cap *= 2;
-    c->table = calloc(cap, sizeof *c->table);
-    if (!c->table)
-        return; /* an empty cache is still correct */
-    c->table_mask = cap - 1;
-    /* Children share their parents' heads, so most prefixes occur in many
-     * records: each is entered once, for the first record holding it (the
-     * one a lookup would find first anyway), else the probe chains grow with
-     * the number of copies and the rebuild becomes quadratic. */
-    for (size_t i = 0; i < c->n_rec; i++) {
-        const cache_rec *r = c->rec[i];
-        uint64_t h = 0;
-        const cache_rec *same = NULL; /* a record known to share r's prefix so far */
-        for (size_t p = 1; p <= r->n; p++) {
-            h = mix(h, r->plan[p - 1]);
-            size_t k = h & c->table_mask;
-            const cache_rec *dup = NULL;
-            for (; c->table[k].hash; k = (k + 1) & c->table_mask) {
-                const cache_entry *e = &c->table[k];
-                if (e->hash != h || e->pos != p)
-                    continue;
-                const cache_rec *o = c->rec[e->rec];
-                if (o == same ? o->plan[p - 1] == r->plan[p - 1]
-                              : memcmp(o->plan, r->plan, p * sizeof *r->plan) == 0) {
-                    dup = o;
-                    break;
-                }
-            }
-            same = dup;
-            if (!dup)
-                c->table[k] = (cache_entry){h, (uint32_t)i, (uint32_t)p};
+    c->n_unique = 0;
+    /* The bound holds by the argument above; should it not, the table is
+     * sized for every entry of every record, which always fits. */
+    for (int attempt = 0; attempt < 2 && entries > 0; attempt++) {
+        size_t want = attempt ? entries : bound, cap = 16;
+        while (cap < 2 * want)
+            cap *= 2;
+        cache_entry *t = calloc(cap, sizeof *t);
+        if (!t)
+            return; /* an empty cache is still correct */
+        size_t made = cache_fill(c, t, cap);
+        if (made) {
+            c->table = t;
+            c->table_mask = cap - 1;
+            c->n_unique = made;
+            return;
         }
+        free(t);
     }
 }
 
@@ -213,7 +251,7 @@ static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t
             memcpy(rec->plan, plan, len * sizeof *plan);
             if (hit)
                 memcpy(rec->cps, hit->cps, from * cps);
-            rec->n = from;
+            rec->n = rec->from = from;
             atomic_store(&rec->last_batch, batch);
         }
     }

@@ -25,6 +25,25 @@ static am_status reach_create(const am_host *host, const am_params *params,
 
 static void reach_destroy(void *inst) { free(inst); }
 
+/* hypot(dx, dy) in [min, max]. The squared distance settles the clear
+ * cases first (hypot costs several times more, and this runs for every
+ * grasp in every state a planner expands); its margin, 1e-9 relative, is
+ * far above either computation's rounding error, so the verdict is always
+ * hypot's own. */
+static int within_reach(double dx, double dy, const am_limb_reach *r)
+{
+    const double m = 1e-9;
+    double d2 = dx * dx + dy * dy;
+    double out_lo = r->min * (1 - m), out_hi = r->max * (1 + m);
+    double in_lo = r->min * (1 + m), in_hi = r->max * (1 - m);
+    if (d2 < out_lo * out_lo || d2 > out_hi * out_hi)
+        return 0;
+    if (d2 >= in_lo * in_lo && d2 <= in_hi * in_hi)
+        return 1;
+    double dist = hypot(dx, dy);
+    return !(dist < r->min || dist > r->max);
+}
+
 static void reach_configure(void *inst, const am_robot_view *robot, const void *state,
                             const am_state_desc *desc, uint8_t *keep)
 {
@@ -60,9 +79,8 @@ static void reach_configure(void *inst, const am_robot_view *robot, const void *
             continue;
         double at[2];
         d->contact_at(robot->inst, (size_t)a.contact, at);
-        double dist = hypot(at[0] - limb->point[0][0], at[1] - limb->point[0][1]);
         const am_limb_reach *r = &reach.limb[a.limb];
-        if (dist < r->min || dist > r->max)
+        if (!within_reach(at[0] - limb->point[0][0], at[1] - limb->point[0][1], r))
             keep[i] = 0;
     }
 }

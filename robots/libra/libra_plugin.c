@@ -140,12 +140,38 @@ static int fail(am_step *step, const char *fmt, ...)
     return 0;
 }
 
+/* When a check runs, for its failure message: in the resulting state, while
+ * a leg swings with its peg let go, or during a leg's swing to a peg.
+ * Formatted only when the check fails, since most checks pass and a search
+ * makes millions of them. */
+typedef enum { LIBRA_WHEN_STATE, LIBRA_WHEN_LET_GO, LIBRA_WHEN_SWING } libra_when_kind;
+typedef struct libra_when {
+    libra_when_kind kind;
+    int leg;    /* 0-based */
+    int peg_id; /* the swing's target peg, by id */
+} libra_when;
+
+static const char *when_text(const libra_when *w, char *buf, size_t size)
+{
+    switch (w->kind) {
+    case LIBRA_WHEN_LET_GO:
+        snprintf(buf, size, "while leg %d swings, ", w->leg + 1);
+        break;
+    case LIBRA_WHEN_SWING:
+        snprintf(buf, size, "during leg %d's swing to peg %d, ", w->leg + 1, w->peg_id);
+        break;
+    default:
+        buf[0] = '\0';
+    }
+    return buf;
+}
+
 /* Interference at configuration (body, q) with the legs' held pegs; the
  * swinging leg (or -1) may touch peg_near while its foot is on it. */
 static int check_interference(libra *r, const am_pose *body,
                               double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                               const int32_t peg[LIBRA_N_LEGS], int swing_leg,
-                              const int32_t near[2], am_step *step, const char *when)
+                              const int32_t near[2], am_step *step, const libra_when *when)
 {
     am_pose poses[LIBRA_N_BODIES];
     libra_geometry_poses(&r->model, body, q, poses);
@@ -174,24 +200,28 @@ static int check_interference(libra *r, const am_pose *body,
         return fail(step, "the simulation's interference query failed");
     if (n_hit == 0)
         return 1;
-    char a[32], b[32];
-    return fail(step, "%s%s hits %s", when, libra_item_name(&r->task, hit[0].a, a, sizeof a),
+    char a[32], b[32], w[64];
+    return fail(step, "%s%s hits %s", when_text(when, w, sizeof w),
+                libra_item_name(&r->task, hit[0].a, a, sizeof a),
                 libra_item_name(&r->task, hit[0].b, b, sizeof b));
 }
 
 /* Static support and torque limits of state s; fills the step's terms. */
-static int check_statics(libra *r, const libra_state *s, am_step *step, const char *when)
+static int check_statics(libra *r, const libra_state *s, am_step *step, const libra_when *when)
 {
     libra_stance st = stance_of(s);
     libra_statics out;
+    char w[64];
     if (libra_statics_solve(&r->model, &st, &out) != AM_OK)
-        return fail(step, "%sthe statics solver failed", when);
+        return fail(step, "%sthe statics solver failed", when_text(when, w, sizeof w));
     if (!out.supported)
-        return fail(step, "%sonly %d leg%s on pegs; at least two must hold the robot", when,
+        return fail(step, "%sonly %d leg%s on pegs; at least two must hold the robot",
+                    when_text(when, w, sizeof w),
                     out.n_grasp, out.n_grasp == 1 ? "" : "s");
     if (!out.within_limits) {
         int leg = out.ratio_leg, j = out.ratio_joint;
-        return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m", when,
+        return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m",
+                    when_text(when, w, sizeof w),
                     leg + 1, j == 0 ? "hip" : "knee", fabs(out.torque[leg][j]),
                     r->model.actuator[j].torque_limit);
     }
@@ -279,14 +309,12 @@ static int check_swing(libra *r, const libra_state *from, int leg, int target,
     memcpy(held, from->peg, sizeof held);
     held[leg] = -1;
     int32_t near[2] = {from->peg[leg], target};
-    char when[64];
-    snprintf(when, sizeof when, "during leg %d's swing to peg %d, ", leg + 1,
-             r->task.peg[target].id);
+    const libra_when when = {LIBRA_WHEN_SWING, leg, r->task.peg[target].id};
     for (int i = 1; i < r->swing_samples; i++) {
         double s = (double)i / r->swing_samples;
         q[leg][0] = from->q[leg][0] + s * (q_to[0] - from->q[leg][0]);
         q[leg][1] = from->q[leg][1] + s * (q_to[1] - from->q[leg][1]);
-        if (!check_interference(r, &from->body, q, held, leg, near, step, when))
+        if (!check_interference(r, &from->body, q, held, leg, near, step, &when))
             return 0;
     }
     return 1;
@@ -302,9 +330,8 @@ static int do_grab(libra *r, const libra_state *s, int leg, int target, libra_st
         /* The leg lets go first: the others hold the robot while it swings. */
         libra_state mid = *s;
         mid.peg[leg] = -1;
-        char when[64];
-        snprintf(when, sizeof when, "while leg %d swings, ", leg + 1);
-        if (!check_statics(r, &mid, step, when))
+        const libra_when when = {LIBRA_WHEN_LET_GO, leg, -1};
+        if (!check_statics(r, &mid, step, &when))
             return 0;
     }
     if (!check_swing(r, s, leg, target, q_to, step))
@@ -366,9 +393,10 @@ static int check_state(libra *r, const libra_state *n, am_step *step)
     static const int32_t none[2] = {-1, -1};
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
     memcpy(q, n->q, sizeof q);
-    if (!check_interference(r, &n->body, q, n->peg, -1, none, step, ""))
+    static const libra_when in_state = {LIBRA_WHEN_STATE, -1, -1};
+    if (!check_interference(r, &n->body, q, n->peg, -1, none, step, &in_state))
         return 0;
-    return check_statics(r, n, step, "");
+    return check_statics(r, n, step, &in_state);
 }
 
 /* ---- the robot ABI ---------------------------------------------------------------- */
