@@ -85,9 +85,10 @@ void libra_geometry_poses(const libra_model *m, const am_pose *body,
                           am_pose poses[LIBRA_N_BODIES])
 {
     poses[0] = *body;
+    libra_leg_points pts[LIBRA_N_LEGS];
+    libra_fk_legs(m, body, (const double(*)[LIBRA_N_JOINTS])q, pts);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
-        libra_leg_points p;
-        libra_fk(m, leg, body, q[leg][0], q[leg][1], &p);
+        const libra_leg_points p = pts[leg];
         double a1 = body->theta + m->leg[leg].hip_direction + q[leg][0];
         poses[LIBRA_LINK_ITEM(leg, 0)] = (am_pose){p.hip[0], p.hip[1], a1};
         poses[LIBRA_LINK_ITEM(leg, 1)] = (am_pose){p.knee[0], p.knee[1], a1 + q[leg][1]};

@@ -7,25 +7,48 @@
 
 #define REACH_EPS 1e-12 /* m: a target this close to a reach limit is on it */
 
-void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2])
+/* The hip with the body's cos and sin of theta given (c, s). */
+static void hip_at(const libra_model *m, int leg, const am_pose *body, double c, double s,
+                   double out[2])
 {
     assert(leg >= 0 && leg < LIBRA_N_LEGS);
     const double *h = m->leg[leg].hip;
-    double c = cos(body->theta), s = sin(body->theta);
     out[0] = body->x + c * h[0] - s * h[1];
     out[1] = body->y + s * h[0] + c * h[1];
 }
 
-void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
-              libra_leg_points *out)
+void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2])
 {
-    libra_hip_point(m, leg, body, out->hip);
+    hip_at(m, leg, body, cos(body->theta), sin(body->theta), out);
+}
+
+/* Forward kinematics with the body's cos and sin of theta given. */
+static void fk_at(const libra_model *m, int leg, const am_pose *body, double c, double s,
+                  double q1, double q2, libra_leg_points *out)
+{
+    hip_at(m, leg, body, c, s, out->hip);
     double a1 = body->theta + m->leg[leg].hip_direction + q1;
     double a2 = a1 + q2;
     out->knee[0] = out->hip[0] + m->link_length[0] * cos(a1);
     out->knee[1] = out->hip[1] + m->link_length[0] * sin(a1);
     out->foot[0] = out->knee[0] + m->link_length[1] * cos(a2);
     out->foot[1] = out->knee[1] + m->link_length[1] * sin(a2);
+}
+
+void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
+              libra_leg_points *out)
+{
+    fk_at(m, leg, body, cos(body->theta), sin(body->theta), q1, q2, out);
+}
+
+void libra_fk_legs(const libra_model *m, const am_pose *body,
+                   const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS], libra_leg_points out[LIBRA_N_LEGS])
+{
+    /* The same operations as libra_fk leg by leg, so the same bits, with the
+     * body's rotation computed once instead of once a leg. */
+    double c = cos(body->theta), s = sin(body->theta);
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        fk_at(m, leg, body, c, s, q[leg][0], q[leg][1], &out[leg]);
 }
 
 libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,

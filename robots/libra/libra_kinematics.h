@@ -26,6 +26,10 @@ void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double 
  * (rad). Fills *out. Joint ranges are not checked. */
 void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
               libra_leg_points *out);
+/* libra_fk of every leg, q[leg] its joint angles, into out[leg]: the same
+ * results, for less work (the body's rotation once). */
+void libra_fk_legs(const libra_model *m, const am_pose *body,
+                   const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS], libra_leg_points out[LIBRA_N_LEGS]);
 
 /* Why inverse kinematics failed. */
 typedef enum libra_ik_code {

@@ -520,11 +520,10 @@ static void libra_progress(void *inst, const void *state, size_t stage, am_progr
     const libra_goal *g = &r->task.stage[stage < r->task.n_stages ? stage : r->task.n_stages - 1];
     out->body = hypot(s.body.x - g->at[0], s.body.y - g->at[1]);
     out->limbs = 0;
-    for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
-        libra_leg_points p;
-        libra_fk(&r->model, leg, &s.body, s.q[leg][0], s.q[leg][1], &p);
-        out->limbs += hypot(p.foot[0] - g->at[0], p.foot[1] - g->at[1]);
-    }
+    libra_leg_points pts[LIBRA_N_LEGS];
+    libra_fk_legs(&r->model, &s.body, (const double(*)[LIBRA_N_JOINTS])s.q, pts);
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        out->limbs += hypot(pts[leg].foot[0] - g->at[0], pts[leg].foot[1] - g->at[1]);
     out->reached = out->body <= g->tolerance;
 }
 
@@ -566,9 +565,10 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
     libra_stance st = stance_of(&s);
     libra_statics sx;
     libra_statics_solve(&r->model, &st, &sx);
+    libra_leg_points pts[LIBRA_N_LEGS];
+    libra_fk_legs(&r->model, &s.body, (const double(*)[LIBRA_N_JOINTS])s.q, pts);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
-        libra_leg_points p;
-        libra_fk(&r->model, leg, &s.body, s.q[leg][0], s.q[leg][1], &p);
+        const libra_leg_points p = pts[leg];
         am_limb_desc *l = &out->limb[leg];
         l->contact = s.peg[leg];
         l->contact_id = s.peg[leg] >= 0 ? r->task.peg[s.peg[leg]].id : -1;

@@ -31,9 +31,9 @@ static void geometry(const libra_model *m, const libra_stance *s, geom *g)
 {
     const double w1 = m->link_mass[0] * m->gravity, w2 = m->link_mass[1] * m->gravity;
     double mx = m->body_mass * s->body.x, my = m->body_mass * s->body.y;
+    libra_fk_legs(m, &s->body, s->q, g->pt);
     for (int i = 0; i < LIBRA_N_LEGS; i++) {
         libra_leg_points *p = &g->pt[i];
-        libra_fk(m, i, &s->body, s->q[i][0], s->q[i][1], p);
         double (*c)[2] = g->mid[i];
         for (int a = 0; a < 2; a++) {
             c[0][a] = p->hip[a] + m->link_com[0] * (p->knee[a] - p->hip[a]);
