@@ -259,6 +259,7 @@ struct box2d_sim {
     /* query scratch, one thread per instance */
     std::vector<b2Transform> xf;
     std::vector<b2AABB> aabb;
+    std::vector<uint32_t> near; /* obstacles near the robot; capacity reserved, never grows */
 };
 
 am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *err)
@@ -380,6 +381,7 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     }
     s.xf.resize(nb);
     s.aabb.resize(nb);
+    s.near.reserve(s.obstacles.size()); /* so overlaps() never allocates */
     return AM_OK;
 }
 
@@ -449,6 +451,19 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
     b2Transform id;
     id.SetIdentity();
     size_t found = 0;
+    /* The obstacles near the robot at all: an obstacle whose box misses the
+     * box around every body misses each body's box, so the others need no
+     * test per body (the pairs found are the same). */
+    std::vector<uint32_t> &near = s->near;
+    near.clear();
+    if (nb > 0) {
+        b2AABB all = s->aabb[0];
+        for (uint32_t i = 1; i < nb; i++)
+            all.Combine(s->aabb[i]);
+        for (uint32_t k = 0; k < no; k++)
+            if (b2TestOverlap(all, s->obstacles[k].aabb))
+                near.push_back(k);
+    }
     /* Bodies in index order, partners in index order: pairs come out sorted. */
     for (uint32_t i = 0; i < nb; i++) {
         const b2Shape *si = s->bodies[i].geom.shape;
@@ -463,7 +478,7 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
                 found++;
             }
         }
-        for (uint32_t k = 0; k < no; k++) {
+        for (uint32_t k : near) {
             const box2d_obstacle &o = s->obstacles[k];
             if (!b2TestOverlap(ai, o.aabb) || box2d_ignored(ignore, n_ignore, i, nb + k))
                 continue;
