@@ -1,6 +1,6 @@
 /* LIBRA model loading (robots/libra/libra_model.c) and leg kinematics
  * (libra_kinematics.c): FK hand values, FK/IK round trips, IK failure
- * reasons, libra.yaml through the core's am_tree reader and its errors. */
+ * reasons and their number formatting, libra.yaml through the core's am_tree reader and its errors. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -240,6 +240,87 @@ static void test_ik_hip_range(void **state)
 }
 
 /* ---- checking models built in code ------------------------------------------ */
+
+/* libra_fmt_fixed writes what printf's %.*f writes: random values, exact
+ * ties (ties to even on the exact binary value), their neighbours, tiny
+ * negatives ("-0.000"), signed zeros, large values. */
+static void check_fixed(double v, int d)
+{
+    char want[64], got[LIBRA_FMT_FIXED_SIZE];
+    snprintf(want, sizeof want, "%.*f", d, v);
+    libra_fmt_fixed(v, d, got);
+    if (strcmp(want, got) != 0)
+        fail_msg("libra_fmt_fixed(%.17g, %d) gave \"%s\", printf \"%s\"", v, d, got, want);
+}
+
+static void test_fmt_fixed_matches_printf(void **state)
+{
+    (void)state;
+    uint64_t x = 12345;
+    for (int i = 0; i < 200000; i++) {
+        x = x * 6364136223846793005ull + 1442695040888963407ull;
+        double u = (double)(x >> 11) * 0x1.0p-53;
+        double span = i % 3 == 0 ? 1.0 : i % 3 == 1 ? 20.0 : 400.0;
+        double v = (2 * u - 1) * span;
+        for (int d = 0; d <= 3; d++)
+            check_fixed(v, d);
+    }
+    for (int k = -3000; k <= 3000; k++)
+        for (int d = 0; d <= 3; d++) {
+            double t = (k + 0.5) / (d == 0 ? 1 : d == 1 ? 10 : d == 2 ? 100 : 1000);
+            check_fixed(t, d);
+            check_fixed(nextafter(t, INFINITY), d);
+            check_fixed(nextafter(t, -INFINITY), d);
+        }
+    const double odd[] = {0.0, -0.0, -0.0001, 0.0004999, -0.0005, 0.0005, 1e-300, -1e-300,
+                          123456789.9995, -999999999.5, 1e9, -2e12, 0.1, 0.35, 2.5, -2.5};
+    for (size_t i = 0; i < sizeof odd / sizeof odd[0]; i++)
+        for (int d = 0; d <= 3; d++)
+            check_fixed(odd[i], d);
+}
+
+/* libra_ik_describe writes what the printf formats of its documentation
+ * would, truncation included. */
+static void test_ik_describe_matches_printf(void **state)
+{
+    (void)state;
+    const double deg = 180.0 / M_PI;
+    uint64_t x = 777;
+    for (int i = 0; i < 20000; i++) {
+        double v[5];
+        for (int k = 0; k < 5; k++) {
+            x = x * 6364136223846793005ull + 1442695040888963407ull;
+            v[k] = ((double)(x >> 11) * 0x1.0p-53 * 2 - 1) * 3;
+        }
+        libra_ik_result r = {.code = (libra_ik_code)(i % 5), .q1 = v[0], .q2 = v[1],
+                             .value = v[2], .lo = v[3], .hi = v[4]};
+        int leg = i % 3;
+        const char *target = i % 2 ? "peg 17" : "the body";
+        char want[256], got[256];
+        switch (r.code) {
+        case LIBRA_IK_OK:
+            snprintf(want, sizeof want, "leg %d reaches %s (q1 %.1f deg, q2 %.1f deg)", leg + 1,
+                     target, r.q1 * deg, r.q2 * deg);
+            break;
+        case LIBRA_IK_TOO_FAR:
+            snprintf(want, sizeof want, "leg %d cannot reach %s: %.3f m > %.3f m", leg + 1, target,
+                     r.value, r.hi);
+            break;
+        case LIBRA_IK_TOO_CLOSE:
+            snprintf(want, sizeof want, "leg %d cannot reach %s: %.3f m < %.3f m (too close)",
+                     leg + 1, target, r.value, r.lo);
+            break;
+        default:
+            snprintf(want, sizeof want, "leg %d %s would be at %.1f deg for %s, outside [%.1f, "
+                     "%.1f] deg", leg + 1, r.code == LIBRA_IK_KNEE_RANGE ? "knee" : "hip",
+                     r.value * deg, target, r.lo * deg, r.hi * deg);
+        }
+        size_t size = i % 7 == 0 ? (size_t)(i % 40) + 1 : sizeof got;
+        libra_ik_describe(&r, leg, target, got, size);
+        want[size - 1 < strlen(want) ? size - 1 : strlen(want)] = '\0';
+        assert_string_equal(got, want);
+    }
+}
 
 static void test_model_finish_refuses(void **state)
 {
@@ -487,6 +568,8 @@ int main(void)
         cmocka_unit_test(test_ik_too_close),
         cmocka_unit_test(test_ik_knee_range),
         cmocka_unit_test(test_ik_hip_range),
+        cmocka_unit_test(test_fmt_fixed_matches_printf),
+        cmocka_unit_test(test_ik_describe_matches_printf),
         cmocka_unit_test(test_model_finish_refuses),
         cmocka_unit_test(test_model_file_matches),
         cmocka_unit_test(test_model_file_units),
