@@ -26,6 +26,10 @@ void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double 
  * (rad). Fills *out. Joint ranges are not checked. */
 void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
               libra_leg_points *out);
+/* libra_fk of every leg, q[leg] its joint angles, into out[leg]: the same
+ * results, for less work (the body's rotation once). */
+void libra_fk_legs(const libra_model *m, const am_pose *body,
+                   const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS], libra_leg_points out[LIBRA_N_LEGS]);
 
 /* Why inverse kinematics failed. */
 typedef enum libra_ik_code {
@@ -64,5 +68,11 @@ libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
  * buf. leg is 0-based (printed 1-based). */
 const char *libra_ik_describe(const libra_ik_result *r, int leg, const char *target, char *buf,
                               size_t size);
+
+/* v with decimals (0..3) digits after the point into out, exactly as
+ * printf's "%.*f" writes it (the same rounding and sign), for less work;
+ * returns out. Values of 1e9 or more, and other decimals, go to snprintf. */
+#define LIBRA_FMT_FIXED_SIZE 48
+const char *libra_fmt_fixed(double v, int decimals, char out[LIBRA_FMT_FIXED_SIZE]);
 
 #endif /* LIBRA_KINEMATICS_H */
