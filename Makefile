@@ -4,11 +4,13 @@
 #   make run      install missing packages, build, plan the default task
 #   make test     install missing packages, build under ASan+UBSan, run every test
 #   make deps     install the Debian 12 packages that are missing
-#   make bench    measure speed (see README, "Performance")
+#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
 #   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
+#   make install  install amplan, the plugins, the headers, the LCM types and
+#                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -71,7 +73,7 @@ LDFLAGS_ALL = $(SANFLAGS)
 
 # ---- Debian packages ------------------------------------------------------
 PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
-PKGS_TEST := libcmocka-dev libglpk-dev binutils
+PKGS_TEST := libcmocka-dev libglpk-dev binutils chromium
 PKGS_FUZZ := clang
 PKGS_VALGRIND := valgrind
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
@@ -132,6 +134,15 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 	$(CC) -std=gnu17 $(OPT) -g $(SANFLAGS) $(if $(SANFLAGS),-fno-sanitize=nonnull-attribute) -fPIC -w $(LCM_INC) -c $< -o $@
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
+
+# The installed plugin folder is compiled into the loader: rebuild it when
+# PREFIX changes (make install PREFIX=... after a plain make).
+$(BUILD)/plugin_dir.txt: FORCE
+	@mkdir -p $(dir $@)
+	@echo '$(PLUGIN_INSTALL_DIR)' | cmp -s - $@ || echo '$(PLUGIN_INSTALL_DIR)' > $@
+$(BUILD)/core/src/loader.o: $(BUILD)/plugin_dir.txt
+.PHONY: FORCE
+FORCE:
 
 $(CORE_LIB): $(CORE_OBJS)
 	@mkdir -p $(dir $@)
@@ -203,15 +214,20 @@ check: test
 BENCH_SRCS := $(wildcard tests/bench/bench_*.c)
 BENCHES := $(BENCH_SRCS:tests/bench/%.c=$(BUILD)/tests/bench/%)
 
-$(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
+$(BUILD)/tests/bench/bench_libra: $(BUILD)/tests/bench/bench_libra.o $(BUILD)/tests/bench/sim_count.o $(BUILD)/robots/libra/liblibra.a $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
 $(BUILD)/tests/bench/bench_search: $(BUILD)/tests/bench/bench_search.o $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
 
+$(BUILD)/tests/bench/bench_dynamic: $(BUILD)/tests/bench/bench_dynamic.o $(BUILD)/tests/bench/sim_count.o $(CORE_LIB)
+	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
+# tests/bench/bench.sh runs them and ./amplan (README, "Performance"): the
+# table on stdout, the figures in $(BUILD)/bench/bench.json and bench.md.
 bench: deps-run
 	$(MAKE) all $(BENCHES)
-	@for b in $(BENCHES); do $$b || exit 1; done
+	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run
@@ -279,11 +295,24 @@ test-valgrind: deps-valgrind
 	$(MAKE) all
 	tests/valgrind_runs.sh $(BUILD)/amplan
 
+# Installs the command, the plugins, the public headers (the plugin SDK),
+# the LCM types and amplan.pc, so a plugin outside the tree builds with
+#   cc -shared -fPIC $(pkg-config --cflags amplan) myrobot.c -o myrobot.so
+# DESTDIR stages the whole tree (packaging); PREFIX is where it will run.
+LCM_INSTALL_DIR := $(PREFIX)/share/amplan/lcm
+PC_INSTALL_DIR := $(PREFIX)/lib/pkgconfig
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
+	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
+	install -d $(DESTDIR)$(PREFIX)/share/amplan/examples/cart
+	install -m 644 examples/cart/cart.c examples/cart/cart.yaml $(DESTDIR)$(PREFIX)/share/amplan/examples/cart/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(PLUGIN_INSTALL_DIR)|' \
+	    -e 's|@VERSION@|$(VERSION)|' core/amplan.pc.in > $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+	chmod 644 $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 
 clean:
 	rm -rf build amplan

@@ -134,23 +134,31 @@ static uint64_t *counter_field(am_checkpoint_counters *c, size_t i)
     return fields[i];
 }
 
+typedef struct checkpoint_body {
+    const char *identity;
+    const am_checkpoint_counters *counters;
+    const void *blob;
+    size_t size;
+} checkpoint_body;
+
+static void write_checkpoint_body(FILE *f, void *vctx)
+{
+    const checkpoint_body *b = vctx;
+    am_checkpoint_counters copy = *b->counters;
+    fprintf(f, "%s\n%s", AM_CHECKPOINT_FORMAT, b->identity);
+    for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
+        fprintf(f, "%s: %llu\n", counter_keys[i], (unsigned long long)*counter_field(&copy, i));
+    fprintf(f, "blob: %zu\n", b->size);
+    if (b->size)
+        fwrite(b->blob, 1, b->size, f);
+}
+
 am_status am_checkpoint_write(const char *path, const char *identity,
                               const am_checkpoint_counters *c, const void *blob, size_t size,
                               am_error *err)
 {
-    am_atomic_file af;
-    am_status st = am_atomic_open(&af, path, "the checkpoint", err);
-    if (st != AM_OK)
-        return st;
-    am_checkpoint_counters copy = *c;
-    fprintf(af.f, "%s\n%s", AM_CHECKPOINT_FORMAT, identity);
-    for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
-        fprintf(af.f, "%s: %llu\n", counter_keys[i],
-                (unsigned long long)*counter_field(&copy, i));
-    fprintf(af.f, "blob: %zu\n", size);
-    if (size)
-        fwrite(blob, 1, size, af.f);
-    return am_atomic_commit(&af, err);
+    checkpoint_body b = {identity, c, blob, size};
+    return am_write_atomic(path, "checkpoint", write_checkpoint_body, &b, err);
 }
 
 /* ---- reading ------------------------------------------------------------- */

@@ -32,7 +32,8 @@ enum {
     OPT_PROGRESS_CSV,
     OPT_CHECKPOINT,
     OPT_CHECKPOINT_EVERY,
-    OPT_RESUME
+    OPT_RESUME,
+    OPT_COMPARE
 };
 
 static const struct option long_options[] = {
@@ -62,6 +63,7 @@ static const struct option long_options[] = {
     {"checkpoint", required_argument, NULL, OPT_CHECKPOINT},
     {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
     {"resume", required_argument, NULL, OPT_RESUME},
+    {"compare", required_argument, NULL, OPT_COMPARE},
     {NULL, 0, NULL, 0},
 };
 
@@ -83,7 +85,11 @@ void am_cli_help(FILE *f)
           "      --jobs N          evaluation threads (default: the number of cores)\n"
           "      --time-limit S    stop searching after S seconds (default: no limit)\n"
           "      --out FILE        plan file (default: <task>.plan.yaml here)\n"
-          "      --report DIR      write an HTML/SVG report to DIR (default: none)\n"
+          "      --report DIR      write an HTML/SVG report to DIR (default: none):\n"
+          "                        DIR/index.html (animation, strobe, fitness and\n"
+          "                        torque plots) and plan.svg, fitness.svg, torque.svg\n"
+          "      --compare PLAN    with --report: add plan file PLAN's torque curve\n"
+          "                        to torque.svg (e.g. a human plan)\n"
           "      --replay PLAN     evaluate a plan file instead of planning\n"
           "      --dynamic         with --replay: also replay it in the dynamic\n"
           "                        simulation and compare joint torques\n"
@@ -173,6 +179,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         }
         case OPT_OUT: o->out = optarg; break;
         case OPT_REPORT: o->report = optarg; break;
+        case OPT_COMPARE: o->compare = optarg; break;
         case OPT_REPLAY: o->replay = optarg; break;
         case OPT_PARAM:
             if (o->n_params == AM_CLI_MAX_PARAMS)
@@ -238,6 +245,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "--checkpoint-every needs --checkpoint FILE");
     if ((o->checkpoint || o->resume) && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--checkpoint and --resume go with a search, not --replay");
+    if (o->compare && !o->report)
+        return am_fail(err, AM_ERR_INPUT, "--compare PLAN draws into a report: it needs --report DIR");
     if (o->learn && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;

@@ -257,6 +257,18 @@ static void write_lib(FILE *f, const char *robot, const raw_macro *r, size_t n)
     }
 }
 
+typedef struct lib_body {
+    const char *robot;
+    const raw_macro *r;
+    size_t n;
+} lib_body;
+
+static void write_lib_body(FILE *f, void *ctx)
+{
+    const lib_body *b = ctx;
+    write_lib(f, b->robot, b->r, b->n);
+}
+
 am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t *plan, size_t n,
                          size_t *added, am_error *err)
 {
@@ -315,11 +327,8 @@ am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t
     free(old);
     am_doc_free(doc);
 
-    am_atomic_file af;
-    if ((st = am_atomic_open(&af, path, "the module library", err)) == AM_OK) {
-        write_lib(af.f, ses->robot_def->header.name, all, total);
-        st = am_atomic_commit(&af, err);
-    }
+    lib_body b = {ses->robot_def->header.name, all, total};
+    st = am_write_atomic(path, "module library", write_lib_body, &b, err);
     free(all);
     return st;
 }

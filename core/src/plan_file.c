@@ -223,19 +223,35 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
     fprintf(f, "# What measures the machine, not the plan: leave it out of comparisons.\n");
     fprintf(f, "run: {amplan: \"%s\", jobs: %u, wall_s: ", AM_VERSION, m->jobs);
     num(f, m->wall_s);
-    fprintf(f, ", robot_steps: %llu, cached_steps: %llu}\n", (unsigned long long)m->steps,
+    if (m->goal_wall_s > 0) {
+        fprintf(f, ", goal_wall_s: ");
+        num(f, m->goal_wall_s);
+    }
+    fprintf(f, ", robot_steps: %llu, cached_steps: %llu", (unsigned long long)m->steps,
             (unsigned long long)m->cached_steps);
+    if (m->peak_rss_kib > 0)
+        fprintf(f, ", peak_rss_kib: %ld", m->peak_rss_kib);
+    fprintf(f, "}\n");
+}
+
+typedef struct plan_body {
+    const am_session *ses;
+    const am_search *s;
+    const am_plan_meta *meta;
+    const am_trace *t;
+} plan_body;
+
+static void write_plan_body(FILE *f, void *ctx)
+{
+    const plan_body *b = ctx;
+    write_body(f, b->ses, b->s, b->meta, b->t);
 }
 
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
                         const am_plan_meta *meta, const am_trace *t, am_error *err)
 {
-    am_atomic_file af;
-    am_status st = am_atomic_open(&af, path, "the plan file", err);
-    if (st != AM_OK)
-        return st;
-    write_body(af.f, ses, s, meta, t);
-    return am_atomic_commit(&af, err);
+    plan_body b = {ses, s, meta, t};
+    return am_write_atomic(path, "plan file", write_plan_body, &b, err);
 }
 
 /* ---- reading ------------------------------------------------------------------ */

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "ga_blob.h"
+#include "ga_fail.h"
 #include "ga_ops.h"
 #include "ga_rng.h"
 
@@ -124,20 +125,6 @@ typedef struct ga_work {
     void *state, *state_next;
     uint32_t *admitted;
 } ga_work;
-
-static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static am_status ga_fail(am_error *err, am_status code, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-    va_end(ap);
-    err->file[0] = '\0';
-    err->line = err->col = 0;
-    return err->code = code;
-}
 
 static am_status ga_create(const am_host *host, const am_params *params, void **out,
                            am_error *err)
@@ -607,7 +594,7 @@ static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void 
     return AM_OK;
 }
 
-/* The search API has the ABI 1.1 checkpoint functions. */
+/* The search API has the ABI 1.2 checkpoint functions. */
 static int ga_api_checkpoints(const am_search_api *api)
 {
     return api->size >= offsetof(am_search_api, resume_blob) + sizeof api->resume_blob &&

@@ -89,7 +89,7 @@ typedef struct am_search_api {
     am_status (*state_after)(am_search *s, const uint32_t *plan, size_t length, void *state,
                              int *ok, am_error *err);
 
-    /* ---- ABI 1.1: checkpoints (a planner checks size before using them) --
+    /* ---- ABI 1.2: checkpoints (a planner checks size before using them) --
      * A planner with AM_PLANNER_CHECKPOINTS in its caps asks, between two
      * generations, whether a checkpoint is due; if so it hands the core a
      * blob in its own format holding all it needs to continue exactly as it
@@ -110,7 +110,7 @@ typedef struct am_search_api {
     const void *(*resume_blob)(am_search *s, size_t *size);
 } am_search_api;
 
-/* am_planner_def.caps (ABI 1.1): what a planner can do beyond run(). */
+/* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */
 #define AM_PLANNER_CHECKPOINTS 1u /* saves checkpoints and resumes from them */
 
 typedef struct am_planner_def {
@@ -131,7 +131,7 @@ typedef struct am_planner_def {
     am_status (*run)(void *inst, const am_search_api *api, am_search *s, uint32_t *plan,
                      size_t cap, size_t *length, am_error *err);
 
-    /* ABI 1.1; absent (an ABI 1.0 descriptor is shorter) means 0. */
+    /* ABI 1.2; absent (an older descriptor is shorter) means 0. */
     uint32_t caps; /* AM_PLANNER_* flags */
 } am_planner_def;
 
