@@ -1,8 +1,8 @@
 #!/bin/sh
 # make test-valgrind: the end-to-end runs of amplan (search with each
 # planner, checkpoint and resume, learning and using macro modules, replay,
-# listings, an input error, LCM broadcasting to a log) under valgrind's
-# memcheck on the release build. Every run must end with its usual exit
+# the HTML report, listings, an input error, LCM broadcasting to a log)
+# under valgrind's memcheck on the release build. Every run must end with its usual exit
 # status and valgrind must report no error and no leak (definite, indirect
 # or possible). Prints one line per run and a summary.
 #   usage: valgrind_runs.sh AMPLAN
@@ -39,6 +39,8 @@ run list-modules 0 -t ladder.yaml --list-modules --quiet
 run bad-task 2 -t tests/fixtures/tasks/bad_syntax.yaml
 run bad-plugin 3 -r tests/fixtures/plugins/none.so -t ladder.yaml
 run bfs 0 -t ladder.yaml --planner bfs --quiet --out "$tmp/bfs.plan.yaml"
+run report 0 -t ladder.yaml --planner bfs --quiet --out "$tmp/rep.plan.yaml" --report "$tmp/rep" \
+    --no-lcm
 run ga-checkpoint 1 -t ladder.yaml $ga --out "$tmp/ga.plan.yaml" --checkpoint "$tmp/ga.ckpt" \
     --checkpoint-every 3 --learn "$tmp/lib.yaml" --progress-csv "$tmp/p.csv"
 run ga-resume 1 -t ladder.yaml $ga --out "$tmp/ga2.plan.yaml" --resume "$tmp/ga.ckpt"
