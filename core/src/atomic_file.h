@@ -1,5 +1,9 @@
 /* Writing a file so that readers see the old one or the whole new one, never
- * half of it: a temporary file in the same folder, renamed over the path. */
+ * half of it: a hidden temporary file in the same folder, flushed to disk,
+ * renamed over the path. A run killed at any moment leaves the previous file
+ * or the new one; a kill between the two can leave the temporary file,
+ * ".<name>.tmp.<pid>" beside the target, which nothing reads and the next
+ * write by the same pid replaces. */
 #ifndef AMPLAN_CORE_ATOMIC_FILE_H
 #define AMPLAN_CORE_ATOMIC_FILE_H
 

@@ -1,11 +1,9 @@
 /* Writing and reading plan files (amplan-plan/1). */
 #include "plan_file.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "atomic_file.h"
 #include "tree.h"
@@ -35,7 +33,7 @@ static void num(FILE *f, double v)
     fprintf(f, "%.9g", v);
 }
 
-static void params(FILE *f, const am_plugin *p)
+void am_plan_write_params(FILE *f, const am_plugin *p)
 {
     const am_plugin_header *h = p->header;
     fprintf(f, "{name: ");
@@ -121,28 +119,28 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
         fputc('\n', f);
     } else {
         fprintf(f, "planner: ");
-        params(f, ses->planner_plugin);
+        am_plan_write_params(f, ses->planner_plugin);
         fprintf(f, "\nseed: %llu\n", (unsigned long long)m->seed);
     }
     if (ses->fitness_plugin) {
         fprintf(f, "fitness: ");
-        params(f, ses->fitness_plugin);
+        am_plan_write_params(f, ses->fitness_plugin);
         fputc('\n', f);
     }
     fprintf(f, "filters: [");
     for (size_t i = 0; i < ses->n_filters; i++) {
         if (i)
             fputs(", ", f);
-        params(f, ses->filter_plugin[i]);
+        am_plan_write_params(f, ses->filter_plugin[i]);
     }
     fprintf(f, "]\n");
     if (ses->sim_plugin) {
         fprintf(f, "sim: ");
-        params(f, ses->sim_plugin);
+        am_plan_write_params(f, ses->sim_plugin);
         fputc('\n', f);
     }
     fprintf(f, "robot_params: ");
-    params(f, ses->robot_plugin);
+    am_plan_write_params(f, ses->robot_plugin);
     fprintf(f, "\nunits: {length: m, angle: deg, torque: N*m, power: W}\n");
 
     const am_trace_step *last = t->n ? &t->step[t->n - 1] : NULL;
@@ -258,14 +256,31 @@ am_status am_plan_write(const char *path, const am_session *ses, const am_search
 
 /* ---- reading ------------------------------------------------------------------ */
 
+static am_status plan_check(am_doc *doc, const am_session *ses, am_plan_in *out,
+                            am_error *err);
+
 am_status am_plan_read(const char *path, const am_session *ses, am_plan_in *out, am_error *err)
 {
     memset(out, 0, sizeof *out);
-    const am_tree *t = am_tree_reader();
     am_doc *doc = NULL;
     am_status st = am_doc_load(path, &doc, err);
-    if (st != AM_OK)
-        return st;
+    return st != AM_OK ? st : plan_check(doc, ses, out, err);
+}
+
+am_status am_plan_parse(const char *name, const char *text, size_t len, const am_session *ses,
+                        am_plan_in *out, am_error *err)
+{
+    memset(out, 0, sizeof *out);
+    am_doc *doc = NULL;
+    am_status st = am_doc_parse(name, text ? text : "", len, &doc, err);
+    return st != AM_OK ? st : plan_check(doc, ses, out, err);
+}
+
+/* Check doc as a plan file for ses's task; frees doc. */
+static am_status plan_check(am_doc *doc, const am_session *ses, am_plan_in *out, am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    am_status st = AM_OK;
     const am_node *root = am_doc_root(doc);
     const am_node *fmt = t->get(root, "format"), *robot = t->get(root, "robot"),
                   *task = t->get(root, "task"), *mods = t->get(root, "modules");

@@ -361,6 +361,7 @@ static const am_planner_def sga_def = {
     sga_create,
     sga_destroy,
     sga_run,
+    0, /* caps: a baseline, no checkpoints */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -24,9 +24,11 @@
 extern "C" {
 #endif
 
-/* Minor versions: 1.0 the first; 1.1 appended am_robot_def.draw (robot.h). */
+/* Minor versions: 1.0 the first; 1.1 appended am_robot_def.draw (robot.h);
+ * 1.2 appended checkpoints: am_search_api's checkpoint_due, checkpoint and
+ * resume_blob, and am_planner_def's caps (planner.h). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 1
+#define AM_ABI_MINOR 2
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))
