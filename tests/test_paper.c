@@ -57,10 +57,11 @@ static void test_body_step(void **state)
     unlink(out);
 }
 
-/* Finding 6, as far as it goes: the human plan for the H task is
- * unfinished; it replays to SG1 (1 of 3 stages) with the peak torque
- * `make paper` reports. Until it reaches B the GA is not run on the H task
- * (the human plan is written before any GA result). */
+/* Finding 6, the comparison plan's side: the H task's comparison plan
+ * (tasks/h_task_human.plan.yaml, hand-written to SG1, a torque-blind re-grip
+ * search after it) replays to B with the peak torque `make paper` reports,
+ * measured against the actuators' saturation, and fails the task's own
+ * 1500 oz-in limit at the first state that needs more. */
 static void test_h_task_human_plan(void **state)
 {
     (void)state;
@@ -68,14 +69,14 @@ static void test_h_task_human_plan(void **state)
     am_test_tmp_path(out, sizeof out, "human.replay.yaml");
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
                          "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
-                     1);
-    assert_non_null(strstr(r.out, "plan does not reach the goal: 47 modules, 1 of 3 stages reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 559 oz-in (3.948 N*m)"));
-    /* The same on the task itself: 559 oz-in is within its 1500 limit. */
+                     0);
+    assert_non_null(strstr(r.out, "plan reaches the goal: 276 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 2338 oz-in (16.509 N*m)"));
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
                          "--out", out, "--quiet", "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "1 of 3 stages reached"));
+    assert_non_null(strstr(r.out, "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque "
+                                  "16.51 N*m exceeds the limit 10.59 N*m\n"));
     unlink(out);
 }
 
