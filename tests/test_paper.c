@@ -80,12 +80,30 @@ static void test_h_task_human_plan(void **state)
     unlink(out);
 }
 
+/* Finding 6, the GA's side, as measured (it does not hold in our model): with
+ * sub-goals and the 1500 oz-in limit, the GA (seed 1, default budget) reaches
+ * SG1 and no further in 2000 generations, its best plan within the limit.
+ * `make paper` runs seeds 1..5; every one stops at SG1. */
+static void test_h_task_ga_subgoals(void **state)
+{
+    (void)state;
+    char out[256];
+    am_test_tmp_path(out, sizeof out, "h_task.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
+                         "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "plan does not reach the goal: 214 modules, 1 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 1374 oz-in (9.706 N*m)"));
+    unlink(out);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_plan_without_rotation),
         cmocka_unit_test(test_body_step),
         cmocka_unit_test(test_h_task_human_plan),
+        cmocka_unit_test(test_h_task_ga_subgoals),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -109,19 +109,27 @@ if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
     rh=$(result "$out/h_task_human.replay.yaml" reached)
     sh=$(result "$out/h_task_human.replay.yaml" stages_reached)
     if [ "$rh" = true ]; then
-        run -t tasks/h_task.yaml --seed 1 --out "$out/h_task.plan.yaml" > "$out/h_task.txt" || true
+        # The GA with sub-goals on seeds 1..5, then without sub-goals on seed 1.
+        reached=0; best=""
+        for seed in 1 2 3 4 5; do
+            run -t tasks/h_task.yaml --seed $seed --out "$out/h_task.seed$seed.plan.yaml" \
+                > "$out/h_task.seed$seed.txt" || true
+            [ "$(result "$out/h_task.seed$seed.plan.yaml" reached)" = true ] && reached=$((reached + 1))
+            best="$best; seed $seed: $(result "$out/h_task.seed$seed.plan.yaml" stages_reached) of 3 stages, peak $(ozin "$(result "$out/h_task.seed$seed.plan.yaml" peak_torque)") oz-in"
+        done
+        best=${best#; }
         run -t tasks/h_task_nosub.yaml --seed 1 --out "$out/h_task_nosub.plan.yaml" \
             > "$out/h_task_nosub.txt" || true
-        pg=$(result "$out/h_task.plan.yaml" peak_torque)
-        rg=$(result "$out/h_task.plan.yaml" reached)
         rn=$(result "$out/h_task_nosub.plan.yaml" reached)
-        pn=$(result "$out/h_task_nosub.plan.yaml" peak_torque)
+        sn=$(result "$out/h_task_nosub.plan.yaml" stages_reached)
         h6=no
-        if [ "$rg" = true ] && [ "$(ozin "$pg")" -le 1500 ]; then
+        if [ "$reached" -gt 0 ]; then
             if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
+        elif [ "$(ozin "$ph")" -gt 1500 ]; then
+            h6=partly
         fi
         add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-            "human plan (3000 oz-in limit): peak $(ozin "$ph") oz-in; GA seed 1 with sub-goals: reached $rg, peak $(ozin "$pg") oz-in; without sub-goals: reached $rn, peak $(ozin "$pn") oz-in" "$h6"
+            "comparison plan (hand-written to SG1, torque-blind search after; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
     else
         add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
             "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
