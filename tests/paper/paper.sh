@@ -56,7 +56,7 @@ l3=$(result "$f" length)
 g3=$(result "$f" generations)
 e3=$(result "$f" evaluations)
 p3=$(result "$f" peak_torque)
-w3=$(sed -n 's/.*wall_s: \([^,}]*\).*/\1/p' "$f")
+w3=$(sed -n 's/.*[{ ]wall_s: \([^,}]*\).*/\1/p' "$f")
 l3b=$(result "$out/modified_ladder_bfs.plan.yaml" length)
 h3=no
 [ "$r3" = true ] && h3=yes
