@@ -18,6 +18,10 @@
 /* The scene's canvas in px: fits beside the summary at 1280x800. */
 #define SCENE_W 560.0
 #define SCENE_H 600.0
+/* A flat world (a rover's terrain) drawn SCENE_W wide would be a strip
+ * shorter than this; it gets the page's width instead. */
+#define SCENE_FLAT_H 200.0
+#define SCENE_WIDE_W 1220.0
 #define PLOT_W 620.0
 #define PLOT_H 360.0
 /* Snapshots in the strobe picture, at most. */
@@ -206,8 +210,8 @@ static void strobe_svg(FILE *f, void *ctx)
     fprintf(f, "<text x=\"10\" y=\"18\" font-size=\"15\" font-weight=\"bold\">The plan: ");
     am_xml_text(f, r->in->ses->task->name);
     fprintf(f, ", %zu of %zu states</text>\n", r->n_strobe, r->in->trace->n_states);
-    fprintf(f, "<text x=\"10\" y=\"36\" fill=\"#555\" font-size=\"12\">start, changes of holds, "
-               "end (faint to solid); paths: body black, feet coloured</text>\n");
+    fprintf(f, "<text x=\"10\" y=\"36\" fill=\"#555\" font-size=\"12\">start, hold changes, "
+               "end (faint to solid); paths: body black, limb ends coloured</text>\n");
     fprintf(f, "<g transform=\"translate(%.1f 48)\">\n", dx);
     am_scene_axes_svg(f, sc, r->in->ses);
     am_scene_svg(f, sc, 0, 1, '"', 1);
@@ -596,8 +600,9 @@ static void animation(FILE *f, const report *r)
             last, last);
     frame_info(f, r, 0, 0); /* the start, for a page read without its script */
     fprintf(f, "</div>\n");
-    fprintf(f, "<figcaption>The pegs and the robot drawn to scale by the simulation plugin "
-               "(the geometry the checks use); orange rings: the pegs held. Keys: "
+    fprintf(f, "<figcaption>The world and the robot drawn to scale by the simulation plugin "
+               "(the geometry the checks use); orange rings: the contacts held (pegs, "
+               "the rock at the arm). Keys: "
                "&larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
 }
 
@@ -713,6 +718,8 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
     if (r.drawn &&
         (st = am_scene_capture(in->ses, in->trace, SCENE_W, SCENE_H, &r.scene, err)) != AM_OK)
         goto out;
+    if (r.drawn && r.scene.height < SCENE_FLAT_H)
+        am_scene_fit(&r.scene, SCENE_WIDE_W, SCENE_H);
     if (in->compare) {
         am_plan_in plan;
         if ((st = am_plan_read(in->compare, in->ses, &plan, err)) != AM_OK)

@@ -7,7 +7,7 @@
 static const char page_style[] =
     "body{font-family:sans-serif;margin:14px 22px;color:#222;max-width:1240px}\n"
     "h1{font-size:21px;margin:0 0 8px}h2{font-size:17px;margin:14px 0 6px}\n"
-    ".top{display:flex;gap:22px;align-items:flex-start}\n"
+    ".top{display:flex;flex-wrap:wrap;gap:22px;align-items:flex-start}\n"
     "figure{margin:0}figcaption{font-size:12px;color:#555}.anim{flex:none;max-width:100%}\n"
     "#scene{max-width:100%;height:auto;border:1px solid #ccc}\n"
     ".controls{display:flex;gap:10px;align-items:center;margin:6px 0}\n"

@@ -153,6 +153,12 @@ am_status am_scene_capture(const am_session *ses, const am_trace *t, double widt
         sc->lo[0] = sc->lo[1] = -0.5;
         sc->hi[0] = sc->hi[1] = 0.5;
     }
+    am_scene_fit(sc, width, height);
+    return AM_OK;
+}
+
+void am_scene_fit(am_scene *sc, double width, double height)
+{
     /* Margins: room for the axes' tick labels and titles. */
     sc->left = 62;
     sc->top = 14;
@@ -162,7 +168,6 @@ am_status am_scene_capture(const am_session *ses, const am_trace *t, double widt
     sc->k = fmin(kx, ky);
     sc->width = sc->left + w * sc->k + 14;
     sc->height = sc->top + h * sc->k + 50;
-    return AM_OK;
 }
 
 void am_scene_free(am_scene *sc)
@@ -265,7 +270,11 @@ void am_scene_axes_svg(FILE *f, const am_scene *sc, const am_session *ses)
             x0, y0, x1 - x0, y1 - y0);
     for (int axis = 0; axis < 2; axis++) {
         double lo = sc->lo[axis] * k, hi = sc->hi[axis] * k;
-        double step = am_nice_step(hi - lo, axis == 0 ? 5 : 8);
+        /* At most 5 (x) or 8 (y) ticks, fewer when the axis is short in
+         * pixels (a flat world), so labels never overlap. */
+        double px = (sc->hi[axis] - sc->lo[axis]) * sc->k;
+        int most = axis == 0 ? 5 : 8, fit = (int)(px / (axis == 0 ? 70 : 24));
+        double step = am_nice_step(hi - lo, fit < 1 ? 1 : fit < most ? fit : most);
         for (double v = ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) {
             double w[2] = {axis == 0 ? v / k : sc->lo[0], axis == 1 ? v / k : sc->lo[1]}, p[2];
             am_scene_px(sc, w, p);

@@ -50,6 +50,9 @@ int am_scene_can_draw(const am_robot_def *d);
  * pixels (margins included). */
 am_status am_scene_capture(const am_session *ses, const am_trace *t, double width, double height,
                            am_scene *out, am_error *err);
+/* Fit the captured scene into width x height pixels (margins included),
+ * setting its page mapping; x and y keep one scale. */
+void am_scene_fit(am_scene *sc, double width, double height);
 void am_scene_free(am_scene *sc);
 
 /* Page coordinates of world point p (m). */

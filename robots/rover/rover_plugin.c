@@ -676,6 +676,42 @@ static void rover_describe(void *inst, const void *state, am_state_desc *out)
     out->peak_torque = fmax(fabs(sx.torque[0]), fabs(sx.torque[1]));
 }
 
+/* The ground under the terrain line, filled down to ROVER_GROUND_DEPTH
+ * below its lowest point: the simulation draws the terrain (a chain shape)
+ * as a bare line, which a reader loses against the axes. */
+#define ROVER_GROUND_DEPTH 0.05 /* m */
+#define ROVER_GROUND_COLOUR 0xd9ccb0u
+
+static void draw_ground(const rover_terrain *t, const am_draw_sink *sink)
+{
+    if (!sink->polygon || t->n < 2)
+        return;
+    double v[ROVER_MAX_TERRAIN + 2][2], low = t->p[0][1];
+    for (size_t i = 0; i < t->n; i++)
+        low = fmin(low, t->p[i][1]);
+    /* Counter-clockwise: along the bottom, then back along the terrain. */
+    v[0][0] = t->p[0][0];
+    v[1][0] = t->p[t->n - 1][0];
+    v[0][1] = v[1][1] = low - ROVER_GROUND_DEPTH;
+    for (size_t i = 0; i < t->n; i++)
+        memcpy(v[2 + i], t->p[t->n - 1 - i], sizeof v[0]);
+    sink->polygon(sink->ctx, (const double(*)[2])v, (uint32_t)t->n + 2, ROVER_GROUND_COLOUR, 1);
+}
+
+/* The ground, then the terrain, the rocks and the rover in state s drawn by
+ * the simulation plugin from the model and the poses the interference check
+ * uses. */
+static am_status rover_draw(void *inst, const void *state, const am_draw_sink *sink)
+{
+    const rover *r = inst;
+    rover_state s;
+    memcpy(&s, state, sizeof s);
+    am_pose poses[ROVER_N_BODIES];
+    body_poses(r, &s, poses);
+    draw_ground(&r->task.terrain, sink);
+    return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
+}
+
 /* ---- queries for filters ------------------------------------------------------ */
 
 static void rover_module_action(void *inst, size_t module, am_module_action *out)
@@ -751,7 +787,7 @@ static const am_robot_def rover_def = {
     rover_reach,
     rover_stage_target,
     NULL, /* no dynamic replay */
-    NULL, /* no drawing: the report shows plots and tables only */
+    rover_draw,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
