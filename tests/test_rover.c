@@ -1,6 +1,7 @@
 /* The rover robot (robots/rover) end to end: the shipped planners plan its
  * tasks to the goal and --replay confirms the plans; tip-over, power and bad
- * task files fail with their messages. */
+ * task files fail with their messages; the draw hook draws the world and the
+ * rover (directly, and in a --report page). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -8,9 +9,13 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "session.h"
+#include "support/open_session.h"
 #include "support/run.h"
 
 static am_test_result r; /* large: static */
@@ -186,6 +191,214 @@ static void test_bad_tasks_say_file_line_col(void **state)
     }
 }
 
+/* ---- drawing ------------------------------------------------------------------ */
+
+#define MAX_DRAWN 64
+
+typedef enum { DRAWN_POLYGON, DRAWN_CIRCLE, DRAWN_SEGMENT } drawn_kind;
+
+/* One shape a sink received: its kind, colour and a digest of its points. */
+typedef struct drawn_shape {
+    drawn_kind kind;
+    uint32_t n, colour;
+    double sum[2], r;
+} drawn_shape;
+
+typedef struct drawing {
+    size_t n, polygons, circles, segments;
+    drawn_shape shape[MAX_DRAWN];
+} drawing;
+
+static drawn_shape *add(drawing *d, drawn_kind kind, const double (*v)[2], uint32_t n,
+                        uint32_t colour)
+{
+    assert_true(d->n < MAX_DRAWN);
+    drawn_shape *s = &d->shape[d->n++];
+    memset(s, 0, sizeof *s);
+    s->kind = kind;
+    s->n = n;
+    s->colour = colour;
+    for (uint32_t k = 0; k < n; k++) {
+        assert_true(isfinite(v[k][0]) && isfinite(v[k][1]));
+        s->sum[0] += v[k][0];
+        s->sum[1] += v[k][1];
+    }
+    return s;
+}
+
+static void on_polygon(void *ctx, const double (*v)[2], uint32_t n, uint32_t colour, int filled)
+{
+    (void)filled;
+    drawing *d = ctx;
+    d->polygons++;
+    add(d, DRAWN_POLYGON, v, n, colour);
+}
+
+static void on_circle(void *ctx, const double c[2], double r, uint32_t colour, int filled)
+{
+    (void)filled;
+    drawing *d = ctx;
+    d->circles++;
+    add(d, DRAWN_CIRCLE, (const double(*)[2])c, 1, colour)->r = r;
+}
+
+static void on_segment(void *ctx, const double a[2], const double b[2], uint32_t colour)
+{
+    drawing *d = ctx;
+    double v[2][2] = {{a[0], a[1]}, {b[0], b[1]}};
+    d->segments++;
+    add(d, DRAWN_SEGMENT, (const double(*)[2])v, 2, colour);
+}
+
+static int same(const drawn_shape *a, const drawn_shape *b)
+{
+    return a->kind == b->kind && a->n == b->n && fabs(a->sum[0] - b->sum[0]) < 1e-9 &&
+           fabs(a->sum[1] - b->sum[1]) < 1e-9 && fabs(a->r - b->r) < 1e-12;
+}
+
+static void draw(const am_session *s, const void *state, drawing *out)
+{
+    memset(out, 0, sizeof *out);
+    am_draw_sink sink = {out, on_polygon, on_circle, on_segment};
+    assert_int_equal(s->robot_def->draw(s->robot, state, &sink), AM_OK);
+}
+
+static size_t module_index(const am_session *s, const char *id)
+{
+    for (size_t m = 0; m < s->n_modules; m++)
+        if (strcmp(s->modules[m].id, id) == 0)
+            return m;
+    fail_msg("no module %s", id);
+    return 0;
+}
+
+/* The draw hook draws the ground, the terrain's 6 segments, the 3 rocks and
+ * the rover's 5 bodies (chassis, 2 wheels, 2 arm links as outlines); with
+ * the body still, deploying the arm changes the arm links' drawing and
+ * nothing else. */
+static void test_draw_hook(void **state)
+{
+    (void)state;
+    am_session s;
+    am_test_open_session(&s, "tasks/rover_one_sample.yaml", 0);
+    const am_robot_def *d = s.robot_def;
+    assert_true(d->header.size >= offsetof(am_robot_def, draw) + sizeof d->draw);
+    assert_non_null(d->draw);
+    size_t ss = d->state_size(s.robot);
+    char *a = calloc(1, ss), *b = calloc(1, ss);
+    assert_non_null(a);
+    assert_non_null(b);
+    am_error err = {0};
+    assert_int_equal(d->start_state(s.robot, a, &err), AM_OK);
+    drawing start, stowed, deployed;
+    draw(&s, a, &start);
+    assert_int_equal(start.segments, 6);      /* the terrain chain */
+    assert_int_equal(start.circles, 3 + 2);   /* rocks, wheels */
+    assert_int_equal(start.polygons, 1 + 3);  /* the ground; chassis, two links */
+    /* Drive forward until the arm can be deployed to rock 3 (13 steps on
+     * this task), then deploy it there. */
+    size_t fwd = module_index(&s, "001"), to3 = module_index(&s, "103");
+    am_step step = {0};
+    int steps = 0;
+    for (;;) {
+        assert_true(++steps < 30);
+        assert_int_equal(d->apply(s.robot, a, to3, b, &step), AM_OK);
+        if (step.ok)
+            break;
+        assert_int_equal(d->apply(s.robot, a, fwd, b, &step), AM_OK);
+        assert_true(step.ok);
+        memcpy(a, b, ss);
+    }
+    draw(&s, a, &stowed);
+    draw(&s, b, &deployed);
+    assert_int_equal(deployed.n, stowed.n);
+    size_t changed = 0;
+    for (size_t i = 0; i < stowed.n; i++)
+        if (!same(&stowed.shape[i], &deployed.shape[i])) {
+            changed++;
+            assert_true(i >= stowed.n - 2); /* the arm links, drawn last */
+        }
+    assert_int_equal(changed, 2);
+    /* And the drive moved the rover: the chassis (after the wheels) moved. */
+    size_t chassis = start.n - 5;
+    assert_int_equal(start.shape[chassis].kind, DRAWN_POLYGON);
+    assert_false(same(&start.shape[chassis], &stowed.shape[chassis]));
+    free(a);
+    free(b);
+    am_session_close(&s);
+}
+
+/* The text between the first `open` and the next `close` after it. */
+static char *between(const char *text, const char *open, const char *close)
+{
+    const char *p = strstr(text, open);
+    if (!p)
+        fail_msg("no %s", open);
+    p += strlen(open);
+    const char *e = strstr(p, close);
+    assert_non_null(e);
+    char *out = malloc((size_t)(e - p) + 1);
+    assert_non_null(out);
+    memcpy(out, p, (size_t)(e - p));
+    out[e - p] = '\0';
+    return out;
+}
+
+static size_t count(const char *text, const char *needle)
+{
+    size_t n = 0;
+    for (const char *p = strstr(text, needle); p; p = strstr(p + 1, needle))
+        n++;
+    return n;
+}
+
+/* --report on a rover plan draws the scene: plan.svg, the world (ground,
+ * terrain, rocks) drawn once and the rover in the robot group, the page's
+ * width for the flat world. */
+static void test_report_draws_the_rover(void **state)
+{
+    (void)state;
+    char plan[512], dir[512], path[600];
+    am_test_tmp_path(plan, sizeof plan, "rover_report.plan.yaml");
+    am_test_tmp_path(dir, sizeof dir, "rover_report");
+    const char *args[] = {"-t", "tasks/rover_one_sample.yaml", "--planner", "bfs", "--no-lcm",
+                          "--report", dir, NULL};
+    if (amplan(plan, args) != 0)
+        fail_msg("amplan: %s", r.err);
+    snprintf(path, sizeof path, "%s/plan.svg", dir);
+    char *svg = am_test_slurp(path);
+    assert_non_null(svg);
+    assert_true(strncmp(svg, "<svg xmlns=\"http://www.w3.org/2000/svg\" id=\"strobe\"", 51) == 0);
+    free(svg);
+    snprintf(path, sizeof path, "%s/index.html", dir);
+    char *html = am_test_slurp(path);
+    assert_non_null(html);
+    assert_null(strstr(html, "id=\"no-scene\""));
+    char *world = between(html, "<g id=\"world\">", "</g>");
+    assert_int_equal(count(world, "<line"), 6);   /* the terrain */
+    assert_int_equal(count(world, "<circle"), 3); /* the rocks */
+    assert_int_equal(count(world, "<path"), 1);   /* the ground */
+    char *robot = between(html, "<g id=\"robot\" data-step=\"0\">", "</g>");
+    assert_int_equal(count(robot, "<path"), 3);   /* chassis, two arm links */
+    assert_int_equal(count(robot, "<circle"), 2); /* wheels */
+    /* 5 m by 0.6 m: wider than the 560 px a tall world gets. */
+    char *head = between(html, "id=\"scene\" viewBox=\"0 0 ", "\"");
+    double w = 0, h = 0;
+    assert_int_equal(sscanf(head, "%lf %lf", &w, &h), 2);
+    assert_true(w > 1000 && h > 150);
+    free(head);
+    free(world);
+    free(robot);
+    free(html);
+    const char *const files[] = {"index.html", "plan.svg", "torque.svg", "fitness.svg"};
+    for (size_t i = 0; i < 4; i++) {
+        snprintf(path, sizeof path, "%s/%s", dir, files[i]);
+        remove(path);
+    }
+    rmdir(dir);
+    remove(plan);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -195,6 +408,8 @@ int main(void)
         cmocka_unit_test(test_heavy_sample_at_full_reach_tips_the_rover),
         cmocka_unit_test(test_power_limits_the_climb),
         cmocka_unit_test(test_bad_tasks_say_file_line_col),
+        cmocka_unit_test(test_draw_hook),
+        cmocka_unit_test(test_report_draws_the_rover),
     };
     return cmocka_run_group_tests_name("rover", tests, NULL, NULL);
 }
