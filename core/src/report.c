@@ -211,7 +211,7 @@ static void strobe_svg(FILE *f, void *ctx)
     am_xml_text(f, r->in->ses->task->name);
     fprintf(f, ", %zu of %zu states</text>\n", r->n_strobe, r->in->trace->n_states);
     fprintf(f, "<text x=\"10\" y=\"36\" fill=\"#555\" font-size=\"12\">start, hold changes, "
-               "end (faint to solid); paths: body black, limb ends coloured</text>\n");
+               "end, faint to solid; body path black, limb ends coloured</text>\n");
     fprintf(f, "<g transform=\"translate(%.1f 48)\">\n", dx);
     am_scene_axes_svg(f, sc, r->in->ses);
     am_scene_svg(f, sc, 0, 1, '"', 1);
