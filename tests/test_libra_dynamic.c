@@ -118,19 +118,9 @@ static libra_state stance(const world *W, double x, double y, double theta, cons
     return s;
 }
 
-static libra_stance stance_of(const libra_state *s)
-{
-    libra_stance st;
-    st.body = s->body;
-    memcpy(st.q, s->q, sizeof st.q);
-    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
-        st.grasp[leg] = s->peg[leg] >= 0;
-    return st;
-}
-
 static libra_statics quasi_static(const world *W, const libra_state *s)
 {
-    libra_stance st = stance_of(s);
+    libra_stance st = libra_stance_of(s);
     libra_statics out;
     assert_int_equal(libra_statics_solve(&W->model, &st, &out), AM_OK);
     assert_true(out.supported);
@@ -180,7 +170,7 @@ static void solve_small(int n, double a[3][3], double b[3], double z[3])
 static double equilibrium_gap(const world *W, const libra_state *s, const double m[NJ],
                               double z[3], int *nz)
 {
-    libra_stance st = stance_of(s);
+    libra_stance st = libra_stance_of(s);
     libra_statics qs = quasi_static(W, s);
     int g[LIBRA_N_LEGS], k = 0;
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)

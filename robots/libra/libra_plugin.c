@@ -118,16 +118,6 @@ static void build_inventory(libra *r)
 
 /* ---- checks ------------------------------------------------------------------ */
 
-static libra_stance stance_of(const libra_state *s)
-{
-    libra_stance st;
-    st.body = s->body;
-    memcpy(st.q, s->q, sizeof st.q);
-    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
-        st.grasp[leg] = s->peg[leg] >= 0;
-    return st;
-}
-
 static int fail(am_step *step, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
 static int fail(am_step *step, const char *fmt, ...)
@@ -209,7 +199,7 @@ static int check_interference(libra *r, const am_pose *body,
 /* Static support and torque limits of state s; fills the step's terms. */
 static int check_statics(libra *r, const libra_state *s, am_step *step, const libra_when *when)
 {
-    libra_stance st = stance_of(s);
+    libra_stance st = libra_stance_of(s);
     libra_statics out;
     char w[64];
     if (libra_statics_solve(&r->model, &st, &out) != AM_OK)
@@ -562,7 +552,7 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
     memset(out, 0, sizeof *out);
     out->body = s.body;
     out->n_limbs = LIBRA_N_LEGS;
-    libra_stance st = stance_of(&s);
+    libra_stance st = libra_stance_of(&s);
     libra_statics sx;
     libra_statics_solve(&r->model, &st, &sx);
     libra_leg_points pts[LIBRA_N_LEGS];

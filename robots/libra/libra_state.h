@@ -6,8 +6,10 @@
 
 #include <amplan/sim.h> /* am_pose */
 #include <stdint.h>
+#include <string.h>
 
 #include "libra_model.h"
+#include "libra_statics.h"
 
 /* A state: the body pose, which peg each leg holds, every joint angle. */
 typedef struct libra_state {
@@ -15,5 +17,16 @@ typedef struct libra_state {
     int32_t peg[LIBRA_N_LEGS]; /* index into the task's pegs, -1: free */
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
 } libra_state;
+
+/* The statics' view of a state: its pose, its angles, and which legs grasp. */
+static inline libra_stance libra_stance_of(const libra_state *s)
+{
+    libra_stance st;
+    st.body = s->body;
+    memcpy(st.q, s->q, sizeof st.q);
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        st.grasp[leg] = s->peg[leg] >= 0;
+    return st;
+}
 
 #endif /* LIBRA_STATE_H */
