@@ -513,11 +513,8 @@ static char *plan_without_run(const char *planner, const char *out)
     assert_int_equal(am_test_run(argv, tmp, &r), 0);
     if (r.status != 0)
         fail_msg("planner %s on the cart: exit %d: %s", planner, r.status, r.err);
-    char *text = am_test_slurp(out);
+    char *text = am_test_plan_body(out);
     assert_non_null(text);
-    char *run = strstr(text, "\nrun: ");
-    assert_non_null(run);
-    run[1] = '\0';
     return text;
 }
 

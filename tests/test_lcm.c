@@ -375,10 +375,8 @@ static size_t count_lines(const char *text, const char *needle)
 /* Without the run: section, the plan file of a run. */
 static char *plan_body(const char *path)
 {
-    char *text = slurp(path);
-    char *run = strstr(text, "\n# What measures the machine");
-    assert_non_null(run);
-    run[1] = '\0';
+    char *text = am_test_plan_body(path);
+    assert_non_null(text);
     return text;
 }
 

@@ -34,11 +34,8 @@ static int run_argv(const char **args)
 /* The plan file without its run: section, malloc'ed. */
 static char *plan_without_run(const char *path)
 {
-    char *text = am_test_slurp(path);
+    char *text = am_test_plan_body(path);
     assert_non_null(text);
-    char *run = strstr(text, "\n# What measures the machine");
-    assert_non_null(run);
-    run[1] = '\0';
     return text;
 }
 

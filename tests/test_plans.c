@@ -34,16 +34,6 @@ static char *slurp(const char *path)
     return text;
 }
 
-/* The plan file without its `run:` section (the last lines, which measure
- * the machine). */
-static char *without_run(char *text)
-{
-    char *run = strstr(text, "\n# What measures the machine");
-    assert_non_null(run);
-    run[1] = '\0';
-    return text;
-}
-
 /* The number after "key: " in the file's result line. */
 static long result_field(const char *text, const char *key)
 {
@@ -120,7 +110,10 @@ static void test_same_seed_any_jobs(void **state)
     assert_true(sa == 0 || sa == 1);
     assert_int_equal(sb, sa);
     assert_int_equal(sc, sa);
-    char *ta = without_run(slurp(a)), *tb = without_run(slurp(b)), *tc = without_run(slurp(c));
+    char *ta = am_test_plan_body(a), *tb = am_test_plan_body(b), *tc = am_test_plan_body(c);
+    assert_non_null(ta);
+    assert_non_null(tb);
+    assert_non_null(tc);
     assert_string_equal(ta, tb);
     assert_string_equal(ta, tc);
     free(ta), free(tb), free(tc);
