@@ -131,6 +131,60 @@ static void test_ik_at_range_corners(void **state)
     }
 }
 
+/* Every joint limit of every leg, just inside and just outside: a foot put
+ * by FK with one joint at its limit -+ 1e-9 rad (the other mid-range) is
+ * accepted inside and refused outside, naming that joint, against the
+ * model's own ranges. */
+static void test_ik_at_every_limit(void **state)
+{
+    (void)state;
+    libra_model m;
+    build_model(&m);
+    const double eps = 1e-9;
+    const am_pose bodies[] = {{0, 0, 0}, {0.3, -0.2, 0.4}, {-1.1, 2.5, -2.9}};
+    size_t checked = 0;
+    for (size_t b = 0; b < sizeof bodies / sizeof *bodies; b++)
+        for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+            for (int j = 0; j < LIBRA_N_JOINTS; j++)
+                for (int end = 0; end < 2; end++)
+                    for (int side = -1; side <= 1; side += 2) {
+                        const libra_leg_model *g = &m.leg[leg];
+                        const libra_range *r = &g->range[j];
+                        const libra_range *o = &g->range[1 - j];
+                        double limit = end ? r->hi : r->lo;
+                        /* side -1 is inside the range, +1 outside. */
+                        double out_dir = end ? 1 : -1;
+                        double q[2];
+                        q[j] = limit + side * out_dir * eps;
+                        q[1 - j] = 0.5 * (o->lo + o->hi);
+                        libra_leg_points p;
+                        libra_fk(&m, leg, &bodies[b], q[0], q[1], &p);
+                        libra_ik_result res;
+                        libra_ik_code code = libra_ik(&m, leg, &bodies[b], p.foot, &res);
+                        libra_ik_code want = side < 0 ? LIBRA_IK_OK
+                                             : j == LIBRA_HIP ? LIBRA_IK_HIP_RANGE
+                                                              : LIBRA_IK_KNEE_RANGE;
+                        if (code != want)
+                            fail_msg("body %zu leg %d %s %s %+g: IK code %d, want %d (q1 %.12f "
+                                     "q2 %.12f)",
+                                     b, leg + 1, j == LIBRA_HIP ? "hip" : "knee",
+                                     end ? "hi" : "lo", side * out_dir * eps, (int)code,
+                                     (int)want, res.q1, res.q2);
+                        if (code != LIBRA_IK_OK) {
+                            assert_true(res.lo == r->lo && res.hi == r->hi);
+                            assert_true(fabs(res.value - q[j]) < 1e-10);
+                            char buf[256];
+                            libra_ik_describe(&res, leg, "x", buf, sizeof buf);
+                            char who[32];
+                            snprintf(who, sizeof who, "leg %d %s", leg + 1,
+                                     j == LIBRA_HIP ? "hip" : "knee");
+                            assert_non_null(strstr(buf, who));
+                        }
+                        checked++;
+                    }
+    assert_int_equal(checked, 3 * LIBRA_N_LEGS * LIBRA_N_JOINTS * 4);
+}
+
 /* ---- failure reasons --------------------------------------------------------- */
 
 /* A target at distance d from leg's hip, in world direction a. */
@@ -564,6 +618,7 @@ int main(void)
         cmocka_unit_test(test_fk_hand_values),
         cmocka_unit_test(test_fk_ik_round_trip),
         cmocka_unit_test(test_ik_at_range_corners),
+        cmocka_unit_test(test_ik_at_every_limit),
         cmocka_unit_test(test_ik_too_far),
         cmocka_unit_test(test_ik_too_close),
         cmocka_unit_test(test_ik_knee_range),

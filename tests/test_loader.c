@@ -74,20 +74,34 @@ static void test_future_minor_abi(void **state)
     assert_string_equal(msg, want);
 }
 
+/* Fixture file, a robot called name with a header-sized descriptor, is
+ * refused for its size. */
+static void refused_as_too_small(const char *file, const char *name)
+{
+    am_status st;
+    const char *msg = refusal_of(file, &st);
+    char want[1024];
+    snprintf(want, sizeof want,
+             "%s: robot plugin '%s': descriptor size %zu is smaller than the %zu bytes an ABI "
+             "%d.%d robot descriptor needs",
+             file, name, sizeof(am_plugin_header), offsetof(am_robot_def, draw), AM_ABI_MAJOR,
+             AM_ABI_MINOR);
+    assert_int_equal(st, AM_ERR_PLUGIN);
+    assert_string_equal(msg, want);
+}
+
 static void test_descriptor_too_small(void **state)
 {
     (void)state;
-    am_status st;
-    const char *msg = refusal_of(FIXTURES "/small_descriptor.so", &st);
-    char want[1024];
-    snprintf(want, sizeof want,
-             "%s: robot plugin 'small': descriptor size %zu is smaller than the %zu bytes an ABI "
-             "%d.%d robot descriptor needs",
-             FIXTURES "/small_descriptor.so", sizeof(am_plugin_header),
-             offsetof(am_robot_def, draw),
-             AM_ABI_MAJOR, AM_ABI_MINOR);
-    assert_int_equal(st, AM_ERR_PLUGIN);
-    assert_string_equal(msg, want);
+    refused_as_too_small(FIXTURES "/small_descriptor.so", "small");
+}
+
+/* An ABI x.0 descriptor is held to the x.0 size: an older minor version
+ * excuses only the fields added after it. */
+static void test_descriptor_too_small_for_minor_0(void **state)
+{
+    (void)state;
+    refused_as_too_small(FIXTURES "/small_abi10.so", "small10");
 }
 
 static void test_default_outside_range(void **state)
@@ -275,7 +289,7 @@ static void test_scan(void **state)
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
     assert_int_equal(c.good - base.good, 5); /* toy, failing, fixplan, fixfit, older */
-    assert_int_equal(c.refused - base.refused, 5); /* the five broken fixtures */
+    assert_int_equal(c.refused - base.refused, 6); /* the six broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);
 }
@@ -285,6 +299,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_entry_symbol),      cmocka_unit_test(test_future_major_abi),
         cmocka_unit_test(test_future_minor_abi),     cmocka_unit_test(test_descriptor_too_small),
+        cmocka_unit_test(test_descriptor_too_small_for_minor_0),
         cmocka_unit_test(test_default_outside_range), cmocka_unit_test(test_create_fails),
         cmocka_unit_test(test_find_by_name),         cmocka_unit_test(test_search_path_order),
         cmocka_unit_test(test_parameters),           cmocka_unit_test(test_reference_counts),

@@ -15,6 +15,8 @@
 
 #include <amplan/planner.h>
 
+#include "../plugins/planner_bfs/bfs_set.h"
+
 const am_plugin_header *amplan_plugin(uint32_t index);
 
 #define W 8
@@ -80,6 +82,7 @@ typedef struct cell_key {
 struct am_search {
     const char *const *map;
     size_t key_size;        /* what key_size() answers */
+    int long_keys;          /* keys of LONG_KEY bytes: a common prefix, then the cell */
     int stop_after;         /* should_stop() is true from call stop_after + 1; -1: never */
     int fail_step_at_call;  /* step() fails on this call (1-based); 0: never */
     /* What the planner did. */
@@ -241,11 +244,20 @@ static am_status mock_step(am_search *s, const void *state, uint32_t module, voi
     return AM_OK;
 }
 
+/* Long keys: LONG_KEY bytes that agree in all but their last 8 (the cell),
+ * as a robot's key whose leading fields rarely change would. */
+#define LONG_KEY 64
+
 static void mock_key(am_search *s, const void *state, void *key)
 {
     cell_state c;
     memcpy(&c, state, sizeof c);
     cell_key k = {c.x, c.y};
+    if (s->long_keys) {
+        memset(key, 0xa5, LONG_KEY - sizeof k);
+        memcpy((unsigned char *)key + LONG_KEY - sizeof k, &k, sizeof k);
+        return;
+    }
     memcpy(key, &k, s->key_size < sizeof k ? s->key_size : sizeof k);
 }
 
@@ -478,6 +490,80 @@ static void test_duplicates_detected(void **state)
         assert_true(s.expanded[i] <= 1);
 }
 
+static void long_key_init(am_search *s, const char *const *map)
+{
+    mock_init(s, map);
+    s->long_keys = 1;
+    s->key_size = LONG_KEY;
+}
+
+/* Keys longer than 8 bytes that share their first LONG_KEY - 8: every
+ * distinct key is a distinct state (a set comparing a prefix would merge
+ * them), and equal keys are still found. */
+static void test_long_keys_sharing_a_prefix(void **state)
+{
+    (void)state;
+    am_search s;
+    outcome o;
+    long_key_init(&s, walled);
+    run_bfs(&s, 2000000, 0, 64, &o);
+    assert_int_equal(o.st, AM_NO_PLAN);
+    assert_string_equal(o.err.msg, "no plan: 39 states explored, none reaches the goal");
+    int reached = 0;
+    for (int i = 0; i < W * H; i++) {
+        assert_true(s.expanded[i] <= 1);
+        reached += s.expanded[i];
+    }
+    assert_int_equal(reached, WALLED_REACHABLE);
+
+    long_key_init(&s, maze);
+    run_bfs(&s, 2000000, 0, 64, &o);
+    assert_int_equal(o.st, AM_OK);
+    assert_int_equal(o.length, MAZE_DIST);
+
+    /* 90000 cells: the table grows and fills, so probes pass many keys that
+     * agree with the one sought in all but their last bytes. */
+    long_key_init(&s, NULL);
+    run_bfs(&s, 2000000, 0, 1024, &o);
+    assert_string_equal(o.err.msg, "no plan: 90000 states explored, none reaches the goal");
+    assert_int_equal(s.admitted_calls, BIG * BIG);
+}
+
+/* The key set itself: keys that differ only in their last byte are all
+ * distinct, each found at its own index; one never added is not found. */
+static void test_key_set_compares_whole_keys(void **state)
+{
+    (void)state;
+    enum { N = 4000, K = 48 };
+    bfs_set set;
+    assert_int_equal(bfs_set_init(&set, K), 0);
+    unsigned char key[K];
+    memset(key, 0x3c, sizeof key);
+    for (uint32_t i = 0; i < N; i++) {
+        memcpy(key + K - sizeof i, &i, sizeof i);
+        assert_int_equal(bfs_set_reserve(&set), 0);
+        size_t slot;
+        assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
+        assert_int_equal(bfs_set_put(&set, slot, key), i);
+    }
+    for (uint32_t i = 0; i < N; i++) {
+        memcpy(key + K - sizeof i, &i, sizeof i);
+        size_t slot;
+        assert_int_equal(bfs_set_find(&set, key, &slot), i);
+    }
+    uint32_t absent = N + 7;
+    memcpy(key + K - sizeof absent, &absent, sizeof absent);
+    size_t slot;
+    assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
+    /* The first byte alone differs: also a different key. */
+    uint32_t zero = 0;
+    memcpy(key + K - sizeof zero, &zero, sizeof zero);
+    key[0] ^= 1;
+    assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
+    assert_int_equal(set.count, N);
+    bfs_set_free(&set);
+}
+
 static void test_budget_is_no_proof(void **state)
 {
     (void)state;
@@ -627,6 +713,8 @@ int main(void)
         cmocka_unit_test(test_open_grid_shortest_and_repeatable),
         cmocka_unit_test(test_unreachable_goal),
         cmocka_unit_test(test_duplicates_detected),
+        cmocka_unit_test(test_long_keys_sharing_a_prefix),
+        cmocka_unit_test(test_key_set_compares_whole_keys),
         cmocka_unit_test(test_budget_is_no_proof),
         cmocka_unit_test(test_depth_bounds),
         cmocka_unit_test(test_only_admitted_modules_stepped),

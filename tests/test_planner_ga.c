@@ -329,6 +329,35 @@ static void run_ga(ga_setup *g, am_search *s, ga_result *r)
 
 /* ---- tests ------------------------------------------------------------- */
 
+/* The rule for the plan a run returns, on hand-made evaluations: reaching
+ * the goal comes first, whatever the scores; between two plans that both
+ * reach it, or both do not, the higher fitness wins, and a tie is no gain. */
+static void test_reached_first(void **state)
+{
+    (void)state;
+    am_eval reached_low = {.fitness = -1000, .used = 50, .reached = 1};
+    am_eval reached_high = {.fitness = 5, .used = 12, .reached = 1};
+    am_eval short_high = {.fitness = 1e9, .used = 3, .failed = 1};
+    am_eval short_low = {.fitness = -2, .used = 3};
+    /* A plan that reaches the goal is never given up for one that does not. */
+    assert_true(ga_better(&reached_low, &short_high));
+    assert_false(ga_better(&short_high, &reached_low));
+    assert_true(ga_better(&reached_low, &short_low));
+    assert_false(ga_better(&short_low, &reached_low));
+    /* The same side: fitness decides, both ways. */
+    assert_true(ga_better(&reached_high, &reached_low));
+    assert_false(ga_better(&reached_low, &reached_high));
+    assert_true(ga_better(&short_high, &short_low));
+    assert_false(ga_better(&short_low, &short_high));
+    /* Equal: neither beats the other (the earlier best stays). */
+    assert_false(ga_better(&reached_high, &reached_high));
+    assert_false(ga_better(&short_low, &short_low));
+    /* reached is a flag: any nonzero value counts as reaching. */
+    am_eval reached_two = {.fitness = -5000, .reached = 2};
+    assert_true(ga_better(&reached_two, &short_high));
+    assert_false(ga_better(&reached_two, &reached_low));
+}
+
 static void test_descriptor(void **state)
 {
     (void)state;
@@ -938,6 +967,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_descriptor),
+        cmocka_unit_test(test_reached_first),
         cmocka_unit_test(test_cuts_near_failure),
         cmocka_unit_test(test_tail_child),
         cmocka_unit_test(test_grow_child),

@@ -205,3 +205,10 @@ size_t ga_delete(ga_rng *r, uint32_t *const *plans, size_t *lens, size_t n, doub
     }
     return deleted;
 }
+
+int ga_better(const am_eval *a, const am_eval *b)
+{
+    if (!!a->reached != !!b->reached)
+        return a->reached != 0;
+    return a->fitness > b->fitness;
+}

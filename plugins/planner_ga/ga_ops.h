@@ -16,6 +16,12 @@
  * more often. */
 #define GA_ROULETTE_EPS 0.05
 
+/* The run's ranking of the plan it returns, by (reaches the goal, fitness):
+ * 1 if a beats b. A plan that reaches the goal beats every one that does not,
+ * whatever their scores, so the best plan is never given up for a higher
+ * score that does not reach the goal. */
+int ga_better(const am_eval *a, const am_eval *b);
+
 /* Where a plan stops being useful: the index of its failing entry if it
  * failed (that entry is cut off), else its length (it ran out, or it reached
  * the goal at its last entry). Never more than len. */

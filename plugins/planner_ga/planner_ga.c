@@ -282,15 +282,6 @@ static void ga_rank_pop(ga_work *w, size_t n)
     qsort(w->rank, n, sizeof *w->rank, ga_rank_cmp);
 }
 
-/* The plan returned is the best by (reaches the goal, fitness): a plan that
- * reaches the goal is never given up for a higher score that does not. */
-static int ga_better(const am_eval *a, const am_eval *b)
-{
-    if (!!a->reached != !!b->reached)
-        return a->reached != 0;
-    return a->fitness > b->fitness;
-}
-
 /* Returns 1 if some plan of the n beats the best so far. */
 static int ga_update_best(ga_work *w, size_t n)
 {
