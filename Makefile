@@ -9,6 +9,8 @@
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
 #   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
+#   make mutate   apply tests/mutations.txt's small bugs one at a time to a scratch
+#                 copy (build/mutate/tree) and check a test catches each (slow)
 #   make install  install amplan, the plugins, the headers, the LCM types and
 #                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
@@ -110,6 +112,7 @@ TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
 .PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build \
+        plugins fixtures mutate \
         fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind
 .DEFAULT_GOAL := all
 
@@ -194,6 +197,8 @@ $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJS) $$(TEST_DEPS
 	    $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) $(CORE_LIBS)
 
 tests-build: all $(FIXTURES) $(TESTS)
+plugins: $(PLUGINS)
+fixtures: $(FIXTURES)
 
 # ---- what users type ----------------------------------------------------------
 
@@ -288,6 +293,12 @@ fuzz-build: $(FUZZ_BINS)
 fuzz: deps-fuzz
 	$(MAKE) all fuzz-build
 	tests/fuzz/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_TIME) $(FUZZ_HARNESSES)
+
+# ---- mutations (tests/mutations.txt) -------------------------------------------
+# Not part of make test: each mutation rebuilds part of the sanitizer build of
+# a scratch copy and runs its tests (README, "Tests"). ONLY=name runs one.
+mutate: deps
+	tests/mutate.sh tests/mutations.txt
 
 # ---- valgrind -------------------------------------------------------------------
 # The end-to-end runs (tests/valgrind_runs.sh) on the release build.

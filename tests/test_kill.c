@@ -4,7 +4,9 @@
  * would trip on (a temporary file left by a kill is hidden: ".NAME.tmp.PID").
  * The kill moments are drawn from a fixed seed around the end of a run,
  * where the files are written; any moment must pass, so the test does not
- * depend on the timing it happens to get. */
+ * depend on the timing it happens to get. The first kill comes at once and
+ * the last run finishes, so both outcomes (the old file kept, the new one
+ * written) happen and are asserted. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -72,22 +74,32 @@ static void test_sigkill_leaves_whole_files(void **state)
                               "--param", "ga.population=10", "--jobs", "1", "--quiet",
                               "--no-lcm", "--out", out, NULL};
     int st = am_test_amplan_run(old_args, r);
-    assert_true(st == 0 || st == 1);
+    assert_int_equal(st, am_test_plan_exit(out));
     char *previous = slurp(out);
     assert_null(strstr(previous, "name: \"bfs\""));
 
     uint64_t rng = 10;
     int kept_old = 0, got_new = 0;
+    /* The first kill comes at once, before the run can have written
+     * anything, and the last run is left to finish: whatever the timing of
+     * those between, both outcomes occur, and the test asserts both. */
     for (int k = 0; k < KILLS; k++) {
         const char *args[] = RUN_ARGS(out, lib);
-        double delay = uniform(&rng, 0.3 * span, 1.2 * span);
+        double delay = k == 0 ? 0 : uniform(&rng, 0.3 * span, 1.2 * span);
         int pid = am_test_amplan_spawn(args);
         assert_true(pid > 0);
-        struct timespec ts = {(time_t)delay, (long)((delay - (double)(time_t)delay) * 1e9)};
-        nanosleep(&ts, NULL);
-        kill(pid, SIGKILL);
+        if (k < KILLS - 1) {
+            struct timespec ts = {(time_t)delay, (long)((delay - (double)(time_t)delay) * 1e9)};
+            nanosleep(&ts, NULL);
+            kill(pid, SIGKILL);
+        }
         int ws = am_test_wait(pid);
-        assert_true(ws == 0 || ws == 128 + SIGKILL);
+        if (k == 0)
+            assert_int_equal(ws, 128 + SIGKILL);
+        else if (k == KILLS - 1)
+            assert_int_equal(ws, 0);
+        else
+            assert_true(ws == 0 || ws == 128 + SIGKILL);
 
         char *text = slurp(out);
         if (strcmp(text, previous) == 0) {
@@ -110,8 +122,11 @@ static void test_sigkill_leaves_whole_files(void **state)
             free(l);
         }
     }
-    print_message("%d kills in [%.2f, %.2f] s: %d left the previous plan file, %d the new one\n",
-                  KILLS, 0.3 * span, 1.2 * span, kept_old, got_new);
+    print_message("%d runs (a kill at once, %d in [%.2f, %.2f] s, one left to finish): %d left "
+                  "the previous plan file, %d the new one\n",
+                  KILLS, KILLS - 2, 0.3 * span, 1.2 * span, kept_old, got_new);
+    assert_true(kept_old >= 1);
+    assert_true(got_new >= 1);
 
     /* Nothing else beside the outputs but hidden temporary files. */
     DIR *d = opendir(dir);

@@ -14,6 +14,7 @@
 
 #include "session.h"
 #include "support/open_session.h"
+#include "support/plan_check.h"
 #include "tree.h"
 
 #define IN 0.0254
@@ -116,6 +117,35 @@ typedef struct plan_case {
     const char *reason;
 } plan_case;
 
+/* What a joint-limit reason says, checked apart from its numbers against
+ * the state before the failing step (s) and the model file: the angle is
+ * outside the named leg's range for the named joint, that range is the
+ * model's, and every joint of s is inside its range. */
+static void reason_holds(fx *f, const void *s, const char *reason)
+{
+    int leg;
+    char joint[16];
+    double at, lo, hi;
+    if (sscanf(reason, "leg %d %15s would be at %lf deg for peg %*d, outside [%lf, %lf] deg", &leg,
+               joint, &at, &lo, &hi) != 5)
+        return; /* not a joint-limit reason */
+    double range[AM_TEST_LEGS][2][2];
+    am_test_libra_ranges(range);
+    assert_true(leg >= 1 && leg <= AM_TEST_LEGS);
+    int j = strcmp(joint, "hip") == 0 ? 0 : 1;
+    if (j == 1)
+        assert_string_equal(joint, "knee");
+    assert_true(fabs(lo - range[leg - 1][j][0]) < 0.05 && fabs(hi - range[leg - 1][j][1]) < 0.05);
+    assert_true(at < lo || at > hi);
+    am_state_desc d;
+    f->d->describe(f->r, s, &d);
+    for (uint32_t l = 0; l < d.n_limbs && l < AM_TEST_LEGS; l++)
+        for (int k = 0; k < 2; k++) {
+            double q = d.limb[l].q[k] * 180 / M_PI;
+            assert_true(q >= range[l][k][0] - 1e-6 && q <= range[l][k][1] + 1e-6);
+        }
+}
+
 static void check_cases(const char *task, const plan_case *cases, size_t n)
 {
     fx f;
@@ -136,8 +166,10 @@ static void check_cases(const char *task, const plan_case *cases, size_t n)
             print_error("case %zu (%s...): stopped at %zu: %s\n", c, plan[0], at,
                         at < len ? step.reason : "ok");
         assert_int_equal(at, cases[c].stops_at);
-        if (at < len)
+        if (at < len) {
             assert_string_equal(step.reason, cases[c].reason);
+            reason_holds(&f, s, step.reason);
+        }
     }
     free(s);
     am_session_close(&f.s);

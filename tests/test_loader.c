@@ -46,18 +46,31 @@ static void test_no_entry_symbol(void **state)
     assert_string_equal(msg, FIXTURES "/no_entry.so: no 'amplan_plugin' symbol: not an amplan plugin");
 }
 
+/* Fixture file, a robot called name built for ABI major.minor, is refused
+ * because majors must match. */
+static void refused_for_major(const char *file, const char *name, int major, int minor)
+{
+    am_status st;
+    const char *msg = refusal_of(file, &st);
+    char want[1024];
+    snprintf(want, sizeof want,
+             "%s: robot plugin '%s' (descriptor 0) was built for amplan ABI %d.%d; this amplan "
+             "has ABI %d.%d (major versions must match)",
+             file, name, major, minor, AM_ABI_MAJOR, AM_ABI_MINOR);
+    assert_int_equal(st, AM_ERR_PLUGIN);
+    assert_string_equal(msg, want);
+}
+
 static void test_future_major_abi(void **state)
 {
     (void)state;
-    am_status st;
-    const char *msg = refusal_of(FIXTURES "/future_abi.so", &st);
-    char want[1024];
-    snprintf(want, sizeof want,
-             "%s: robot plugin 'future' (descriptor 0) was built for amplan ABI %d.0; this amplan "
-             "has ABI %d.%d (major versions must match)",
-             FIXTURES "/future_abi.so", AM_ABI_MAJOR + 1, AM_ABI_MAJOR, AM_ABI_MINOR);
-    assert_int_equal(st, AM_ERR_PLUGIN);
-    assert_string_equal(msg, want);
+    refused_for_major(FIXTURES "/future_abi.so", "future", AM_ABI_MAJOR + 1, 0);
+}
+
+static void test_past_major_abi(void **state)
+{
+    (void)state;
+    refused_for_major(FIXTURES "/past_abi.so", "past", AM_ABI_MAJOR - 1, AM_ABI_MINOR);
 }
 
 static void test_future_minor_abi(void **state)
@@ -289,7 +302,7 @@ static void test_scan(void **state)
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
     assert_int_equal(c.good - base.good, 5); /* toy, failing, fixplan, fixfit, older */
-    assert_int_equal(c.refused - base.refused, 6); /* the six broken fixtures */
+    assert_int_equal(c.refused - base.refused, 7); /* the seven broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);
 }
@@ -298,7 +311,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_entry_symbol),      cmocka_unit_test(test_future_major_abi),
-        cmocka_unit_test(test_future_minor_abi),     cmocka_unit_test(test_descriptor_too_small),
+        cmocka_unit_test(test_future_minor_abi),
+        cmocka_unit_test(test_past_major_abi),     cmocka_unit_test(test_descriptor_too_small),
         cmocka_unit_test(test_descriptor_too_small_for_minor_0),
         cmocka_unit_test(test_default_outside_range), cmocka_unit_test(test_create_fails),
         cmocka_unit_test(test_find_by_name),         cmocka_unit_test(test_search_path_order),

@@ -14,9 +14,13 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "support/plan_check.h"
 #include "support/run.h"
 
 static am_test_result r;
+
+/* One oz-in in N*m (an ounce-force of 4.4482216152605 / 16 N at an inch). */
+#define OZ_IN (4.4482216152605 / 16 * 0.0254)
 
 #define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
 
@@ -54,6 +58,24 @@ static void test_body_step(void **state)
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      0);
     assert_non_null(strstr(r.out, "plan reaches the goal: 53 modules\n"));
+    /* Whatever its length: a shortest plan visits no state twice, keeps
+     * every joint within the model's ranges, and replays to the goal. */
+    am_test_plan_facts pf, rf;
+    am_test_plan_facts_of(out, 0, &pf);
+    assert_true(pf.reached);
+    assert_int_equal(pf.repeated, 0);
+    assert_int_equal(pf.outside_limits, 0);
+    assert_int_equal(pf.modules, (size_t)pf.length);
+    assert_int_equal(pf.steps, (size_t)pf.length);
+    char again[256];
+    am_test_tmp_path(again, sizeof again, "step.replay.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--replay", out,
+                         "--out", again, "--quiet", "--no-lcm"),
+                     0);
+    am_test_plan_facts_of(again, 0, &rf);
+    assert_true(rf.reached);
+    assert_int_equal(rf.length, pf.length);
+    unlink(again);
     unlink(out);
 }
 
@@ -77,6 +99,28 @@ static void test_h_task_human_plan(void **state)
                      1);
     assert_non_null(strstr(r.out, "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque "
                                   "16.51 N*m exceeds the limit 10.59 N*m\n"));
+    /* Whatever the numbers: the failure names the first state of the plan
+     * (replayed under the higher limit) where a joint's torque passes the
+     * task's limit, and that joint. */
+    am_test_plan_facts low, high;
+    am_test_plan_facts_of(out, 0, &low);
+    assert_false(low.reached);
+    int leg;
+    char joint[16];
+    double tau, limit;
+    if (sscanf(low.failure, "leg %d %15s torque %lf N*m exceeds the limit %lf N*m", &leg, joint,
+               &tau, &limit) != 4)
+        fail_msg("the failure '%s' names no joint torque", low.failure);
+    assert_true(tau > limit);
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
+                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+                     0);
+    am_test_plan_facts_of(out, limit + 0.005, &high); /* the limit as printed, to 0.01 */
+    assert_true(high.reached);
+    assert_int_equal(high.outside_limits, 0);
+    assert_int_equal(high.over_step, low.failed_step);
+    assert_int_equal(high.over_leg, leg);
+    assert_string_equal(high.over_joint, joint);
     unlink(out);
 }
 
@@ -94,6 +138,25 @@ static void test_h_task_ga_subgoals(void **state)
                      1);
     assert_non_null(strstr(r.out, "plan does not reach the goal: 214 modules, 1 of 3 stages reached\n"));
     assert_non_null(strstr(r.out, "peak joint torque: 1374 oz-in (9.706 N*m)"));
+    /* Whatever the GA finds: its plan keeps every joint within its range
+     * and every torque within the task's 1500 oz-in, and replays to the
+     * same end. */
+    am_test_plan_facts pf, rf;
+    am_test_plan_facts_of(out, 0, &pf);
+    assert_false(pf.reached);
+    assert_int_equal(pf.outside_limits, 0);
+    assert_true(pf.peak_torque <= 1500 * OZ_IN * (1 + 1e-8));
+    assert_true(pf.result_peak <= 1500 * OZ_IN * (1 + 1e-8));
+    char again[256];
+    am_test_tmp_path(again, sizeof again, "h_task.replay.yaml");
+    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", out, "--out", again, "--quiet",
+                         "--no-lcm"),
+                     1);
+    am_test_plan_facts_of(again, 0, &rf);
+    assert_int_equal(rf.length, pf.length);
+    assert_int_equal(rf.failed_step, pf.failed_step);
+    assert_int_equal(rf.reached, pf.reached);
+    unlink(again);
     unlink(out);
 }
 

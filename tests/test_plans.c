@@ -19,6 +19,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support/plan_check.h"
 #include "support/run.h"
 
 #define PLANS "tests/fixtures/plans/"
@@ -46,9 +47,15 @@ static long result_field(const char *text, const char *key)
     return strtol(at + strlen(pat), NULL, 10);
 }
 
-/* Filled by test_ladder_seeds_and_replay for the tests after it. */
-static long ga_seed1_length = -1;
-static char learned_lib[256];
+/* The run's exit status agrees with the plan file it wrote. */
+static void exit_agrees(int st, const char *path)
+{
+    int want = am_test_plan_exit(path);
+    assert_true(want >= 0);
+    if (st != want)
+        fail_msg("exit status %d, but %s says the plan %s the goal", st, path,
+                 want ? "does not reach" : "reaches");
+}
 
 /* Seeds 1..5 on the ladder: each reaches the goal, and replaying the plan
  * file on the task re-checks every step and reaches it again. */
@@ -58,12 +65,14 @@ static void test_ladder_seeds_and_replay(void **state)
     char out[256], trace[256];
     am_test_tmp_path(out, sizeof out, "ladder.plan.yaml");
     am_test_tmp_path(trace, sizeof trace, "ladder.replay.yaml");
+    char learned_lib[256];
     am_test_tmp_path(learned_lib, sizeof learned_lib, "macros.yaml");
     unlink(learned_lib);
+    long shortest_ga = -1;
     for (int seed = 1; seed <= 5; seed++) {
         char s[16];
         snprintf(s, sizeof s, "%d", seed);
-        /* Seed 2 also learns macros, for test_learn_then_use. */
+        /* Seed 2 also learns macros. */
         int st = seed == 2 ? RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet",
                                  "--learn", learned_lib)
                            : RUN("-t", "tasks/ladder.yaml", "--seed", s, "--out", out, "--quiet");
@@ -76,8 +85,8 @@ static void test_ladder_seeds_and_replay(void **state)
         assert_non_null(strstr(text, "result: {reached: true, failed_step: ~, failure: ~"));
         long length = result_field(text, "length");
         free(text);
-        if (seed == 1)
-            ga_seed1_length = length;
+        if (shortest_ga < 0 || length < shortest_ga)
+            shortest_ga = length;
         if (seed == 2)
             assert_non_null(strstr(r.out, "appended to"));
         assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay", out, "--out", trace), 0);
@@ -85,10 +94,43 @@ static void test_ladder_seeds_and_replay(void **state)
         text = slurp(trace);
         assert_int_equal(result_field(text, "length"), length);
         free(text);
+        /* Whatever plan the GA finds: its joints stay within the model's
+         * ranges, its modules are its trace's steps, the replay agrees. */
+        am_test_plan_facts pf, rf;
+        am_test_plan_facts_of(out, 0, &pf);
+        am_test_plan_facts_of(trace, 0, &rf);
+        assert_true(pf.reached && rf.reached);
+        assert_int_equal(pf.outside_limits, 0);
+        assert_int_equal(pf.modules, (size_t)length);
+        assert_int_equal(pf.steps, (size_t)length);
+        assert_int_equal(rf.states, pf.states);
+        assert_true(rf.peak_torque == pf.peak_torque);
         print_message("ladder seed %d: %ld modules\n", seed, length);
     }
     unlink(out);
     unlink(trace);
+    unlink(learned_lib);
+
+    /* The complete search certifies the GA's results: its plan is no
+     * longer than the shortest of theirs. */
+    char b[256];
+    am_test_tmp_path(b, sizeof b, "bfs.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--out", b, "--quiet"),
+                     0);
+    char *tb = slurp(b);
+    long lb = result_field(tb, "length");
+    print_message("ladder: bfs %ld modules, the GA's shortest (seeds 1..5) %ld\n", lb,
+                  shortest_ga);
+    assert_true(lb > 0 && lb <= shortest_ga);
+    am_test_plan_facts bf;
+    am_test_plan_facts_of(b, 0, &bf);
+    assert_true(bf.reached);
+    assert_int_equal(bf.repeated, 0); /* a shortest plan never comes back to a state */
+    assert_int_equal(bf.outside_limits, 0);
+    assert_non_null(strstr(r.out, "planner: a shortest plan: 46 modules; "));
+    assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
+    free(tb);
+    unlink(b);
 }
 
 /* The same seed gives the same plan file whatever --jobs is, and twice. */
@@ -107,7 +149,7 @@ static void test_same_seed_any_jobs(void **state)
                  "--param", budget);
     int sc = RUN("-t", "tasks/ladder.yaml", "--seed", "7", "--jobs", "1", "--out", c, "--quiet",
                  "--param", budget);
-    assert_true(sa == 0 || sa == 1);
+    exit_agrees(sa, a);
     assert_int_equal(sb, sa);
     assert_int_equal(sc, sa);
     char *ta = am_test_plan_body(a), *tb = am_test_plan_body(b), *tc = am_test_plan_body(c);
@@ -118,25 +160,6 @@ static void test_same_seed_any_jobs(void **state)
     assert_string_equal(ta, tc);
     free(ta), free(tb), free(tc);
     unlink(a), unlink(b), unlink(c);
-}
-
-/* The complete search certifies the GA's result: its plan is shortest. */
-static void test_bfs_no_longer_than_ga(void **state)
-{
-    (void)state;
-    assert_true(ga_seed1_length > 0); /* from test_ladder_seeds_and_replay */
-    char b[256];
-    am_test_tmp_path(b, sizeof b, "bfs.plan.yaml");
-    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--out", b, "--quiet"),
-                     0);
-    char *tb = slurp(b);
-    long lb = result_field(tb, "length");
-    print_message("ladder: bfs %ld modules, ga (seed 1) %ld\n", lb, ga_seed1_length);
-    assert_true(lb > 0 && lb <= ga_seed1_length);
-    assert_non_null(strstr(r.out, "planner: a shortest plan: 46 modules; "));
-    assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
-    free(tb);
-    unlink(b);
 }
 
 /* The mission's command: the default plan file reaches the goal. Its
@@ -274,9 +297,22 @@ static void test_sigint_leaves_a_plan_file(void **state)
     assert_non_null(strstr(text, "outcome: \"stopped"));
     assert_non_null(strstr(text, "\nrun: {"));
     free(text);
-    /* The file reads back. */
-    int st = RUN("-t", "tasks/modified_ladder.yaml", "--replay", out, "--out", out);
-    assert_true(st == 0 || st == 1);
+    /* The file reads back: the replay re-checks the same modules, and its
+     * exit status says what its trace file does. */
+    text = slurp(out);
+    const char *mods = strstr(text, "\nmodules: [");
+    assert_non_null(mods);
+    char *want = strndup(mods, strcspn(mods + 1, "\n") + 1);
+    free(text);
+    char again[256];
+    am_test_tmp_path(again, sizeof again, "int.replay.yaml");
+    int st = RUN("-t", "tasks/modified_ladder.yaml", "--replay", out, "--out", again);
+    exit_agrees(st, again);
+    text = slurp(again);
+    assert_non_null(strstr(text, want));
+    free(text);
+    free(want);
+    unlink(again);
     unlink(out);
 }
 
@@ -322,23 +358,138 @@ static void test_replay_failing_plan(void **state)
     unlink(out);
 }
 
-/* --learn wrote a library (seed 2 of test_ladder_seeds_and_replay) that
- * --modules then adds to the inventory. */
+/* The quoted ids of a flow sequence ["a", "b"] starting at seq, into ids
+ * (at most cap of 8 bytes each); returns how many. */
+static size_t quoted_ids(const char *seq, char ids[][8], size_t cap)
+{
+    size_t n = 0;
+    const char *end = strchr(seq, ']');
+    assert_non_null(end);
+    for (const char *q = strchr(seq, '"'); q && q < end && n < cap; q = strchr(q + 1, '"')) {
+        const char *close = strchr(q + 1, '"');
+        assert_non_null(close);
+        snprintf(ids[n++], sizeof ids[0], "%.*s", (int)(close - q - 1), q + 1);
+        q = close;
+    }
+    return n;
+}
+
+#define MAX_MACROS 16
+#define MAX_MACRO_LEN 64
+typedef struct library {
+    size_t n;
+    char id[MAX_MACROS][8];
+    size_t len[MAX_MACROS];
+    char module[MAX_MACROS][MAX_MACRO_LEN][8];
+} library;
+
+static void read_library(const char *path, library *lib)
+{
+    char *text = slurp(path);
+    assert_non_null(strstr(text, "format: amplan-modules/1\n"));
+    memset(lib, 0, sizeof *lib);
+    for (const char *at = strstr(text, "\n  - id: \""); at && lib->n < MAX_MACROS;
+         at = strstr(at + 1, "\n  - id: \"")) {
+        const char *id = at + strlen("\n  - id: \"");
+        snprintf(lib->id[lib->n], sizeof lib->id[0], "%.*s", (int)strcspn(id, "\""), id);
+        const char *mods = strstr(id, "\n    modules: [");
+        assert_non_null(mods);
+        lib->len[lib->n] = quoted_ids(mods, lib->module[lib->n], MAX_MACRO_LEN);
+        lib->n++;
+    }
+    free(text);
+}
+
+/* Every step the plan file marks as coming from a macro belongs to a whole
+ * run of that macro's modules, in order (only the plan's last run may stop
+ * short, where it fails or reaches the goal). Returns the steps marked. */
+static size_t macro_steps_whole(const char *path, const library *lib)
+{
+    char *text = slurp(path);
+    size_t marked = 0, n_steps = 0;
+    const char *cur = NULL; /* the macro of the run in progress */
+    size_t cur_len = 0, pos = 0;
+    size_t cur_i = 0;
+    for (const char *at = strstr(text, "\n  - step: "); at; at = strstr(at + 1, "\n  - step: ")) {
+        n_steps++;
+        const char *next = strstr(at + 1, "\n  - step: ");
+        const char *mod = strstr(at, "\n    module: ");
+        assert_non_null(mod);
+        mod += strlen("\n    module: ");
+        char id[8] = "";
+        if (*mod == '"')
+            snprintf(id, sizeof id, "%.*s", (int)strcspn(mod + 1, "\""), mod + 1);
+        const char *mac = strstr(at, "\n    macro: \"");
+        if (mac && next && mac > next)
+            mac = NULL;
+        if (!mac) {
+            if (cur && pos != cur_len)
+                fail_msg("%s: macro %s stops after %zu of its %zu modules", path, cur, pos,
+                         cur_len);
+            cur = NULL;
+            continue;
+        }
+        mac += strlen("\n    macro: \"");
+        char mid[8];
+        snprintf(mid, sizeof mid, "%.*s", (int)strcspn(mac, "\""), mac);
+        if (!cur || pos == cur_len || strcmp(mid, lib->id[cur_i]) != 0) {
+            if (cur && pos != cur_len)
+                fail_msg("%s: macro %s stops after %zu of its %zu modules", path, cur, pos,
+                         cur_len);
+            size_t i = 0;
+            while (i < lib->n && strcmp(lib->id[i], mid) != 0)
+                i++;
+            if (i == lib->n)
+                fail_msg("%s: a step marked with macro %s, which the library lacks", path, mid);
+            cur_i = i;
+            cur = lib->id[i];
+            cur_len = lib->len[i];
+            pos = 0;
+        }
+        if (strcmp(id, lib->module[cur_i][pos]) != 0)
+            fail_msg("%s: step %zu is module %s, but macro %s's module %zu is %s", path,
+                     n_steps - 1, id, cur, pos + 1, lib->module[cur_i][pos]);
+        pos++;
+        marked++;
+    }
+    free(text);
+    return marked; /* a run cut short at the plan's end is allowed */
+}
+
+/* --learn writes a library that --modules then adds to the inventory; the
+ * run's plan file expands every macro step it took into all of the macro's
+ * modules. The library comes from the complete search (quick, and the same
+ * whatever the GA does). */
 static void test_learn_then_use(void **state)
 {
     (void)state;
-    char out[256];
+    char out[256], lib_path[256], learned[256];
     am_test_tmp_path(out, sizeof out, "learn.plan.yaml");
-    char *text = slurp(learned_lib);
-    assert_non_null(strstr(text, "format: amplan-modules/1\n"));
-    assert_non_null(strstr(text, "  - id: \"M1\"\n"));
-    free(text);
+    am_test_tmp_path(lib_path, sizeof lib_path, "learn.lib.yaml");
+    am_test_tmp_path(learned, sizeof learned, "learn.bfs.plan.yaml");
+    unlink(lib_path);
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--quiet", "--out",
+                         learned, "--learn", lib_path),
+                     0);
+    assert_non_null(strstr(r.out, "appended to"));
+    library lib;
+    read_library(lib_path, &lib);
+    assert_true(lib.n >= 1);
+    assert_string_equal(lib.id[0], "M1");
+    for (size_t i = 0; i < lib.n; i++)
+        assert_true(lib.len[i] >= 2);
+
     int st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--modules",
-                 learned_lib, "--param", "ga.generations=100");
-    assert_true(st == 0 || st == 1);
+                 lib_path, "--param", "ga.generations=100");
+    exit_agrees(st, out);
     assert_non_null(strstr(r.out, "macro modules: "));
+    size_t marked = macro_steps_whole(out, &lib);
+    print_message("%zu macros learned; the GA's plan takes %zu steps from them, each macro "
+                  "whole\n",
+                  lib.n, marked);
     unlink(out);
-    unlink(learned_lib);
+    unlink(learned);
+    unlink(lib_path);
 }
 
 /* A run that learns nothing writes an empty library that reads back (it
@@ -374,7 +525,6 @@ int main(void)
         cmocka_unit_test(test_sigint_leaves_a_plan_file),
         cmocka_unit_test(test_ladder_seeds_and_replay),
         cmocka_unit_test(test_same_seed_any_jobs),
-        cmocka_unit_test(test_bfs_no_longer_than_ga),
         cmocka_unit_test(test_modified_ladder_default_command),
         cmocka_unit_test(test_learn_then_use),
         cmocka_unit_test(test_learn_nothing_reads_back),

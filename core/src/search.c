@@ -421,7 +421,8 @@ size_t am_search_slot_expand(const am_search *s, uint32_t slot, uint32_t *out, s
         return 1;
     }
     const am_macro *m = s->slot_macro[slot - s->n_primitive];
-    memcpy(out, m->module, (m->n < cap ? m->n : cap) * sizeof *out);
+    if (cap) /* callers counting modules pass out NULL, cap 0 */
+        memcpy(out, m->module, (m->n < cap ? m->n : cap) * sizeof *out);
     return m->n;
 }
 

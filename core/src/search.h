@@ -68,7 +68,7 @@ size_t am_search_n_primitive(const am_search *s);
  * module m (returns -1 if m was removed). */
 uint32_t am_search_slot_module(const am_search *s, uint32_t slot);
 long am_search_module_slot(const am_search *s, uint32_t module);
-/* The inventory modules of slot, into out (cap entries); returns how many
+/* The inventory modules of slot, into out (cap entries; NULL when cap is 0); returns how many
  * (may exceed cap, then out holds the first cap). */
 size_t am_search_slot_expand(const am_search *s, uint32_t slot, uint32_t *out, size_t cap);
 /* The macro of slot, or NULL for a primitive slot. */

@@ -121,6 +121,20 @@ char *am_test_plan_body(const char *path)
     return text;
 }
 
+int am_test_plan_exit(const char *path)
+{
+    static const char key[] = "\nresult: {reached: ";
+    char *text = am_test_slurp(path);
+    const char *res = text ? strstr(text, key) : NULL;
+    int st = -1;
+    if (res && strncmp(res + strlen(key), "true,", 5) == 0)
+        st = 0;
+    else if (res && strncmp(res + strlen(key), "false,", 6) == 0)
+        st = 1;
+    free(text);
+    return st;
+}
+
 char *am_test_slurp(const char *path)
 {
     FILE *f = fopen(path, "r");

@@ -36,6 +36,11 @@ int am_test_wait(int pid);
  * `run:` section. */
 char *am_test_plan_body(const char *path);
 
+/* The exit status the plan file path calls for (README, exit codes): 0 if
+ * its result reaches the goal, 1 if not; -1 if it cannot be read or has no
+ * result line. */
+int am_test_plan_exit(const char *path);
+
 /* A path for a scratch file called name in the temporary folder, unique to
  * this test process, into buf (size bytes). */
 void am_test_tmp_path(char *buf, size_t size, const char *name);
