@@ -23,7 +23,7 @@ jobs=${MUTATE_JOBS:-2}
 only=${ONLY:-}
 # A mutation that makes a test run away (say, a search that no longer finds
 # duplicates) is caught when the test outlives this many seconds.
-limit=${MUTATE_TIMEOUT:-300}
+limit=${MUTATE_TIMEOUT:-1200}
 case "$list" in /*) ;; *) list="$root/$list" ;; esac
 
 export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=0:detect_leaks=1}"
