@@ -1,5 +1,6 @@
 /* LIBRA model loading (robots/libra/libra_model.c) and leg kinematics
- * (libra_kinematics.c): FK hand values, FK/IK round trips, IK failure
+ * (libra_kinematics.c): FK hand values, FK/IK round trips, every joint limit
+ * of every leg at 1e-9 rad either side, IK failure
  * reasons and their number formatting, libra.yaml through the core's am_tree reader and its errors. */
 #include <stdarg.h>
 #include <stddef.h>

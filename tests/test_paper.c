@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <cmocka.h>
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -115,7 +116,10 @@ static void test_h_task_human_plan(void **state)
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
                          "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
                      0);
-    am_test_plan_facts_of(out, limit + 0.005, &high); /* the limit as printed, to 0.01 */
+    /* The task's limit (tasks/h_task.yaml: 1500 oz-in), which the message
+     * prints to 0.01 N*m. */
+    assert_true(fabs(limit - 1500 * OZ_IN) < 0.005);
+    am_test_plan_facts_of(out, 1500 * OZ_IN, &high);
     assert_true(high.reached);
     assert_int_equal(high.outside_limits, 0);
     assert_int_equal(high.over_step, low.failed_step);

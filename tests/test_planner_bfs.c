@@ -2,7 +2,8 @@
  * four moves (N, E, S, W), a "noop" that is admitted but always fails and a
  * "teleport" to the goal that is never admitted. Checks shortest plans, the
  * exhaustion proof and its count, the budget, depth and interrupt messages,
- * duplicate detection by key, admission, reports and error paths. */
+ * duplicate detection by key (8-byte keys, and 64-byte keys that share their
+ * first 56 bytes), the key set itself, admission, reports and error paths. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>

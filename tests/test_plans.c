@@ -3,7 +3,8 @@
  * its seed whatever --jobs is; the complete search's ladder plan is no longer
  * than the GA's; the default command solves the modified ladder; SIGINT
  * leaves a valid plan file; replays refuse plans that do not fit the task;
- * learned macros feed a later run. */
+ * learned macros feed a later run, whose plan file has every macro whole.
+ * Exit statuses are checked against the plan file each run wrote. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>

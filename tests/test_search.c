@@ -1,5 +1,7 @@
-/* The core's search on LIBRA: the prefix cache changes speed, never results;
- * the thread count changes nothing; stages, states and admitted modules; the
+/* The core's search on LIBRA: the prefix cache changes speed, never results
+ * (one generation and eight deep, against uncached evaluations); the thread
+ * count changes nothing; the search key against describe(); a macro slot
+ * against its modules; stages, states and admitted modules; the
  * repeated-sequence finder behind learned modules. */
 #include <stdarg.h>
 #include <stddef.h>
