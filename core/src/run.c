@@ -396,47 +396,89 @@ out:
     return st;
 }
 
+/* The reasons a state did not hold, with their figures: "angle 3.1 deg". */
+static const char *dynamic_why(const am_dynamic_state *d, char *buf, size_t cap)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+#define WHY(bit, ...)                                                                              \
+    if ((d->fails & (bit)) && n < cap) {                                                           \
+        n += (size_t)snprintf(buf + n, cap - n, "%s", n ? ", " : "");                            \
+        if (n < cap)                                                                               \
+            n += (size_t)snprintf(buf + n, cap - n, __VA_ARGS__);                                \
+    }
+    WHY(AM_SIM_FAIL_GRASP, "grasp %.1f mm", 1e3 * d->grasp_drift)
+    WHY(AM_SIM_FAIL_SETTLE, "unsettled %.1f mm", 1e3 * d->settle_motion)
+    WHY(AM_SIM_FAIL_PLACE, "place %.1f mm", 1e3 * d->place_error)
+    WHY(AM_SIM_FAIL_ANGLE, "angle %.1f deg", d->angle_error * 180.0 / M_PI)
+    WHY(AM_SIM_FAIL_SATURATE, "saturated %.2f s", d->saturated_time)
+#undef WHY
+    return buf;
+}
+
 /* --dynamic: replay the trace's states in the robot's dynamic world and
- * print quasi-static and dynamic peak torques side by side. */
+ * print quasi-static and dynamic peak torques side by side, with why a
+ * state did not hold where the robot says (ABI 1.4's dynamic_replay_detail). */
 static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f, am_error *err)
 {
     const am_robot_def *d = ses->robot_def;
+    const int detail = d->header.size >= offsetof(am_robot_def, dynamic_replay_detail) +
+                                             sizeof d->dynamic_replay_detail &&
+                       d->dynamic_replay_detail;
     size_t n = t->n_states;
     const void **states = calloc(n, sizeof *states);
+    am_dynamic_state *ds = calloc(n, sizeof *ds);
     double *peak = calloc(n, sizeof *peak);
     int *held = calloc(n, sizeof *held);
     am_status st = AM_OK;
-    if (!states || !peak || !held) {
+    if (!states || !ds || !peak || !held) {
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
         goto out;
     }
     for (size_t i = 0; i < n; i++)
         states[i] = t->states + i * t->state_size;
     am_error derr = {0};
-    if ((st = d->dynamic_replay(ses->robot, states, n, peak, held, &derr)) != AM_OK) {
+    st = detail ? d->dynamic_replay_detail(ses->robot, states, n, ds, &derr)
+                : d->dynamic_replay(ses->robot, states, n, peak, held, &derr);
+    if (st != AM_OK) {
         st = am_fail(err, AM_ERR_PLUGIN, "robot '%s': the dynamic replay failed: %s",
                      d->header.name, derr.msg);
         goto out;
     }
+    for (size_t i = 0; detail && i < n; i++) {
+        peak[i] = ds[i].peak;
+        held[i] = ds[i].held;
+    }
     fprintf(f, "\ndynamic replay (%s): peak joint torque per state, quasi-static vs dynamic\n",
             ses->sim_plugin ? ses->sim_plugin->header->name : "simulation");
-    fprintf(f, " step  module  quasi-static   dynamic      difference  held\n");
-    size_t lost = 0;
+    fprintf(f, " step  module  quasi-static   dynamic      difference  held%s\n",
+            detail ? "  why not" : "");
+    size_t lost = 0, by[5] = {0};
     double worst = 0;
+    char why[128];
     for (size_t i = 0; i < n; i++) {
         double qs = i == 0 ? t->start.peak_torque : t->step[i - 1].step.peak_torque;
         double diff = qs > 0 ? 100.0 * (peak[i] - qs) / qs : 0;
-        fprintf(f, "%5zu  %-6s  %8.3f N*m  %8.3f N*m  %+8.1f %%  %s\n", i,
+        fprintf(f, "%5zu  %-6s  %8.3f N*m  %8.3f N*m  %+8.1f %%  %s%s%s\n", i,
                 i == 0 ? "start" : ses->modules[t->step[i - 1].module].id, qs, peak[i], diff,
-                held[i] ? "yes" : "NO");
+                held[i] ? "yes" : "NO", detail && !held[i] ? "   " : "",
+                detail && !held[i] ? dynamic_why(&ds[i], why, sizeof why) : "");
         lost += !held[i];
+        for (int k = 0; detail && k < 5; k++)
+            by[k] += (ds[i].fails >> k) & 1u;
         if (fabs(diff) > fabs(worst))
             worst = diff;
     }
     fprintf(f, "dynamic replay: %zu states, largest difference %+.1f %%, %zu state%s not held\n",
             n, worst, lost, lost == 1 ? "" : "s");
+    if (detail && lost)
+        fprintf(f,
+                "not held because: grasp %zu, unsettled %zu, place %zu, angle %zu, saturated %zu "
+                "(a state may have several reasons)\n",
+                by[0], by[1], by[2], by[3], by[4]);
 out:
     free(states);
+    free(ds);
     free(peak);
     free(held);
     return st;

@@ -46,6 +46,12 @@ enum {
     P_SETTLE,
     P_MEASURE,
     P_DRIFT,
+    P_KP,
+    P_KD,
+    P_ANGLE_TOL,
+    P_SAT_TIME,
+    P_FRICTION,
+    P_SETTLE_DAMPING,
     P_COUNT
 };
 
@@ -69,6 +75,20 @@ const am_param_spec box2d_param_specs[P_COUNT] = {
      "torques and grasp forces are measured over this final fraction of the settle"},
     {"drift_tolerance", AM_PARAM_REAL, 0.01, nullptr, 1e-5, 1.0, "m",
      "largest drift from the commanded pose (and pin separation) for `held`"},
+    /* The torque-commanded drive (replay_drive_ff): feedforward plus this
+     * PD term. Defaults chosen on plans other than the tests' (README). */
+    {"pd_stiffness", AM_PARAM_REAL, 40.0, nullptr, 0.0, 1e4, "N*m/rad",
+     "torque drive: P-gain on the joint angle error"},
+    {"pd_damping", AM_PARAM_REAL, 0.5, nullptr, 0.0, 100.0, "N*m*s/rad",
+     "torque drive: D-gain on the joint rate error"},
+    {"angle_tolerance", AM_PARAM_REAL, 0.035, nullptr, 1e-5, 3.0, "rad",
+     "torque drive: largest joint angle error for `held`"},
+    {"saturation_time", AM_PARAM_REAL, 0.05, nullptr, 0.0, 10.0, "s",
+     "torque drive: longest a joint may stay at its torque limit and still hold"},
+    {"joint_friction", AM_PARAM_REAL, 0.05, nullptr, 0.0, 100.0, "N*m",
+     "torque drive: largest torque of each joint's damper (a motor at the planned rate)"},
+    {"settle_damping", AM_PARAM_REAL, 20.0, nullptr, 0.0, 1000.0, "1/s",
+     "torque drive: damping of every body's velocity while settling (none while moving)"},
 };
 
 struct box2d_params {
@@ -80,6 +100,12 @@ struct box2d_params {
     double settle;
     double measure;
     double drift;
+    double kp;
+    double kd;
+    double angle_tol;
+    double sat_time;
+    double friction;
+    double settle_damping;
 };
 
 /* ---- errors ----------------------------------------------------------------- */
@@ -254,6 +280,9 @@ struct box2d_sim {
     std::vector<box2d_body> bodies;
     std::vector<am_sim_joint> joints;
     std::vector<uint8_t> jointed; /* n_bodies^2: 1 if a joint links the pair */
+    /* per joint, the bodies its motor turns: body_b's side of the tree cut
+     * at the joint (just body_b if the joints make a loop) */
+    std::vector<std::vector<uint32_t>> beyond;
     std::vector<box2d_obstacle> obstacles;
     std::vector<b2AABB> part_aabb; /* per child of multi-child (chain) obstacles */
     /* query scratch, one thread per instance */
@@ -291,6 +320,12 @@ am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *
     p.settle = v[P_SETTLE];
     p.measure = v[P_MEASURE];
     p.drift = v[P_DRIFT];
+    p.kp = v[P_KP];
+    p.kd = v[P_KD];
+    p.angle_tol = v[P_ANGLE_TOL];
+    p.sat_time = v[P_SAT_TIME];
+    p.friction = v[P_FRICTION];
+    p.settle_damping = v[P_SETTLE_DAMPING];
     return AM_OK;
 }
 
@@ -357,6 +392,29 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
                               J.max_torque);
         s.jointed[J.body_a * nb + J.body_b] = 1;
         s.jointed[J.body_b * nb + J.body_a] = 1;
+    }
+
+    s.beyond.resize(m->n_joints);
+    for (size_t j = 0; j < m->n_joints; j++) {
+        std::vector<uint8_t> seen(nb, 0);
+        std::vector<uint32_t> &side = s.beyond[j];
+        side.push_back(m->joints[j].body_b);
+        seen[m->joints[j].body_b] = seen[m->joints[j].body_a] = 1;
+        bool loop = false;
+        for (size_t k = 0; k < side.size(); k++)
+            for (size_t i = 0; i < m->n_joints; i++) {
+                const am_sim_joint &J = m->joints[i];
+                if (i == j || (J.body_a != side[k] && J.body_b != side[k]))
+                    continue;
+                uint32_t o = J.body_a == side[k] ? J.body_b : J.body_a;
+                loop = loop || o == m->joints[j].body_a;
+                if (!seen[o]) {
+                    seen[o] = 1;
+                    side.push_back(o);
+                }
+            }
+        if (loop)
+            side.assign(1, m->joints[j].body_b);
     }
 
     s.obstacles.resize(m->n_obstacles);
@@ -558,6 +616,10 @@ struct box2d_replay {
     std::vector<b2Vec2> com0;
     std::vector<am_pose> fk;
     std::vector<uint8_t> known;
+    std::vector<double> applied; /* the torque drive's last command per joint */
+    std::vector<double> pd_scale; /* per joint, the implicit PD's gain factor (box2d_drive) */
+    std::vector<long> sat_run; /* steps each joint has been at its torque limit, carried over drives */
+    bool motors = true;        /* the joints' velocity motors are on */
 };
 
 /* Propagate poses along the joints from the bodies already known. With
@@ -698,6 +760,9 @@ am_status box2d_replay_begin(void *inst, const am_pose *poses, const am_sim_gras
         r->com0.resize(nb);
         r->fk.assign(poses, poses + nb);
         r->known.resize(nb);
+        r->sat_run.assign(nj, 0);
+        r->applied.assign(nj, 0.0);
+        r->pd_scale.assign(nj, 1.0);
         /* Poses may carry angles wrapped anywhere; bring each joint angle
          * next to its range so the limits do not fight a 2*pi jump. */
         std::vector<am_sim_grasp> gv(grasps, grasps + n_grasps);
@@ -776,21 +841,27 @@ am_status box2d_replay_grasps(void *replay, const am_sim_grasp *grasps, size_t n
     }
 }
 
-am_status box2d_replay_drive(void *replay, const double *target, double duration, double settle,
-                             am_sim_replay_out *out, am_error *err)
+/* One drive, either controller (am_sim_drive): replay_drive is the velocity
+ * motors' case of it. */
+am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out &out,
+                      am_error *err)
 {
-    box2d_replay *r = static_cast<box2d_replay *>(replay);
-    if (!r || !out)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive without a replay or output");
     const box2d_sim &s = *r->sim;
     const box2d_params &p = s.p;
     const size_t nb = r->body.size(), nj = r->joint.size();
-    if (nj && (!target || !out->torque))
+    const double *target = in.target;
+    if (nj && (!target || !out.torque))
         return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive needs %zu targets and torques",
                           nj);
-    for (size_t j = 0; j < nj; j++)
+    const double *ff0 = in.torque_from, *ff1 = in.torque_to ? in.torque_to : in.torque_from;
+    for (size_t j = 0; j < nj; j++) {
         if (!box2d_finite(target[j]))
             return box2d_fail(err, AM_ERR_INPUT, "box2d: target of joint %zu is not finite", j);
+        if (ff0 && (!box2d_finite(ff0[j]) || !box2d_finite(ff1[j])))
+            return box2d_fail(err, AM_ERR_INPUT, "box2d: feedforward of joint %zu is not finite",
+                              j);
+    }
+    double duration = in.duration, settle = in.settle;
     if (settle < 0.0)
         settle = p.settle;
     if (!std::isfinite(duration) || duration < 0.0 || !std::isfinite(settle) ||
@@ -800,6 +871,17 @@ am_status box2d_replay_drive(void *replay, const double *target, double duration
                           "under 1e7 steps",
                           duration, settle);
 
+    /* Velocity motors: each joint's motor at its limit. Torque drive: the
+     * motor is the joint's damper, solved with the constraints (implicitly,
+     * so stable at any step), at most joint_friction, at the planned rate. */
+    const bool torque_mode = ff0 != nullptr;
+    if (torque_mode == r->motors) { /* the controller changes */
+        for (size_t j = 0; j < nj; j++)
+            r->joint[j]->SetMaxMotorTorque(torque_mode ? (float)std::fmin(p.friction,
+                                                                           s.joints[j].max_torque)
+                                                       : (float)s.joints[j].max_torque);
+        r->motors = !torque_mode;
+    }
     const float dt = (float)p.dt, inv_dt = 1.0f / dt;
     const long n_drive = (long)std::ceil(duration / p.dt - 1e-9);
     const long n_settle = (long)std::ceil(settle / p.dt - 1e-9);
@@ -816,32 +898,105 @@ am_status box2d_replay_drive(void *replay, const double *target, double duration
         const double mid = 0.5 * (s.joints[j].lower + s.joints[j].upper);
         r->qt[j] = mid + box2d_wrap(target[j] - mid);
         r->q0[j] = r->joint[j]->GetJointAngle();
-        out->torque[j] = 0.0;
+        out.torque[j] = 0.0;
+    }
+    /* The PD term is explicit (computed before the step), so a stiff or
+     * well-damped one would make light links ring. Backward Euler on the
+     * joint's relative inertia I scales it by 1 / (1 + (kd dt + kp dt^2) / I),
+     * stable for any gains; I is the least the joint can meet, the bodies
+     * beyond it against body_a alone, both about the anchor
+     * (1/I = 1/I_beyond + 1/I_a). Anything more held (a closed loop) only
+     * makes the gain lower than it could be. */
+    for (size_t j = 0; torque_mode && j < nj; j++) {
+        const b2Vec2 a = r->joint[j]->GetAnchorB();
+        auto about = [&](const b2Body *B) {
+            return (double)B->GetInertia() -
+                   (double)B->GetMass() * B->GetLocalCenter().LengthSquared() +
+                   (double)B->GetMass() * (B->GetWorldCenter() - a).LengthSquared();
+        };
+        double Ib = 0.0;
+        for (uint32_t k : s.beyond[j])
+            Ib += about(r->body[k]);
+        const double Ia = about(r->joint[j]->GetBodyA());
+        const double I = Ia * Ib / (Ia + Ib);
+        r->pd_scale[j] = 1.0 / (1.0 + (p.kd * p.dt + p.kp * p.dt * p.dt) / I);
     }
     const double *qt = r->qt.data();
     double max_force = 0.0;
+    long sat_max = 0;
     bool finite = true;
     for (long step = 0; step < n_total; step++) {
+        if (torque_mode && (step == 0 || step == n_drive)) {
+            /* The joint PD is explicit and must stay gentle to be stable
+             * on light links; the settle's damping (Box2D's, implicit) is
+             * what a stiffer joint damper would do to a robot whose feet
+             * are pinned: slow every body. Zero velocity, zero force: it
+             * changes no torque of a still robot. */
+            const float c = step < n_drive ? 0.0f : (float)p.settle_damping;
+            for (b2Body *B : r->body) {
+                B->SetLinearDamping(c);
+                B->SetAngularDamping(c);
+            }
+            /* the joints' dampers only while moving: still, they would
+             * hold a torque of their own, which no plan asked for */
+            for (size_t j = 0; j < nj; j++)
+                r->joint[j]->SetMaxMotorTorque(
+                    step < n_drive ? (float)std::fmin(p.friction, s.joints[j].max_torque) : 0.0f);
+        }
         const double frac = n_drive > 0 && step + 1 < n_drive ? (double)(step + 1) / n_drive : 1.0;
         for (size_t j = 0; j < nj; j++) {
+            b2RevoluteJoint *J = r->joint[j];
             double goal = r->q0[j] + (qt[j] - r->q0[j]) * frac;
             double rate = step < n_drive ? (qt[j] - r->q0[j]) / (n_drive * p.dt) : 0.0;
-            double speed = rate + p.gain * (goal - r->joint[j]->GetJointAngle());
-            speed = speed > p.max_speed ? p.max_speed : (speed < -p.max_speed ? -p.max_speed : speed);
-            r->joint[j]->SetMotorSpeed((float)speed);
+            if (!torque_mode) {
+                double speed = rate + p.gain * (goal - J->GetJointAngle());
+                speed = speed > p.max_speed ? p.max_speed
+                                            : (speed < -p.max_speed ? -p.max_speed : speed);
+                J->SetMotorSpeed((float)speed);
+                continue;
+            }
+            /* feedforward + PD, clamped at the actuator; equal and opposite
+             * on the joint's two bodies, as a motor between them would act */
+            double tau = ff0[j] + (ff1[j] - ff0[j]) * frac +
+                         r->pd_scale[j] * (p.kp * (goal - J->GetJointAngle()) +
+                                           p.kd * (rate - J->GetJointSpeed()));
+            const double lim = s.joints[j].max_torque;
+            if (std::fabs(tau) >= lim) {
+                tau = tau > 0 ? lim : -lim;
+                r->sat_run[j]++;
+            } else {
+                r->sat_run[j] = 0;
+            }
+            if (r->sat_run[j] > sat_max)
+                sat_max = r->sat_run[j];
+            r->applied[j] = tau;
+            J->SetMotorSpeed((float)rate);
+            J->GetBodyB()->ApplyTorque((float)tau, false);
+            J->GetBodyA()->ApplyTorque((float)-tau, false);
         }
         if (step == meas_from)
             for (size_t i = 0; i < nb; i++)
                 r->com0[i] = r->body[i]->GetWorldCenter();
         r->world->Step(dt, p.vel_iters, p.pos_iters);
+        if (!torque_mode)
+            for (size_t j = 0; j < nj; j++) {
+                const double lim = s.joints[j].max_torque;
+                double t = std::fabs((double)r->joint[j]->GetMotorTorque(inv_dt));
+                r->sat_run[j] = t >= 0.999 * lim ? r->sat_run[j] + 1 : 0;
+                if (r->sat_run[j] > sat_max)
+                    sat_max = r->sat_run[j];
+            }
         if (step < meas_from)
             continue;
         for (size_t j = 0; j < nj; j++) {
-            double t = std::fabs((double)r->joint[j]->GetMotorTorque(inv_dt));
+            /* the motor's torque, or the command plus what a range limit carried */
+            double t = torque_mode
+                           ? std::fabs(r->applied[j] + (double)r->joint[j]->GetReactionTorque(inv_dt))
+                           : std::fabs((double)r->joint[j]->GetMotorTorque(inv_dt));
             if (!std::isfinite(t))
                 finite = false;
-            else if (t > out->torque[j])
-                out->torque[j] = t;
+            else if (t > out.torque[j])
+                out.torque[j] = t;
         }
         for (b2RevoluteJoint *g : r->grasp) {
             double f = (double)g->GetReactionForce(inv_dt).Length();
@@ -851,9 +1006,11 @@ am_status box2d_replay_drive(void *replay, const double *target, double duration
                 max_force = f;
         }
     }
-    out->max_grasp_force = max_force;
-    out->sim_time = (double)n_total * p.dt;
-    out->held = 0;
+    out.max_grasp_force = max_force;
+    out.sim_time = (double)n_total * p.dt;
+    out.fails = 0;
+    out.grasp_drift = out.settle_motion = out.place_error = out.angle_error = 0.0;
+    out.saturated_time = (double)sat_max * p.dt;
 
     for (size_t i = 0; i < nb; i++) {
         const b2Vec2 &c = r->body[i]->GetWorldCenter();
@@ -862,35 +1019,76 @@ am_status box2d_replay_drive(void *replay, const double *target, double duration
                               s.bodies[i].name.c_str());
     }
 
-    /* held: pins together, settled, and where the joints at target put it */
-    bool held = finite;
+    /* Every criterion measured and its bit set on its own, so a caller sees
+     * each reason (the old verdict is GRASP | SETTLE | PLACE). */
     const double tol = p.drift;
-    for (size_t g = 0; held && g < r->grasp.size(); g++) {
+    double gd = 0.0;
+    for (size_t g = 0; g < r->grasp.size(); g++) {
         const am_sim_grasp &G = r->grasp_def[g];
         b2Vec2 w = r->body[G.body]->GetWorldPoint(b2Vec2((float)G.local[0], (float)G.local[1]));
-        held = std::hypot(w.x - G.at[0], w.y - G.at[1]) <= tol;
+        gd = std::fmax(gd, std::hypot(w.x - G.at[0], w.y - G.at[1]));
     }
-    for (size_t j = 0; held && j < nj; j++)
-        held = (r->joint[j]->GetAnchorA() - r->joint[j]->GetAnchorB()).Length() <= tol;
-    for (size_t i = 0; held && i < nb; i++)
-        held = (r->body[i]->GetWorldCenter() - r->com0[i]).Length() <= tol;
-    if (held) {
-        for (size_t i = 0; i < nb; i++) {
-            const b2Vec2 &q = r->body[i]->GetPosition();
-            r->fk[i] = am_pose{q.x, q.y, r->body[i]->GetAngle()};
-        }
-        box2d_solve_tree(s, r->grasp_def, r->fk, r->known, qt);
-        for (size_t i = 0; held && i < nb; i++) {
-            const box2d_body &B = s.bodies[i];
-            const am_pose &f = r->fk[i];
-            double cx = f.x + std::cos(f.theta) * B.com[0] - std::sin(f.theta) * B.com[1];
-            double cy = f.y + std::sin(f.theta) * B.com[0] + std::cos(f.theta) * B.com[1];
-            const b2Vec2 &c = r->body[i]->GetWorldCenter();
-            held = std::hypot(c.x - cx, c.y - cy) <= tol;
-        }
+    for (size_t j = 0; j < nj; j++)
+        gd = std::fmax(gd, (double)(r->joint[j]->GetAnchorA() - r->joint[j]->GetAnchorB()).Length());
+    out.grasp_drift = gd;
+    if (!finite || gd > tol)
+        out.fails |= AM_SIM_FAIL_GRASP;
+    for (size_t i = 0; i < nb; i++)
+        out.settle_motion =
+            std::fmax(out.settle_motion, (double)(r->body[i]->GetWorldCenter() - r->com0[i]).Length());
+    if (out.settle_motion > tol)
+        out.fails |= AM_SIM_FAIL_SETTLE;
+    for (size_t i = 0; i < nb; i++) {
+        const b2Vec2 &q = r->body[i]->GetPosition();
+        r->fk[i] = am_pose{q.x, q.y, r->body[i]->GetAngle()};
     }
-    out->held = held ? 1 : 0;
+    box2d_solve_tree(s, r->grasp_def, r->fk, r->known, qt);
+    for (size_t i = 0; i < nb; i++) {
+        const box2d_body &B = s.bodies[i];
+        const am_pose &f = r->fk[i];
+        double cx = f.x + std::cos(f.theta) * B.com[0] - std::sin(f.theta) * B.com[1];
+        double cy = f.y + std::sin(f.theta) * B.com[0] + std::cos(f.theta) * B.com[1];
+        const b2Vec2 &c = r->body[i]->GetWorldCenter();
+        out.place_error = std::fmax(out.place_error, std::hypot(c.x - cx, c.y - cy));
+    }
+    if (out.place_error > tol)
+        out.fails |= AM_SIM_FAIL_PLACE;
+    for (size_t j = 0; j < nj; j++)
+        out.angle_error =
+            std::fmax(out.angle_error, std::fabs((double)r->joint[j]->GetJointAngle() - qt[j]));
+    if (out.angle_error > p.angle_tol)
+        out.fails |= AM_SIM_FAIL_ANGLE;
+    if (out.saturated_time > p.sat_time)
+        out.fails |= AM_SIM_FAIL_SATURATE;
     return AM_OK;
+}
+
+am_status box2d_replay_drive(void *replay, const double *target, double duration, double settle,
+                             am_sim_replay_out *out, am_error *err)
+{
+    box2d_replay *r = static_cast<box2d_replay *>(replay);
+    if (!r || !out)
+        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive without a replay or output");
+    am_sim_drive in = {target, nullptr, nullptr, duration, settle};
+    am_sim_drive_out o = {};
+    o.torque = out->torque;
+    am_status st = box2d_drive(r, in, o, err);
+    if (st != AM_OK)
+        return st;
+    out->max_grasp_force = o.max_grasp_force;
+    out->sim_time = o.sim_time;
+    /* the 1.0 verdict: pins together, settled, where the joints put it */
+    out->held = (o.fails & (AM_SIM_FAIL_GRASP | AM_SIM_FAIL_SETTLE | AM_SIM_FAIL_PLACE)) ? 0 : 1;
+    return AM_OK;
+}
+
+am_status box2d_replay_drive_ff(void *replay, const am_sim_drive *in, am_sim_drive_out *out,
+                                am_error *err)
+{
+    box2d_replay *r = static_cast<box2d_replay *>(replay);
+    if (!r || !in || !out)
+        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive_ff without a replay or output");
+    return box2d_drive(r, *in, *out, err);
 }
 
 am_status box2d_replay_poses(void *replay, am_pose *poses)
@@ -1079,6 +1277,7 @@ const am_sim_def box2d_def = {
     box2d_replay_poses,
     box2d_replay_end,
     box2d_draw,
+    box2d_replay_drive_ff,
 };
 
 } // namespace

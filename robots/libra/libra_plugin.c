@@ -49,17 +49,23 @@ typedef struct libra {
     const am_sim_def *sim;
     void *sim_inst;
     int swing_samples;
+    libra_dyn_controller controller; /* the dynamic replay's */
+    double replay_rate;              /* rad/s, the dynamic replay's pace */
     size_t n_modules;
     libra_module module[LIBRA_MAX_MODULES];
 } libra;
 
-enum { PARAM_MODEL, PARAM_SWING_SAMPLES, N_PARAMS };
+enum { PARAM_MODEL, PARAM_SWING_SAMPLES, PARAM_FEEDFORWARD, PARAM_REPLAY_RATE, N_PARAMS };
 
 static const am_param_spec libra_params[N_PARAMS] = {
     {"model", AM_PARAM_STRING, 0, AM_SRC_DIR "/robots/libra/libra.yaml", 0, 0, "",
      "the robot model file (every number of the model)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference along a leg's swing to a peg"},
+    {"feedforward", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
+     "dynamic replay: command the planned joint torques plus PD (1), or velocity motors (0)"},
+    {"replay_rate", AM_PARAM_REAL, LIBRA_DYN_RATE, NULL, 0.01, 100, "rad/s",
+     "dynamic replay: the joints' pace along a motion"},
 };
 
 /* ---- inventory ------------------------------------------------------------ */
@@ -414,6 +420,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
         return AM_ERR_NOMEM;
     r->host = host;
     r->swing_samples = (int)params->value[PARAM_SWING_SAMPLES].num;
+    r->controller = params->value[PARAM_FEEDFORWARD].num != 0 ? LIBRA_DYN_FEEDFORWARD
+                                                              : LIBRA_DYN_VELOCITY;
+    r->replay_rate = params->value[PARAM_REPLAY_RATE].num;
     const am_tree *t = host->tree;
     const am_node *root = NULL;
     am_status st = t->load(params->value[PARAM_MODEL].str, &root, err);
@@ -657,8 +666,18 @@ static am_status libra_dynamic(void *inst, const void *const *states, size_t n, 
                                int *held, am_error *err)
 {
     const libra *r = inst;
-    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst};
+    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst, r->controller,
+                             r->replay_rate};
     return libra_dynamic_replay(&w, states, n, peak, held, err);
+}
+
+static am_status libra_dynamic_detail(void *inst, const void *const *states, size_t n,
+                                      am_dynamic_state *out, am_error *err)
+{
+    const libra *r = inst;
+    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst, r->controller,
+                             r->replay_rate};
+    return libra_dynamic_replay_detail(&w, states, n, NULL, out, err);
 }
 
 /* The pegs and the robot in a state, drawn by the simulation plugin from
@@ -697,6 +716,7 @@ static const am_robot_def libra_def = {
     libra_stage_target,
     libra_dynamic,
     libra_draw,
+    libra_dynamic_detail,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

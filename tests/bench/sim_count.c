@@ -84,6 +84,15 @@ static am_status c_replay_drive(void *replay, const double *target, double durat
     return st;
 }
 
+static am_status c_replay_drive_ff(void *replay, const am_sim_drive *in, am_sim_drive_out *out,
+                                   am_error *err)
+{
+    counted_replay *cr = replay;
+    am_status st = cr->ci->def->replay_drive_ff(cr->inner, in, out, err);
+    cr->ci->counts->sim_time += out->sim_time;
+    return st;
+}
+
 static am_status c_replay_grasps(void *replay, const am_sim_grasp *g, size_t n, am_error *err)
 {
     counted_replay *cr = replay;
@@ -126,6 +135,8 @@ am_status bench_counted_robot(am_session *s, bench_counted *b, am_error *err)
     b->def.replay_poses = c_replay_poses;
     b->def.replay_end = c_replay_end;
     b->def.draw = c_draw;
+    if (am_sim_drive_ff_of(s->sim_api.def))
+        b->def.replay_drive_ff = c_replay_drive_ff;
     b->api.def = &b->def;
     b->api.params = s->sim_api.params;
     b->hctx.ctx = s->robot_host_ctx;

@@ -113,6 +113,20 @@ typedef struct am_robot_reach {
     am_limb_reach limb[AM_ROBOT_MAX_LIMBS];
 } am_robot_reach;
 
+/* One state of a dynamic replay (dynamic_replay_detail, ABI 1.4): what the
+ * dynamics measured while holding it, and why it did not hold. Each figure
+ * is the worst over the motion into the state and its hold. */
+typedef struct am_dynamic_state {
+    double peak;           /* N*m, largest |joint torque| while holding */
+    int held;              /* fails == 0 */
+    uint32_t fails;        /* sim.h's AM_SIM_FAIL_* bits */
+    double grasp_drift;    /* m, widest grasp or joint pin separation */
+    double settle_motion;  /* m, largest centre-of-mass motion while measured */
+    double place_error;    /* m, largest body distance from where its joints put it */
+    double angle_error;    /* rad, largest joint angle error against the plan */
+    double saturated_time; /* s, longest run of a joint at its torque limit */
+} am_dynamic_state;
+
 typedef struct am_robot_def {
     am_plugin_header header; /* kind AM_KIND_ROBOT */
     const char *sim;         /* name of the simulation plugin it needs, or NULL */
@@ -182,6 +196,13 @@ typedef struct am_robot_def {
      * callbacks run before it returns. Fails (AM_ERR_PLUGIN) if the
      * simulation cannot draw. */
     am_status (*draw)(void *inst, const void *state, const am_draw_sink *sink);
+
+    /* ---- ABI 1.4: optional (may be NULL; absent from older descriptors) ---- */
+
+    /* dynamic_replay with the verdict explained: out[i] (caller-owned, n
+     * entries) for state i. Fails on a simulation error. */
+    am_status (*dynamic_replay_detail)(void *inst, const void *const *states, size_t n,
+                                       am_dynamic_state *out, am_error *err);
 } am_robot_def;
 
 #ifdef __cplusplus

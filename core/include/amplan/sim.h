@@ -101,6 +101,41 @@ typedef struct am_sim_replay_out {
     double sim_time;       /* simulated seconds of the segment */
 } am_sim_replay_out;
 
+/* ABI 1.4: a drive with the joint torques commanded (sim.h's replay_drive_ff).
+ * With torque_from NULL the joints are driven as by replay_drive (velocity
+ * motors); otherwise each joint's torque is the feedforward, interpolated
+ * linearly from torque_from to torque_to over duration and torque_to through
+ * the settle, plus the plugin's PD term on the angle and rate error against
+ * the target (interpolated as in replay_drive), clamped at the joint's
+ * max_torque. All arrays borrowed, n_joints entries. */
+typedef struct am_sim_drive {
+    const double *target;      /* rad, the angles at the end of the motion */
+    const double *torque_from; /* N*m, feedforward at the start, or NULL (velocity motors) */
+    const double *torque_to;   /* N*m, at the end and through the settle; NULL: torque_from */
+    double duration;           /* s, the motion */
+    double settle;             /* s, the hold after it; < 0: the plugin's settle_time */
+} am_sim_drive;
+
+/* Why a drive did not hold (am_sim_drive_out.fails), each judged at the end
+ * of the drive against the plugin's tolerances: */
+#define AM_SIM_FAIL_GRASP 1u     /* a grasp or joint pin apart by more than drift_tolerance, or a force not finite */
+#define AM_SIM_FAIL_SETTLE 2u    /* a centre of mass moved more than drift_tolerance while measured */
+#define AM_SIM_FAIL_PLACE 4u     /* a body away from where the joints at target put it */
+#define AM_SIM_FAIL_ANGLE 8u     /* a joint angle off its target by more than angle_tolerance */
+#define AM_SIM_FAIL_SATURATE 16u /* a joint at its torque limit for longer than saturation_time */
+
+typedef struct am_sim_drive_out {
+    double *torque;          /* caller-owned, n_joints: largest |joint torque| measured, N*m */
+    double max_grasp_force;  /* N */
+    double sim_time;         /* s, simulated, whole steps */
+    uint32_t fails;          /* AM_SIM_FAIL_* bits; 0: held */
+    double grasp_drift;      /* m, widest grasp or joint pin separation at the end */
+    double settle_motion;    /* m, largest centre-of-mass motion while measured */
+    double place_error;      /* m, largest centre-of-mass distance from the target's place */
+    double angle_error;      /* rad, largest |joint angle - target| at the end */
+    double saturated_time;   /* s, longest run of a joint at its limit, ending in this drive */
+} am_sim_drive_out;
+
 /* Drawing sink: the simulation calls these for every shape it draws, in
  * world coordinates. colour is 0xRRGGBB. */
 typedef struct am_draw_sink {
@@ -151,7 +186,27 @@ typedef struct am_sim_def {
 
     /* Draw the model at poses and every obstacle into sink. */
     am_status (*draw)(void *inst, const am_pose *poses, const am_draw_sink *sink);
+
+    /* ---- ABI 1.4: optional (NULL, or absent from an older descriptor whose
+     * header.size ends before it) ---- */
+
+    /* Drive as in->says (am_sim_drive) and fill out: the torques measured
+     * over the settle's measured part, and why the drive did not hold.
+     * Fails (AM_ERR_INPUT) on non-finite or missing inputs, AM_ERR_PLUGIN if
+     * the world diverged. */
+    am_status (*replay_drive_ff)(void *replay, const am_sim_drive *in, am_sim_drive_out *out,
+                                 am_error *err);
 } am_sim_def;
+
+/* def's replay_drive_ff, or NULL if def is older than ABI 1.4. */
+static inline am_status (*am_sim_drive_ff_of(const am_sim_def *def))(void *, const am_sim_drive *,
+                                                                     am_sim_drive_out *,
+                                                                     am_error *)
+{
+    return def->header.size >= offsetof(am_sim_def, replay_drive_ff) + sizeof def->replay_drive_ff
+               ? def->replay_drive_ff
+               : NULL;
+}
 
 /* How a robot plugin reaches the simulation the core loaded for it: the
  * host's sim field points at this. */
