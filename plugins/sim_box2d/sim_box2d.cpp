@@ -77,9 +77,9 @@ const am_param_spec box2d_param_specs[P_COUNT] = {
      "largest drift from the commanded pose (and pin separation) for `held`"},
     /* The torque-commanded drive (replay_drive_ff): feedforward plus this
      * PD term. Defaults chosen on plans other than the tests' (README). */
-    {"pd_stiffness", AM_PARAM_REAL, 40.0, nullptr, 0.0, 1e4, "N*m/rad",
+    {"pd_stiffness", AM_PARAM_REAL, 160.0, nullptr, 0.0, 1e4, "N*m/rad",
      "torque drive: P-gain on the joint angle error"},
-    {"pd_damping", AM_PARAM_REAL, 0.5, nullptr, 0.0, 100.0, "N*m*s/rad",
+    {"pd_damping", AM_PARAM_REAL, 0.1, nullptr, 0.0, 100.0, "N*m*s/rad",
      "torque drive: D-gain on the joint rate error"},
     {"angle_tolerance", AM_PARAM_REAL, 0.035, nullptr, 1e-5, 3.0, "rad",
      "torque drive: largest joint angle error for `held`"},

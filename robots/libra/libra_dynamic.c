@@ -187,8 +187,11 @@ static am_status libra_dyn_motion(libra_dyn *d, const libra_state *prev, const l
         libra_dyn_ff(w, cur, prev, ff);
     am_status st = libra_dyn_drive(d, cur, feedforward ? ff : NULL, dt, LIBRA_DYN_MOTION_SETTLE,
                                    torque, &o);
+    /* With feedforward the world goes on into the hold, which judges
+     * settling; the motion's end judges a fall (place, angles). The first
+     * round restarted the world, so its motion had to be settled too. */
     if (st == AM_OK)
-        libra_dyn_merge(d, acc, &o, ~0u);
+        libra_dyn_merge(d, acc, &o, feedforward ? ~AM_SIM_FAIL_SETTLE : ~0u);
     return st;
 }
 
