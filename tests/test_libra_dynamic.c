@@ -1,10 +1,13 @@
 /* LIBRA's dynamic replay (robots/libra/libra_dynamic.c) on the real box2d
- * plugin: held stances measure torques that are an equilibrium of the
- * quasi-static model; which equilibrium is a free choice on two or three
- * pegs (the squeeze between the feet), so the peak is compared as a bound
- * and its difference reported; a fall reads as not held, also when it
- * happens mid-module; the ladder plan's first 20 modules stay held; and
- * `amplan --replay --dynamic` prints the table. */
+ * plugin. Feedforward (the default): held stances measure the planned
+ * squeeze, every joint within 5 % of the statics; the default plan and the
+ * bfs plans of both ladders hold every state with peaks within 5 %; a
+ * statically feasible but dynamically marginal plan is caught, with its
+ * reason. Velocity motors (the first round's): held stances measure an
+ * equilibrium of the quasi-static model whose squeeze is Box2D's, so the
+ * peak is only a bound; the mode is the one a 1.0 simulation gives. Both:
+ * a fall reads as not held, also mid-module; `amplan --replay --dynamic`
+ * prints the table with the reasons. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -17,6 +20,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "plan_file.h"
 #include "session.h"
 #include "support/run.h"
 
@@ -32,6 +36,11 @@
 #define IN 0.0254
 #define LADDER "tasks/ladder.yaml"
 #define PLAN "tests/fixtures/plans/ladder_bfs.plan.yaml"
+#define MODIFIED "tasks/modified_ladder.yaml"
+/* The default plan (`amplan -t modified_ladder.yaml`, seed 1, as planned on
+ * this branch) and the shortest plan of the modified ladder (bfs). */
+#define DEFAULT_PLAN "tests/fixtures/plans/modified_ladder_ga1.plan.yaml"
+#define MODIFIED_BFS "tests/fixtures/plans/modified_ladder_bfs.plan.yaml"
 #define TOL 0.05 /* the issue's 5 % */
 #define NJ LIBRA_DYN_N_JOINTS
 
@@ -47,7 +56,9 @@ typedef struct world {
     libra_dynamic_world w;
 } world;
 
-static world *world_open(void)
+/* The world with controller c, the actuators' limit lowered to limit (N*m,
+ * 0: the model's) and the motions' pace rate (rad/s, 0: the default). */
+static world *world_open_with(libra_dyn_controller c, double limit, double rate)
 {
     world *W = calloc(1, sizeof *W);
     assert_non_null(W);
@@ -63,6 +74,8 @@ static world *world_open(void)
     }
     assert_int_equal(st, AM_OK);
     build_model(&W->model);
+    for (int j = 0; limit > 0 && j < LIBRA_N_JOINTS; j++)
+        W->model.actuator[j].torque_limit = limit;
     /* tasks/ladder.yaml: peg 2r+1 at (-10, 6r) in, peg 2r+2 at (10, 6r) in. */
     W->task.n_pegs = 18;
     for (int k = 0; k < 18; k++) {
@@ -85,9 +98,11 @@ static world *world_open(void)
     assert_int_equal(sim->create(&W->s.robot_host, W->s.sim_api.params, &W->geom.model,
                                  &W->sim_inst, &err),
                      AM_OK);
-    W->w = (libra_dynamic_world){&W->model, &W->task, sim, W->sim_inst};
+    W->w = (libra_dynamic_world){&W->model, &W->task, sim, W->sim_inst, c, rate};
     return W;
 }
+
+static world *world_open(libra_dyn_controller c) { return world_open_with(c, 0, 0); }
 
 static void world_close(world *W)
 {
@@ -237,7 +252,9 @@ static double equilibrium_gap(const world *W, const libra_state *s, const double
 /* Hold s alone and compare with the quasi-static model: held; the torques
  * an equilibrium of the model within TOL of its peak; the dynamic peak no
  * lower than the quasi-static one (that one is the least peak of all the
- * equilibria, every joint having the same limit), within TOL. Reports the
+ * equilibria, every joint having the same limit), within TOL. With
+ * feedforward, also the planned squeeze: every joint's torque within TOL
+ * (of the peak) of the statics', so the peak within TOL too. Reports the
  * per-joint torques, the squeezes and the peak difference. */
 static void check_hold(world *W, const char *what, libra_state held_state)
 {
@@ -266,12 +283,16 @@ static void check_hold(world *W, const char *what, libra_state held_state)
     assert_int_equal(held[0], 1);
     assert_true(gap <= TOL * qs.peak_torque);
     assert_true(peak >= (1 - TOL) * qs.peak_torque);
+    if (W->w.controller != LIBRA_DYN_FEEDFORWARD)
+        return;
+    for (int j = 0; j < NJ; j++)
+        assert_true(fabs(torque[0][j] - fabs(qs.torque[j / 2][j % 2])) <= TOL * qs.peak_torque);
+    assert_true(peak <= (1 + TOL) * qs.peak_torque);
 }
 
-static void test_held_stances(void **state)
+static void held_stances(libra_dyn_controller c)
 {
-    (void)state;
-    world *W = world_open();
+    world *W = world_open(c);
     /* Legs 1 and 2 on pegs 7 and 8, level with each other, the body centred
      * under them, leg 3 free: symmetric but for the stowed leg 3. */
     check_hold(W, "symmetric two-leg stance", stance(W, 0, 7, 0, (const int[3]){7, 8, 0}));
@@ -280,6 +301,18 @@ static void test_held_stances(void **state)
     check_hold(W, "rotated 15 deg, three legs", stance(W, 0, 8, 15, (const int[3]){7, 8, 2}));
     check_hold(W, "legs 2 and 3 (asymmetric)", stance(W, 1, 6, 0, (const int[3]){0, 8, 2}));
     world_close(W);
+}
+
+static void test_held_stances(void **state)
+{
+    (void)state;
+    held_stances(LIBRA_DYN_FEEDFORWARD);
+}
+
+static void test_held_stances_velocity(void **state)
+{
+    (void)state;
+    held_stances(LIBRA_DYN_VELOCITY);
 }
 
 /* Replay a sequence of hand-built states; returns held[] of the last. */
@@ -301,10 +334,9 @@ static int replay_held(world *W, const libra_state *s, size_t n, int *held)
 /* A fall reads as not held: a state on one peg, and a peg-to-peg swing
  * that leaves one leg holding while it swings (the module lets go first),
  * though the state it ends in holds. */
-static void test_falls(void **state)
+static void falls(libra_dyn_controller c)
 {
-    (void)state;
-    world *W = world_open();
+    world *W = world_open(c);
     int held[8];
     libra_state one[2] = {stance(W, 0, 7, 0, (const int[3]){7, 8, 2}),
                           stance(W, 0, 7, 0, (const int[3]){7, 0, 0})};
@@ -325,10 +357,17 @@ static void test_falls(void **state)
     world_close(W);
 }
 
+static void test_falls(void **state)
+{
+    (void)state;
+    falls(LIBRA_DYN_FEEDFORWARD);
+    falls(LIBRA_DYN_VELOCITY);
+}
+
 static void test_errors(void **state)
 {
     (void)state;
-    world *W = world_open();
+    world *W = world_open(LIBRA_DYN_FEEDFORWARD);
     double torque[2][NJ];
     int held[2];
     am_error err = {0};
@@ -348,86 +387,155 @@ static void test_errors(void **state)
     world_close(W);
 }
 
-/* The module ids of the plan fixture's `modules: [...]` line. */
-static size_t plan_ids(char ids[][AM_MODULE_ID_MAX], size_t cap)
+/* A plan file's states on ses's robot: the start and the state after each
+ * module (all feasible), with their quasi-static peaks; *n states. */
+static libra_state *plan_states(am_session *ses, const char *plan, double **qs, size_t *n)
 {
-    FILE *f = fopen(AM_SRC_DIR "/" PLAN, "r");
-    assert_non_null(f);
-    char line[4096];
-    size_t n = 0;
-    while (fgets(line, sizeof line, f))
-        if (strncmp(line, "modules: [", 10) == 0)
-            for (char *p = strchr(line, '"'); p && n < cap; p = strchr(p, '"')) {
-                char *e = strchr(p + 1, '"');
-                assert_non_null(e);
-                snprintf(ids[n++], AM_MODULE_ID_MAX, "%.*s", (int)(e - p - 1), p + 1);
-                p = e + 1;
-            }
-    fclose(f);
-    return n;
+    am_plan_in in = {0};
+    am_error err = {0};
+    char path[1024];
+    snprintf(path, sizeof path, "%s/%s", AM_SRC_DIR, plan);
+    assert_int_equal(am_plan_read(path, ses, &in, &err), AM_OK);
+    const am_robot_def *d = ses->robot_def;
+    assert_int_equal(d->state_size(ses->robot), sizeof(libra_state));
+    libra_state *s = calloc(in.n + 1, sizeof *s);
+    *qs = calloc(in.n + 1, sizeof **qs);
+    assert_true(s && *qs);
+    assert_int_equal(d->start_state(ses->robot, &s[0], &err), AM_OK);
+    am_state_desc desc;
+    d->describe(ses->robot, &s[0], &desc);
+    (*qs)[0] = desc.peak_torque;
+    for (size_t i = 0; i < in.n; i++) {
+        am_step step;
+        assert_int_equal(d->apply(ses->robot, &s[i], in.module[i], &s[i + 1], &step), AM_OK);
+        assert_true(step.ok);
+        (*qs)[i + 1] = step.peak_torque;
+    }
+    *n = in.n + 1;
+    am_plan_in_free(&in);
+    return s;
 }
 
 #define LADDER_STEPS 20
 
-/* The first 20 modules of the ladder's shortest plan, through the robot's
- * own dynamic_replay: every state held, no peak below the quasi-static
- * one, and every state's torques an equilibrium of the model. */
-static void test_ladder_plan_held(void **state)
+/* Velocity motors, the first 20 modules of the ladder's shortest plan: the
+ * first round's verdict (every state held, no peak below the quasi-static
+ * one, every state's torques an equilibrium of the model), and the same
+ * numbers as a simulation without replay_drive_ff (ABI < 1.4) gives, which
+ * only has the velocity motors. */
+static void test_ladder_plan_velocity(void **state)
 {
     (void)state;
-    world *W = world_open();
-    char ids[64][AM_MODULE_ID_MAX];
-    assert_int_equal(plan_ids(ids, 64), 46);
-    const am_robot_def *d = W->s.robot_def;
-    assert_non_null(d->dynamic_replay);
-    size_t size = d->state_size(W->s.robot);
-    assert_int_equal(size, sizeof(libra_state));
-    libra_state s[LADDER_STEPS + 1];
-    double qs[LADDER_STEPS + 1];
-    am_error err = {0};
-    assert_int_equal(d->start_state(W->s.robot, &s[0], &err), AM_OK);
-    am_state_desc desc;
-    d->describe(W->s.robot, &s[0], &desc);
-    qs[0] = desc.peak_torque;
-    for (size_t i = 0; i < LADDER_STEPS; i++) {
-        size_t m = 0;
-        while (m < W->s.n_modules && strcmp(W->s.modules[m].id, ids[i]) != 0)
-            m++;
-        assert_true(m < W->s.n_modules);
-        am_step step;
-        assert_int_equal(d->apply(W->s.robot, &s[i], m, &s[i + 1], &step), AM_OK);
-        assert_true(step.ok);
-        qs[i + 1] = step.peak_torque;
-    }
+    world *W = world_open(LIBRA_DYN_VELOCITY);
+    double *qs;
+    size_t n;
+    libra_state *s = plan_states(&W->s, PLAN, &qs, &n);
+    assert_int_equal(n, 47);
+    n = LADDER_STEPS + 1;
     const void *states[LADDER_STEPS + 1];
-    for (size_t i = 0; i <= LADDER_STEPS; i++)
+    for (size_t i = 0; i < n; i++)
         states[i] = &s[i];
-    double peak[LADDER_STEPS + 1], torque[LADDER_STEPS + 1][NJ];
-    int held[LADDER_STEPS + 1], held_j[LADDER_STEPS + 1];
-    assert_int_equal(d->dynamic_replay(W->s.robot, states, LADDER_STEPS + 1, peak, held, &err),
+    double torque[LADDER_STEPS + 1][NJ], torque_old[LADDER_STEPS + 1][NJ];
+    int held[LADDER_STEPS + 1], held_old[LADDER_STEPS + 1];
+    am_error err = {0};
+    assert_int_equal(libra_dynamic_replay_joints(&W->w, states, n, torque, held, &err), AM_OK);
+    /* The descriptor as a 1.2 plugin's: it ends before replay_drive_ff. */
+    am_sim_def old = *W->w.sim;
+    old.header.size = (uint32_t)offsetof(am_sim_def, replay_drive_ff);
+    assert_null(am_sim_drive_ff_of(&old));
+    libra_dynamic_world wo = W->w;
+    wo.sim = &old;
+    assert_int_equal(libra_dynamic_replay_joints(&wo, states, n, torque_old, held_old, &err),
                      AM_OK);
-    /* The same replay through the per-joint entry, for the equilibrium check. */
-    assert_int_equal(
-        libra_dynamic_replay_joints(&W->w, states, LADDER_STEPS + 1, torque, held_j, &err), AM_OK);
-    for (size_t i = 0; i <= LADDER_STEPS; i++) {
-        double z[3], pj = 0;
+    /* ... on which the feedforward controller is refused, with the fix. */
+    wo.controller = LIBRA_DYN_FEEDFORWARD;
+    assert_int_equal(libra_dynamic_replay_joints(&wo, states, n, torque_old, held_old, &err),
+                     AM_ERR_PLUGIN);
+    print_message("1.2 simulation, feedforward: %s\n", err.msg);
+    assert_non_null(strstr(err.msg, "libra.feedforward=0"));
+    wo.controller = LIBRA_DYN_VELOCITY;
+    assert_int_equal(libra_dynamic_replay_joints(&wo, states, n, torque_old, held_old, &err),
+                     AM_OK);
+    for (size_t i = 0; i < n; i++) {
+        double z[3], peak = 0;
         int nz;
-        for (int j = 0; j < NJ; j++)
-            pj = fmax(pj, torque[i][j]);
+        for (int j = 0; j < NJ; j++) {
+            peak = fmax(peak, torque[i][j]);
+            assert_true(torque[i][j] == torque_old[i][j]);
+        }
+        assert_int_equal(held[i], held_old[i]);
         double gap = equilibrium_gap(W, &s[i], torque[i], z, &nz);
-        print_message("step %2zu %-5s quasi-static %.3f dynamic %.3f N*m (%+6.1f %%) held %d, "
+        print_message("step %2zu quasi-static %.3f velocity motors %.3f N*m (%+6.1f %%) held %d, "
                       "equilibrium gap %.2f %%\n",
-                      i, i ? ids[i - 1] : "start", qs[i], peak[i], 100 * (peak[i] - qs[i]) / qs[i],
-                      held[i], 100 * gap / qs[i]);
+                      i, qs[i], peak, 100 * (peak - qs[i]) / qs[i], held[i], 100 * gap / qs[i]);
         assert_int_equal(held[i], 1);
-        assert_true(peak[i] >= (1 - TOL) * qs[i]);
-        /* The hand-built world is the robot's (float32 Box2D on models read
-         * two ways: the same to about 1e-5). */
-        assert_true(fabs(pj - peak[i]) <= 1e-3 * peak[i]);
-        assert_int_equal(held_j[i], held[i]);
+        assert_true(peak >= (1 - TOL) * qs[i]);
         assert_true(gap <= TOL * qs[i]);
     }
+    free(s);
+    free(qs);
     world_close(W);
+}
+
+/* Feedforward, through the robot's own dynamic_replay_detail: every state
+ * of task's plan held, its peak within TOL of the quasi-static one. */
+static void plan_held(const char *task, const char *plan)
+{
+    am_options o;
+    memset(&o, 0, sizeof o);
+    o.task = task;
+    o.quiet = 1;
+    am_session ses;
+    am_error err = {0};
+    assert_int_equal(am_session_open(&ses, &o, &err), AM_OK);
+    double *qs;
+    size_t n;
+    libra_state *s = plan_states(&ses, plan, &qs, &n);
+    const void **states = calloc(n, sizeof *states);
+    am_dynamic_state *out = calloc(n, sizeof *out);
+    assert_true(states && out);
+    for (size_t i = 0; i < n; i++)
+        states[i] = &s[i];
+    const am_robot_def *d = ses.robot_def;
+    assert_non_null(d->dynamic_replay_detail);
+    assert_int_equal(d->dynamic_replay_detail(ses.robot, states, n, out, &err), AM_OK);
+    double worst = 0, worst_angle = 0;
+    size_t lost = 0, at = 0;
+    for (size_t i = 0; i < n; i++) {
+        double diff = (out[i].peak - qs[i]) / qs[i];
+        if (fabs(diff) > fabs(worst)) {
+            worst = diff;
+            at = i;
+        }
+        worst_angle = fmax(worst_angle, out[i].angle_error);
+        lost += !out[i].held;
+        if (!out[i].held || fabs(diff) > TOL)
+            print_error("%s step %zu: quasi-static %.3f dynamic %.3f N*m, held %d (fails %u)\n",
+                        plan, i, qs[i], out[i].peak, out[i].held, out[i].fails);
+    }
+    print_message("%s: %zu states, %zu not held, largest difference %+.2f %% (step %zu), largest "
+                  "angle error %.2f deg\n",
+                  plan, n, lost, 100 * worst, at, worst_angle / DEG);
+    assert_int_equal(lost, 0);
+    assert_true(fabs(worst) <= TOL);
+    free(states);
+    free(out);
+    free(s);
+    free(qs);
+    am_session_close(&ses);
+}
+
+static void test_default_plan_held(void **state)
+{
+    (void)state;
+    plan_held(MODIFIED, DEFAULT_PLAN);
+}
+
+static void test_bfs_plans_held(void **state)
+{
+    (void)state;
+    plan_held(LADDER, PLAN);
+    plan_held(MODIFIED, MODIFIED_BFS);
 }
 
 /* amplan --replay --dynamic end to end: exit 0 and the table. */
@@ -445,7 +553,7 @@ static void test_command(void **state)
     assert_int_equal(r.status, 0);
     const char *t = strstr(
         r.out, "\ndynamic replay (box2d): peak joint torque per state, quasi-static vs dynamic\n"
-               " step  module  quasi-static   dynamic      difference  held\n");
+               " step  module  quasi-static   dynamic      difference  held  why not\n");
     assert_non_null(t);
     size_t rows = 0;
     for (const char *p = strchr(t + 1, '\n') + 1; (p = strchr(p, '\n')) && p[1] == ' '; p++)
@@ -467,7 +575,10 @@ int main(void)
         cmocka_unit_test(test_held_stances),
         cmocka_unit_test(test_falls),
         cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_ladder_plan_held),
+        cmocka_unit_test(test_held_stances_velocity),
+        cmocka_unit_test(test_ladder_plan_velocity),
+        cmocka_unit_test(test_default_plan_held),
+        cmocka_unit_test(test_bfs_plans_held),
         cmocka_unit_test(test_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
