@@ -52,6 +52,9 @@ enum {
     P_SAT_TIME,
     P_FRICTION,
     P_SETTLE_DAMPING,
+    P_TQ_TIME_STEP,
+    P_TQ_VEL_ITERS,
+    P_TQ_POS_ITERS,
     P_COUNT
 };
 
@@ -89,6 +92,14 @@ const am_param_spec box2d_param_specs[P_COUNT] = {
      "torque drive: largest torque of each joint's damper (a motor at the planned rate)"},
     {"settle_damping", AM_PARAM_REAL, 20.0, nullptr, 0.0, 1000.0, "1/s",
      "torque drive: damping of every body's velocity while settling (none while moving)"},
+    /* The torque drive's own solver settings: the velocity motors keep
+     * theirs (above), so their numbers stay the first round's. */
+    {"torque_time_step", AM_PARAM_REAL, 1.0 / 240.0, nullptr, 1e-4, 0.05, "s",
+     "torque drive: fixed Box2D time step"},
+    {"torque_velocity_iterations", AM_PARAM_INT, 20, nullptr, 1, 500, "",
+     "torque drive: Box2D velocity solver iterations per step"},
+    {"torque_position_iterations", AM_PARAM_INT, 5, nullptr, 1, 200, "",
+     "torque drive: Box2D position solver iterations per step"},
 };
 
 struct box2d_params {
@@ -106,6 +117,9 @@ struct box2d_params {
     double sat_time;
     double friction;
     double settle_damping;
+    double tq_dt;
+    int tq_vel_iters;
+    int tq_pos_iters;
 };
 
 /* ---- errors ----------------------------------------------------------------- */
@@ -326,6 +340,9 @@ am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *
     p.sat_time = v[P_SAT_TIME];
     p.friction = v[P_FRICTION];
     p.settle_damping = v[P_SETTLE_DAMPING];
+    p.tq_dt = v[P_TQ_TIME_STEP];
+    p.tq_vel_iters = (int)v[P_TQ_VEL_ITERS];
+    p.tq_pos_iters = (int)v[P_TQ_POS_ITERS];
     return AM_OK;
 }
 
@@ -780,12 +797,9 @@ am_status box2d_replay_begin(void *inst, const am_pose *poses, const am_sim_gras
             bd.type = b2_dynamicBody;
             bd.position.Set((float)r->fk[i].x, (float)r->fk[i].y);
             bd.angle = (float)r->fk[i].theta;
+            /* No fixture: the dynamic world has no contacts, and a body
+             * without shapes costs the broad-phase nothing each step. */
             b2Body *b = r->world->CreateBody(&bd);
-            b2FixtureDef fd;
-            fd.shape = B.geom.shape;
-            fd.density = 0.0f;
-            fd.filter.maskBits = 0; /* no contacts in the dynamic world */
-            b->CreateFixture(&fd);
             b2MassData md;
             md.mass = (float)B.mass;
             md.center.Set((float)B.com[0], (float)B.com[1]);
@@ -864,8 +878,12 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
     double duration = in.duration, settle = in.settle;
     if (settle < 0.0)
         settle = p.settle;
+    const bool torque_mode = ff0 != nullptr;
+    const double h = torque_mode ? p.tq_dt : p.dt; /* the step, s */
+    const int vel_iters = torque_mode ? p.tq_vel_iters : p.vel_iters;
+    const int pos_iters = torque_mode ? p.tq_pos_iters : p.pos_iters;
     if (!std::isfinite(duration) || duration < 0.0 || !std::isfinite(settle) ||
-        (duration + settle) / p.dt > 1e7)
+        (duration + settle) / h > 1e7)
         return box2d_fail(err, AM_ERR_INPUT,
                           "box2d: replay_drive duration %g s and settle %g s must be >= 0 and "
                           "under 1e7 steps",
@@ -874,7 +892,6 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
     /* Velocity motors: each joint's motor at its limit. Torque drive: the
      * motor is the joint's damper, solved with the constraints (implicitly,
      * so stable at any step), at most joint_friction, at the planned rate. */
-    const bool torque_mode = ff0 != nullptr;
     if (torque_mode == r->motors) { /* the controller changes */
         for (size_t j = 0; j < nj; j++)
             r->joint[j]->SetMaxMotorTorque(torque_mode ? (float)std::fmin(p.friction,
@@ -882,9 +899,9 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
                                                        : (float)s.joints[j].max_torque);
         r->motors = !torque_mode;
     }
-    const float dt = (float)p.dt, inv_dt = 1.0f / dt;
-    const long n_drive = (long)std::ceil(duration / p.dt - 1e-9);
-    const long n_settle = (long)std::ceil(settle / p.dt - 1e-9);
+    const float dt = (float)h, inv_dt = 1.0f / dt;
+    const long n_drive = (long)std::ceil(duration / h - 1e-9);
+    const long n_settle = (long)std::ceil(settle / h - 1e-9);
     const long n_total = n_drive + n_settle > 0 ? n_drive + n_settle : 1;
     long n_meas = (long)std::ceil(p.measure * (double)n_settle);
     if (n_meas < 1)
@@ -919,7 +936,7 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
             Ib += about(r->body[k]);
         const double Ia = about(r->joint[j]->GetBodyA());
         const double I = Ia * Ib / (Ia + Ib);
-        r->pd_scale[j] = 1.0 / (1.0 + (p.kd * p.dt + p.kp * p.dt * p.dt) / I);
+        r->pd_scale[j] = 1.0 / (1.0 + (p.kd * h + p.kp * h * h) / I);
     }
     const double *qt = r->qt.data();
     double max_force = 0.0;
@@ -947,7 +964,7 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
         for (size_t j = 0; j < nj; j++) {
             b2RevoluteJoint *J = r->joint[j];
             double goal = r->q0[j] + (qt[j] - r->q0[j]) * frac;
-            double rate = step < n_drive ? (qt[j] - r->q0[j]) / (n_drive * p.dt) : 0.0;
+            double rate = step < n_drive ? (qt[j] - r->q0[j]) / (n_drive * h) : 0.0;
             if (!torque_mode) {
                 double speed = rate + p.gain * (goal - J->GetJointAngle());
                 speed = speed > p.max_speed ? p.max_speed
@@ -977,7 +994,7 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
         if (step == meas_from)
             for (size_t i = 0; i < nb; i++)
                 r->com0[i] = r->body[i]->GetWorldCenter();
-        r->world->Step(dt, p.vel_iters, p.pos_iters);
+        r->world->Step(dt, vel_iters, pos_iters);
         if (!torque_mode)
             for (size_t j = 0; j < nj; j++) {
                 const double lim = s.joints[j].max_torque;
@@ -1007,10 +1024,10 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
         }
     }
     out.max_grasp_force = max_force;
-    out.sim_time = (double)n_total * p.dt;
+    out.sim_time = (double)n_total * h;
     out.fails = 0;
     out.grasp_drift = out.settle_motion = out.place_error = out.angle_error = 0.0;
-    out.saturated_time = (double)sat_max * p.dt;
+    out.saturated_time = (double)sat_max * h;
 
     for (size_t i = 0; i < nb; i++) {
         const b2Vec2 &c = r->body[i]->GetWorldCenter();
