@@ -538,6 +538,76 @@ static void test_bfs_plans_held(void **state)
     plan_held(MODIFIED, MODIFIED_BFS);
 }
 
+/* Replay s[0..n) on W, the reasons into out. */
+static void replay_detail(world *W, const libra_state *s, size_t n, am_dynamic_state *out)
+{
+    const void *states[8];
+    assert_true(n <= 8);
+    for (size_t i = 0; i < n; i++)
+        states[i] = &s[i];
+    am_error err = {0};
+    assert_int_equal(libra_dynamic_replay_detail(&W->w, states, n, NULL, out, &err), AM_OK);
+}
+
+#define MARGIN 1.05 /* the actuators' limit, over the plan's largest quasi-static peak */
+#define FAST 20.0   /* rad/s, the fast swing's pace (the default: LIBRA_DYN_RATE) */
+
+/* A plan that is statically feasible but dynamically marginal: leg 3 lets go
+ * of peg 2 and takes it again, the actuators limited to MARGIN times the
+ * largest quasi-static peak along it (a stance near saturation), the leg
+ * swung at FAST rad/s. Held at the default pace; the fast swing is not,
+ * and the verdict says it saturated. */
+static void test_marginal_plan(void **state)
+{
+    (void)state;
+    world *W = world_open(LIBRA_DYN_FEEDFORWARD);
+    libra_state s[3] = {stance(W, 0, 7, 0, (const int[3]){7, 8, 2}),
+                        stance(W, 0, 7, 0, (const int[3]){7, 8, 0}),
+                        stance(W, 0, 7, 0, (const int[3]){7, 8, 2})};
+    /* The largest quasi-static peak along the plan: its states and the
+     * swing between them (the body still, leg 3's joints moving linearly
+     * between its angles, legs 1 and 2 on their pegs). */
+    double peak = 0;
+    for (int i = 0; i < 3; i++)
+        peak = fmax(peak, quasi_static(W, &s[i]).peak_torque);
+    for (int k = 0; k <= 64; k++) {
+        libra_state mid = s[1];
+        for (int j = 0; j < LIBRA_N_JOINTS; j++)
+            mid.q[2][j] = s[0].q[2][j] + k / 64.0 * libra_wrap(s[1].q[2][j] - s[0].q[2][j]);
+        peak = fmax(peak, quasi_static(W, &mid).peak_torque);
+    }
+    world_close(W);
+    const double limit = MARGIN * peak;
+    print_message("marginal plan: largest quasi-static peak along it %.3f N*m, actuators limited "
+                  "to %.3f N*m\n",
+                  peak, limit);
+    am_dynamic_state out[3];
+    for (int fast = 0; fast < 2; fast++) {
+        W = world_open_with(LIBRA_DYN_FEEDFORWARD, limit, fast ? FAST : 0);
+        for (int i = 0; i < 3; i++) /* statically feasible under the lowered limit */
+            assert_true(quasi_static(W, &s[i]).peak_torque < limit);
+        replay_detail(W, s, 3, out);
+        size_t lost = 0;
+        for (int i = 0; i < 3; i++) {
+            print_message("  %s swing, state %d: dynamic peak %.3f N*m, held %d, fails %u, "
+                          "saturated %.3f s, angle error %.2f deg\n",
+                          fast ? "fast" : "default", i, out[i].peak, out[i].held, out[i].fails,
+                          out[i].saturated_time, out[i].angle_error / DEG);
+            lost += !out[i].held;
+        }
+        if (!fast) {
+            assert_int_equal(lost, 0);
+        } else {
+            assert_int_equal(out[0].held, 1); /* the start is the same stance */
+            assert_true(lost > 0);
+            for (int i = 0; i < 3; i++)
+                if (!out[i].held)
+                    assert_true(out[i].fails & AM_SIM_FAIL_SATURATE);
+        }
+        world_close(W);
+    }
+}
+
 /* amplan --replay --dynamic end to end: exit 0 and the table. */
 static void test_command(void **state)
 {
@@ -579,6 +649,7 @@ int main(void)
         cmocka_unit_test(test_ladder_plan_velocity),
         cmocka_unit_test(test_default_plan_held),
         cmocka_unit_test(test_bfs_plans_held),
+        cmocka_unit_test(test_marginal_plan),
         cmocka_unit_test(test_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
