@@ -96,7 +96,7 @@ const am_param_spec box2d_param_specs[P_COUNT] = {
      * theirs (above), so their numbers stay the first round's. */
     {"torque_time_step", AM_PARAM_REAL, 1.0 / 240.0, nullptr, 1e-4, 0.05, "s",
      "torque drive: fixed Box2D time step"},
-    {"torque_velocity_iterations", AM_PARAM_INT, 20, nullptr, 1, 500, "",
+    {"torque_velocity_iterations", AM_PARAM_INT, 10, nullptr, 1, 500, "",
      "torque drive: Box2D velocity solver iterations per step"},
     {"torque_position_iterations", AM_PARAM_INT, 5, nullptr, 1, 200, "",
      "torque drive: Box2D position solver iterations per step"},

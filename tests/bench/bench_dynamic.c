@@ -4,7 +4,10 @@
  * simulated time. Median and spread over repeats. Prints a line; with a third
  * argument writes the figures as JSON. Timing only, never a test.
  *
- *   bench_dynamic TASK PLAN [JSON]
+ *   bench_dynamic TASK PLAN [JSON [PLUGIN.NAME=VALUE ...]]
+ *
+ * The settings after JSON are --param's (JSON "-": none written), e.g.
+ * libra.feedforward=0 for the velocity motors, to profile each setting.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -20,13 +23,15 @@
 int main(int argc, char **argv)
 {
     if (argc < 3) {
-        fprintf(stderr, "usage: bench_dynamic TASK PLAN [JSON]\n");
+        fprintf(stderr, "usage: bench_dynamic TASK PLAN [JSON [PLUGIN.NAME=VALUE ...]]\n");
         return 2;
     }
     am_options o;
     memset(&o, 0, sizeof o);
     o.task = argv[1];
     o.quiet = 1;
+    for (int a = 4; a < argc && o.n_params < AM_CLI_MAX_PARAMS; a++)
+        o.params[o.n_params++] = argv[a];
     am_session s;
     am_error err = {0};
     char buf[2048];
@@ -78,7 +83,7 @@ int main(int argc, char **argv)
            sw.median, sr.median, sr.min, sr.max);
 
     bench_json j;
-    if (!bench_json_open(&j, argc > 3 ? argv[3] : NULL)) {
+    if (!bench_json_open(&j, argc > 3 && strcmp(argv[3], "-") != 0 ? argv[3] : NULL)) {
         fprintf(stderr, "bench: cannot write %s\n", argv[3]);
         return 2;
     }
