@@ -113,6 +113,11 @@ static void test_older_minor_abi(void **state)
     assert_int_equal(p->header->abi_minor, 0);
     assert_true(p->header->size < sizeof(am_robot_def));
     am_plugin_release(p);
+    /* A 1.2 simulation, without 1.4's replay_drive_ff. */
+    assert_int_equal(am_loader_open(l, FIXTURES "/abi12_sim.so", AM_KIND_SIM, &p, &err), AM_OK);
+    assert_int_equal(p->header->abi_minor, 2);
+    assert_null(am_sim_drive_ff_of((const am_sim_def *)p->header));
+    am_plugin_release(p);
     am_loader_free(l);
 }
 
@@ -274,7 +279,7 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 5); /* toy, failing, fixplan, fixfit, older */
+    assert_int_equal(c.good - base.good, 6); /* toy, failing, fixplan, fixfit, older, oldsim */
     assert_int_equal(c.refused - base.refused, 5); /* the five broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);
