@@ -315,6 +315,64 @@ static void test_held_stances_velocity(void **state)
     held_stances(LIBRA_DYN_VELOCITY);
 }
 
+/* The torque drive applies the squeeze it is given: the symmetric two-leg
+ * stance held with the statics' torques plus a squeeze of z N between the
+ * feet (an equilibrium too) measures those torques, every joint within TOL
+ * of the commanded peak. (A compliant PD alone, started at the plan's
+ * poses, happens to pick nearly the statics' squeeze on such a stance; it
+ * cannot pick this one.) */
+static void test_commanded_squeeze(void **state)
+{
+    (void)state;
+    world *W = world_open(LIBRA_DYN_FEEDFORWARD);
+    libra_state s = stance(W, 0, 7, 0, (const int[3]){7, 8, 0});
+    libra_stance st = libra_stance_of(&s);
+    libra_statics qs = quasi_static(W, &s);
+    libra_leg_points pa, pb;
+    libra_fk(&W->model, 0, &st.body, st.q[0][0], st.q[0][1], &pa);
+    libra_fk(&W->model, 1, &st.body, st.q[1][0], st.q[1][1], &pb);
+    double u[2] = {pb.foot[0] - pa.foot[0], pb.foot[1] - pa.foot[1]}, len = hypot(u[0], u[1]);
+    am_pose poses[LIBRA_N_BODIES];
+    libra_geometry_poses(&W->model, &s.body, s.q, poses);
+    am_sim_grasp g[2];
+    for (int leg = 0; leg < 2; leg++) {
+        g[leg].body = LIBRA_LINK_ITEM(leg, 1);
+        g[leg].local[0] = W->model.link_length[1];
+        g[leg].local[1] = 0;
+        g[leg].at[0] = W->task.peg[s.peg[leg]].at[0];
+        g[leg].at[1] = W->task.peg[s.peg[leg]].at[1];
+    }
+    const am_sim_def *sim = W->w.sim;
+    for (double z = 0; z <= 10; z += 5) { /* N, pulling the feet together */
+        double f[6], t[LIBRA_N_LEGS][LIBRA_N_JOINTS], ff[NJ], meas[NJ], peak = 0;
+        memcpy(f, &qs.force[0][0], sizeof f);
+        f[0] += z * u[0] / len, f[1] += z * u[1] / len;
+        f[2] -= z * u[0] / len, f[3] -= z * u[1] / len;
+        libra_statics_torques(&W->model, &st, f, t);
+        memcpy(ff, &t[0][0], sizeof ff);
+        for (int j = 0; j < NJ; j++)
+            peak = fmax(peak, fabs(ff[j]));
+        void *rp = NULL;
+        am_error err = {0};
+        assert_int_equal(sim->replay_begin(W->sim_inst, poses, g, 2, &rp, &err), AM_OK);
+        am_sim_drive in = {&s.q[0][0], ff, ff, 0.1, -1};
+        am_sim_drive_out out;
+        memset(&out, 0, sizeof out);
+        out.torque = meas;
+        assert_int_equal(am_sim_drive_ff_of(sim)(rp, &in, &out, &err), AM_OK);
+        sim->replay_end(rp);
+        double worst = 0;
+        for (int j = 0; j < NJ; j++)
+            worst = fmax(worst, fabs(meas[j] - fabs(ff[j])));
+        print_message("squeeze %+.0f N: commanded peak %.3f N*m (statics' %.3f), largest joint "
+                      "difference %.4f N*m, fails %u\n",
+                      z, peak, qs.peak_torque, worst, out.fails);
+        assert_int_equal(out.fails, 0);
+        assert_true(worst <= TOL * peak);
+    }
+    world_close(W);
+}
+
 /* Replay a sequence of hand-built states; returns held[] of the last. */
 static int replay_held(world *W, const libra_state *s, size_t n, int *held)
 {
@@ -643,6 +701,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_held_stances),
+        cmocka_unit_test(test_commanded_squeeze),
         cmocka_unit_test(test_falls),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_held_stances_velocity),
