@@ -12,11 +12,12 @@
  * and AABBs go to scratch arrays owned by the instance (one thread per
  * instance, sim.h).
  *
- * Replay: a b2World holding the bodies (masses from the model), revolute
- * joints with limits and velocity motors driven by a P-law, and grasps as
- * motorless revolute joints to a static ground body. Every fixture has
- * maskBits 0, so the dynamic world has no contacts at all: only joints and
- * gravity (contacts are the quasi-static checks' business).
+ * Replay: a b2World holding the bodies (masses from the model, no fixtures:
+ * the dynamic world has no contacts at all, only joints and gravity; contacts
+ * are the quasi-static checks' business), revolute joints with limits, and
+ * grasps as motorless revolute joints to a static ground body. Two drives:
+ * velocity motors on a P-law (replay_drive), or commanded torques, a
+ * feedforward plus a PD term (replay_drive_ff, ABI 1.4).
  *
  * Everything crossing extern "C" is caught: no C++ exception leaves.
  */

@@ -49,16 +49,17 @@ am_status libra_dynamic_replay_detail(const libra_dynamic_world *w, const void *
                                       am_dynamic_state *out, am_error *err);
 
 /* Replay states[0..n) (libra_state blocks; states[0] the start, each next
- * one the result of one module). Per module: a leg leaving a peg lets go,
- * every joint is driven to the next state's angles (a pinned leg following
- * the body by inverse kinematics, so the motors move the body), a leg
- * taking a peg grabs it at the end of its swing; then the state is held in
- * a fresh world started at the poses the motion reached (at the plan's
- * poses if the robot fell). For each state i, torque[i][2 leg + j] is the
- * largest |torque| of leg's joint j (0 hip, 1 knee) measured while holding
- * (N*m), and held[i] whether every grasp held and the robot stayed where
- * its joints put it, through the motion and the hold. Returns AM_OK, or the
- * simulation's error in err (naming the state). */
+ * one the result of one module). Per module: a leg leaving a peg lets go
+ * (with feedforward, unloaded first), every joint is driven to the next
+ * state's angles (a pinned leg following the body by inverse kinematics, so
+ * the joints move the body), a leg taking a peg grabs it at the end of its
+ * swing; then the state is held (with feedforward in the same world, with
+ * velocity motors in a fresh one at the poses reached; at the plan's poses
+ * if the robot fell). For each state i, torque[i][2 leg + j] is the largest
+ * |torque| of leg's joint j (0 hip, 1 knee) measured while holding (N*m),
+ * and held[i] whether it held through the motion and the hold (see
+ * libra_dynamic_replay_detail). Returns AM_OK, or the simulation's error in
+ * err (naming the state). */
 am_status libra_dynamic_replay_joints(const libra_dynamic_world *w, const void *const *states,
                                       size_t n, double (*torque)[LIBRA_DYN_N_JOINTS], int *held,
                                       am_error *err);
