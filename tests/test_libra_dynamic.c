@@ -694,6 +694,18 @@ static void test_command(void **state)
     assert_non_null(strstr(sum, " %, 0 states not held\n"));
     const char *end = strchr(sum + 1, '\n');
     print_message("%.*s\n", (int)(end - sum - 1), sum + 1);
+    /* The trace file records every state's dynamic figures. */
+    FILE *tf = fopen(out, "r");
+    assert_non_null(tf);
+    char line[1024];
+    size_t dyn = 0, held = 0;
+    while (fgets(line, sizeof line, tf)) {
+        dyn += strncmp(line, "    dynamic: {peak_torque: ", 27) == 0;
+        held += strstr(line, "    dynamic: ") && strstr(line, ", held: true, why: [], ");
+    }
+    fclose(tf);
+    assert_int_equal(dyn, 47);
+    assert_int_equal(held, 47);
     assert_int_equal(unlink(out), 0);
 }
 

@@ -102,6 +102,33 @@ static void state(FILE *f, const am_state_desc *d)
     fputc('\n', f);
 }
 
+/* State k's dynamic figures, if the replay measured them: angles in deg,
+ * as the file's units say. */
+static void dynamic_entry(FILE *f, const am_plan_meta *m, size_t k)
+{
+    if (!m->dynamic || k >= m->n_dynamic)
+        return;
+    static const char *const why[] = {"grasp", "unsettled", "place", "angle", "saturated"};
+    const am_dynamic_state *d = &m->dynamic[k];
+    fprintf(f, "    dynamic: {peak_torque: ");
+    num(f, d->peak);
+    fprintf(f, ", held: %s, why: [", d->held ? "true" : "false");
+    for (unsigned b = 0, n = 0; b < sizeof why / sizeof why[0]; b++)
+        if (d->fails >> b & 1u)
+            fprintf(f, "%s%s", n++ ? ", " : "", why[b]);
+    fprintf(f, "], grasp_drift: ");
+    num(f, d->grasp_drift);
+    fprintf(f, ", settle_motion: ");
+    num(f, d->settle_motion);
+    fprintf(f, ", place_error: ");
+    num(f, d->place_error);
+    fprintf(f, ", angle_error: ");
+    num(f, d->angle_error * 180.0 / M_PI);
+    fprintf(f, ", saturated_time: ");
+    num(f, d->saturated_time);
+    fprintf(f, "}\n");
+}
+
 static void write_body(FILE *f, const am_session *ses, const am_search *s,
                        const am_plan_meta *m, const am_trace *t)
 {
@@ -192,6 +219,7 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
 
     fprintf(f, "trace:\n  - step: 0\n    module: ~\n");
     state(f, &t->start);
+    dynamic_entry(f, m, 0);
     for (size_t i = 0; i < t->n; i++) {
         const am_trace_step *ts = &t->step[i];
         fprintf(f, "  - step: %zu\n    module: ", i + 1);
@@ -219,6 +247,7 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
         fprintf(f, "\n    stability: ");
         num(f, ts->step.stability);
         fprintf(f, "\n    stage: %zu\n", ts->stage);
+        dynamic_entry(f, m, i + 1);
     }
     fprintf(f, "# What measures the machine, not the plan: leave it out of comparisons.\n");
     fprintf(f, "run: {amplan: \"%s\", jobs: %u, wall_s: ", AM_VERSION, m->jobs);

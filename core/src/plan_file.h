@@ -28,6 +28,10 @@ typedef struct am_plan_meta {
     long peak_rss_kib;     /* the process's peak resident memory; 0: unknown */
     unsigned jobs;
     uint64_t steps, cached_steps;
+    /* --dynamic: state i's dynamic figures (n_dynamic of them, the trace's
+     * states in order), written with its trace entry; NULL: none. Borrowed. */
+    const am_dynamic_state *dynamic;
+    size_t n_dynamic;
 } am_plan_meta;
 
 /* Write the plan file for trace t to path, atomically (a temporary file in

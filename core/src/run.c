@@ -419,7 +419,8 @@ static const char *dynamic_why(const am_dynamic_state *d, char *buf, size_t cap)
 /* --dynamic: replay the trace's states in the robot's dynamic world and
  * print quasi-static and dynamic peak torques side by side, with why a
  * state did not hold where the robot says (ABI 1.4's dynamic_replay_detail). */
-static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f, am_error *err)
+static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f,
+                               am_dynamic_state **keep, am_error *err)
 {
     const am_robot_def *d = ses->robot_def;
     const int detail = d->header.size >= offsetof(am_robot_def, dynamic_replay_detail) +
@@ -445,9 +446,14 @@ static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f
                      d->header.name, derr.msg);
         goto out;
     }
-    for (size_t i = 0; detail && i < n; i++) {
-        peak[i] = ds[i].peak;
-        held[i] = ds[i].held;
+    for (size_t i = 0; i < n; i++) {
+        if (detail) {
+            peak[i] = ds[i].peak;
+            held[i] = ds[i].held;
+        } else { /* no reasons: the verdict alone */
+            ds[i].peak = peak[i];
+            ds[i].held = held[i];
+        }
     }
     fprintf(f, "\ndynamic replay (%s): peak joint torque per state, quasi-static vs dynamic\n",
             ses->sim_plugin ? ses->sim_plugin->header->name : "simulation");
@@ -476,6 +482,8 @@ static am_status print_dynamic(const am_session *ses, const am_trace *t, FILE *f
                 "not held because: grasp %zu, unsettled %zu, place %zu, angle %zu, saturated %zu "
                 "(a state may have several reasons)\n",
                 by[0], by[1], by[2], by[3], by[4]);
+    *keep = ds; /* the trace file records them */
+    ds = NULL;
 out:
     free(states);
     free(ds);
@@ -498,6 +506,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_search *s = NULL;
     am_trace t = {0};
     am_broadcast *bc = NULL;
+    am_dynamic_state *dyn = NULL;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
         (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
         goto out;
@@ -511,7 +520,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if (t.n < in.n && !t.failed)
         fprintf(f, "the goal is reached at step %zu; the plan's %zu later modules are not run\n",
                 t.n, in.n - t.n);
-    if (o->dynamic && (st = print_dynamic(ses, &t, f, err)) != AM_OK)
+    if (o->dynamic && (st = print_dynamic(ses, &t, f, &dyn, err)) != AM_OK)
         goto out;
     fflush(f);
     if ((bc = open_broadcast(o, "replaying")) != NULL) {
@@ -527,6 +536,8 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     meta.wall_s = am_search_elapsed(s);
     meta.jobs = 1;
     meta.steps = am_search_steps(s);
+    meta.dynamic = dyn;
+    meta.n_dynamic = dyn ? t.n_states : 0;
     if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
         goto out;
     fprintf(f, "trace file: %s\n", path);
@@ -537,6 +548,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
         am_fail(err, AM_NO_PLAN, "the replayed plan does not reach the goal");
 out:
     close_broadcast(bc);
+    free(dyn);
     am_trace_free(&t);
     am_search_free(s);
     am_plan_in_free(&in);
