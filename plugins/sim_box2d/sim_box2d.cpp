@@ -898,6 +898,10 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
             r->joint[j]->SetMaxMotorTorque(torque_mode ? (float)std::fmin(p.friction,
                                                                            s.joints[j].max_torque)
                                                        : (float)s.joints[j].max_torque);
+        for (b2Body *B : r->body) { /* the velocity motors had no damping */
+            B->SetLinearDamping(0.0f);
+            B->SetAngularDamping(0.0f);
+        }
         r->motors = !torque_mode;
     }
     const float dt = (float)h, inv_dt = 1.0f / dt;
@@ -919,12 +923,13 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
         out.torque[j] = 0.0;
     }
     /* The PD term is explicit (computed before the step), so a stiff or
-     * well-damped one would make light links ring. Backward Euler on the
-     * joint's relative inertia I scales it by 1 / (1 + (kd dt + kp dt^2) / I),
-     * stable for any gains; I is the least the joint can meet, the bodies
-     * beyond it against body_a alone, both about the anchor
-     * (1/I = 1/I_beyond + 1/I_a). Anything more held (a closed loop) only
-     * makes the gain lower than it could be. */
+     * well-damped one makes light links ring. Backward Euler on the joint's
+     * relative inertia I scales it by 1 / (1 + (kd dt + kp dt^2) / I), which
+     * would make one joint stable at any gains; I is the least the joint can
+     * meet, the bodies beyond it against body_a alone, both about the anchor
+     * (1/I = 1/I_beyond + 1/I_a). Joints coupled through a closed loop still
+     * ring at higher damping: hence the gentle pd_damping and the implicit
+     * dampers below. */
     for (size_t j = 0; torque_mode && j < nj; j++) {
         const b2Vec2 a = r->joint[j]->GetAnchorB();
         auto about = [&](const b2Body *B) {
