@@ -62,7 +62,8 @@ LCM_LIBS = $(shell pkg-config --libs lcm)
 
 CFLAGS_ALL = -std=c17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
 CXXFLAGS_ALL = -std=c++17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
-PLUGIN_FLAGS = -fvisibility=hidden
+# plugins/shared/: header-only helpers several plugins include (they link nothing shared).
+PLUGIN_FLAGS = -fvisibility=hidden -Iplugins/shared
 PLUGIN_LDFLAGS = -shared $(SANFLAGS) -Wl,--version-script=$(ROOT)/core/plugin.map
 # -z defs proves a plugin links against nothing of the core; sanitizer builds
 # leave the sanitizer runtime undefined in shared objects, so only release.

@@ -2,6 +2,7 @@
 #include "search_internal.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -140,11 +141,13 @@ static am_status api_start(am_search *s, void *state, am_error *err)
     return AM_OK;
 }
 
-static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,
-                          int *goal, am_error *err)
+/* A step and the largest peak torque of the states it passed through. */
+static am_status api_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
+                               int *ok, int *goal, double *peak, am_error *err)
 {
     *ok = 0;
     *goal = 0;
+    *peak = 0;
     if (slot >= s->n_slots)
         return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu", slot,
                        s->n_slots);
@@ -160,10 +163,33 @@ static am_status api_step(am_search *s, const void *state, uint32_t slot, void *
         *am_search_stage_of(s, next) = acc.stage;
         *ok = 1;
         *goal = acc.stage >= s->n_stages;
+        *peak = acc.peak;
     } else {
         memcpy(next, state, s->state_size);
     }
     return st;
+}
+
+static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,
+                          int *goal, am_error *err)
+{
+    double peak;
+    return api_step_peak(s, state, slot, next, ok, goal, &peak, err);
+}
+
+/* The robot's bound in inventory modules, in search modules: a macro
+ * covers at most longest_macro of them. */
+static double api_heuristic(am_search *s, const void *state)
+{
+    uint32_t stage = *am_search_stage_of(s, (void *)state);
+    if (stage >= s->n_stages || !s->heuristic)
+        return 0;
+    double h = s->heuristic(s->robot[0], state, stage);
+    if (!(h > 0)) /* also NaN: 0 is always a lower bound */
+        return 0;
+    if (s->longest_macro > 1)
+        h = ceil(h / (double)s->longest_macro - 1e-9);
+    return h;
 }
 
 static void api_key(am_search *s, const void *state, void *key)
@@ -286,6 +312,7 @@ static const am_search_api table = {
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
+    api_heuristic,         api_step_peak,
 };
 
 const am_search_api *am_search_table(void) { return &table; }
@@ -320,6 +347,10 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
     s->state_size = (s->robot_size + 3) / 4 * 4 + sizeof(uint32_t);
     s->key_size = s->def->key_size(ses->robot) + sizeof(uint32_t);
     s->n_stages = s->def->n_stages(ses->robot);
+    /* ABI 1.3's hook; a shorter (older) descriptor ends before it. */
+    if (s->def->header.size >= offsetof(am_robot_def, heuristic) + sizeof s->def->heuristic)
+        s->heuristic = s->def->heuristic;
+    s->longest_macro = 1;
 
     s->robot = calloc(s->jobs, sizeof *s->robot);
     s->slot_module = calloc(ses->n_modules + 1, sizeof *s->slot_module);
@@ -351,8 +382,11 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
         int ok = m->n > 0 && m->n <= AM_MACRO_MAX_LENGTH;
         for (size_t k = 0; k < m->n && ok; k++)
             ok = m->module[k] < ses->n_modules && ses->keep[m->module[k]];
-        if (ok)
+        if (ok) {
             s->slot_macro[s->n_slots++ - s->n_primitive] = m;
+            if (m->n > s->longest_macro)
+                s->longest_macro = m->n;
+        }
         else if (n_dropped)
             (*n_dropped)++;
     }

@@ -32,6 +32,10 @@ struct am_search {
     size_t state_size;    /* search state: robot state, then uint32 stage */
     size_t key_size;
     size_t n_stages;
+    /* The robot's heuristic hook (ABI 1.3), or NULL; the longest macro's
+     * inventory modules (1 without macros), which scales it. */
+    double (*heuristic)(void *inst, const void *state, size_t stage);
+    size_t longest_macro;
 
     /* Search slots: primitives (kept inventory modules), then macros. */
     size_t n_primitive, n_slots;

@@ -14,14 +14,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "bfs_set.h"
+#include "key_set.h"
 
 enum { PARAM_MAX_STATES, PARAM_MAX_DEPTH, N_PARAMS };
 
 static const am_param_spec bfs_params[N_PARAMS] = {
-    {"max_states", AM_PARAM_INT, 2000000, NULL, 1, BFS_SET_MAX, "",
+    {"max_states", AM_PARAM_INT, 2000000, NULL, 1, KEY_SET_MAX, "",
      "distinct states the search may hold, the start included; running out is no proof"},
-    {"max_depth", AM_PARAM_INT, 0, NULL, 0, BFS_SET_MAX, "",
+    {"max_depth", AM_PARAM_INT, 0, NULL, 0, KEY_SET_MAX, "",
      "longest plan searched, in search modules (0: no bound)"},
 };
 
@@ -31,7 +31,7 @@ typedef struct bfs {
 } bfs;
 
 typedef struct bfs_node {
-    uint32_t parent; /* BFS_NONE for the start */
+    uint32_t parent; /* KEY_SET_NONE for the start */
     uint32_t module; /* the module that led here from parent */
 } bfs_node;
 
@@ -47,7 +47,7 @@ typedef struct bfs_run {
     const am_search_api *api;
     am_search *s;
     size_t state_size, key_size;
-    bfs_set set;
+    key_set set;
     bfs_node *node;
     size_t node_cap;
     bfs_level cur, next;
@@ -67,14 +67,14 @@ static am_status bfs_create(const am_host *host, const am_params *params, void *
     }
     const double ms = params->value[PARAM_MAX_STATES].num;
     const double md = params->value[PARAM_MAX_DEPTH].num;
-    if (!(ms >= 1 && ms <= BFS_SET_MAX && ms == (double)(size_t)ms)) {
+    if (!(ms >= 1 && ms <= KEY_SET_MAX && ms == (double)(size_t)ms)) {
         snprintf(err->msg, sizeof err->msg, "bfs: max_states must be an integer in [1, %u], got %g",
-                 (unsigned)BFS_SET_MAX, ms);
+                 (unsigned)KEY_SET_MAX, ms);
         return err->code = AM_ERR_INPUT;
     }
-    if (!(md >= 0 && md <= BFS_SET_MAX && md == (double)(size_t)md)) {
+    if (!(md >= 0 && md <= KEY_SET_MAX && md == (double)(size_t)md)) {
         snprintf(err->msg, sizeof err->msg, "bfs: max_depth must be an integer in [0, %u], got %g",
-                 (unsigned)BFS_SET_MAX, md);
+                 (unsigned)KEY_SET_MAX, md);
         return err->code = AM_ERR_INPUT;
     }
     bfs *b = calloc(1, sizeof *b);
@@ -124,7 +124,7 @@ static int bfs_node_reserve(bfs_run *r)
 
 static void bfs_run_free(bfs_run *r)
 {
-    bfs_set_free(&r->set);
+    key_set_free(&r->set);
     free(r->node);
     free(r->cur.state);
     free(r->next.state);
@@ -180,7 +180,7 @@ static am_status bfs_begin(bfs_run *r, am_error *err)
                  n_modules);
         return err->code = AM_ERR_INTERNAL;
     }
-    if (bfs_set_init(&r->set, r->key_size) != 0)
+    if (key_set_init(&r->set, r->key_size) != 0)
         return bfs_nomem(r, 0, err);
     r->key = malloc(r->key_size ? r->key_size : 1);
     r->admitted = malloc((n_modules ? n_modules : 1) * sizeof *r->admitted);
@@ -193,12 +193,12 @@ static am_status bfs_begin(bfs_run *r, am_error *err)
     r->cur.n = 1;
     api->key(r->s, r->cur.state, r->key);
     size_t slot;
-    if (bfs_set_reserve(&r->set) != 0)
+    if (key_set_reserve(&r->set) != 0)
         return bfs_nomem(r, 0, err);
-    (void)bfs_set_find(&r->set, r->key, &slot);
-    uint32_t i = bfs_set_put(&r->set, slot, r->key);
-    r->node[i].parent = BFS_NONE;
-    r->node[i].module = BFS_NONE;
+    (void)key_set_find(&r->set, r->key, &slot);
+    uint32_t i = key_set_put(&r->set, slot, r->key);
+    r->node[i].parent = KEY_SET_NONE;
+    r->node[i].module = KEY_SET_NONE;
     return AM_OK;
 }
 
@@ -280,10 +280,10 @@ static am_status bfs_search(const bfs *b, bfs_run *r, uint32_t *plan, size_t cap
                     return AM_OK;
                 }
                 api->key(s, next, r->key);
-                if (bfs_set_reserve(&r->set) != 0 || bfs_node_reserve(r) != 0)
+                if (key_set_reserve(&r->set) != 0 || bfs_node_reserve(r) != 0)
                     return bfs_nomem(r, depth + 1, err);
                 size_t slot;
-                if (bfs_set_find(&r->set, r->key, &slot) != BFS_NONE)
+                if (key_set_find(&r->set, r->key, &slot) != KEY_SET_NONE)
                     continue;
                 if (r->set.count >= b->max_states) {
                     snprintf(err->msg, sizeof err->msg,
@@ -293,7 +293,7 @@ static am_status bfs_search(const bfs *b, bfs_run *r, uint32_t *plan, size_t cap
                              (unsigned long long)b->max_states, depth + 1);
                     return bfs_no_plan(err);
                 }
-                uint32_t i = bfs_set_put(&r->set, slot, r->key);
+                uint32_t i = key_set_put(&r->set, slot, r->key);
                 r->node[i].parent = from;
                 r->node[i].module = m;
                 r->next.n++;

@@ -15,6 +15,7 @@
 
 #include "libra_dynamic.h"
 #include "libra_geometry.h"
+#include "libra_heuristic.h"
 #include "libra_kinematics.h"
 #include "libra_model.h"
 #include "libra_state.h"
@@ -49,6 +50,7 @@ typedef struct libra {
     const am_sim_def *sim;
     void *sim_inst;
     int swing_samples;
+    libra_heuristic heuristic;
     size_t n_modules;
     libra_module module[LIBRA_MAX_MODULES];
 } libra;
@@ -391,6 +393,8 @@ static int check_state(libra *r, const libra_state *n, am_step *step)
 
 /* ---- the robot ABI ---------------------------------------------------------------- */
 
+static void libra_reach(void *inst, am_robot_reach *out); /* below, with the filters' queries */
+
 static void libra_destroy(void *inst)
 {
     libra *r = inst;
@@ -431,6 +435,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
         if (r->task.joint_torque > 0 && r->task.joint_torque < r->model.actuator[j].torque_limit)
             r->model.actuator[j].torque_limit = r->task.joint_torque;
     build_inventory(r);
+    am_robot_reach reach;
+    libra_reach(r, &reach);
+    libra_heuristic_init(&r->heuristic, &r->task, &reach);
     libra_geometry_init(&r->geom, &r->model, &r->task);
     r->sim = host->sim->def;
     am_error serr = {0};
@@ -673,6 +680,12 @@ static am_status libra_draw(void *inst, const void *state, const am_draw_sink *s
     return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
 }
 
+/* The search heuristic lives in libra_heuristic.c. */
+static double libra_heuristic_hook(void *inst, const void *state, size_t stage)
+{
+    return libra_heuristic_of(&((const libra *)inst)->heuristic, state, stage);
+}
+
 static const am_robot_def libra_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
                      "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
@@ -697,6 +710,7 @@ static const am_robot_def libra_def = {
     libra_stage_target,
     libra_dynamic,
     libra_draw,
+    libra_heuristic_hook,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

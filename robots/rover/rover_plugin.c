@@ -788,6 +788,7 @@ static const am_robot_def rover_def = {
     rover_stage_target,
     NULL, /* no dynamic replay */
     rover_draw,
+    NULL, /* no search heuristic: astar searches it by uniform cost */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

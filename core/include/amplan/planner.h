@@ -108,6 +108,22 @@ typedef struct am_search_api {
      * gets its length. The blob comes from a file: the planner checks it
      * and fails with AM_ERR_INPUT if it does not fit this run. */
     const void *(*resume_blob)(am_search *s, size_t *size);
+
+    /* ---- ABI 1.3: informed search (a planner checks size before using
+     * them) ---- */
+    /* A lower bound on the search modules any plan needs from state to the
+     * goal: the robot's heuristic hook for the state's stage (it adds the
+     * later stages' legs), divided by the longest macro's length when
+     * --modules adds macros (a search module covers at most that many
+     * inventory modules), rounded up. 0 for a state at the goal and for a
+     * robot without the hook (uniform cost). */
+    double (*heuristic)(am_search *s, const void *state);
+    /* step(), and also *peak: the largest peak joint torque (N*m,
+     * am_step.peak_torque) of the states module passed through (every
+     * inventory module of a macro); 0 when !*ok. What a least-peak search
+     * needs, since a path's peak is the largest of its states'. */
+    am_status (*step_peak)(am_search *s, const void *state, uint32_t module, void *next,
+                           int *ok, int *goal, double *peak, am_error *err);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */

@@ -182,6 +182,19 @@ typedef struct am_robot_def {
      * callbacks run before it returns. Fails (AM_ERR_PLUGIN) if the
      * simulation cannot draw. */
     am_status (*draw)(void *inst, const void *state, const am_draw_sink *sink);
+
+    /* ---- ABI 1.3: optional search heuristic (may be NULL; absent from a
+     * 1.0-1.2 descriptor, whose header.size ends before it; the core then
+     * uses 0) ---- */
+
+    /* A lower bound on the inventory modules any plan needs from state to
+     * reach stage, then every later stage in order (the sub-goals, then the
+     * goal): the stage's own leg and the remaining stages' legs. Informed
+     * searches (planner astar) rest on it: a value larger than the true
+     * remaining length makes their "shortest" and their bounds wrong, so
+     * return a bound that is never more (0 is always safe). A finite value
+     * >= 0, a function of the state and stage only; stage < n_stages(). */
+    double (*heuristic)(void *inst, const void *state, size_t stage);
 } am_robot_def;
 
 #ifdef __cplusplus
