@@ -17,6 +17,10 @@ TEST_DEPS_test_libra_dynamic := $(BUILD)/robots/libra/liblibra.a
 # --- plugins/planner_bfs ---
 TEST_DEPS_test_planner_bfs := $(BUILD)/plugins/planner_bfs/libplanner_bfs.a
 
+# --- plugins/planner_astar ---
+TEST_DEPS_test_planner_astar := $(BUILD)/plugins/planner_astar/libplanner_astar.a
+TEST_LIBS_test_planner_astar := -lm
+
 # --- plugins/planner_ga ---
 TEST_DEPS_test_planner_ga := $(BUILD)/plugins/planner_ga/libplanner_ga.a
 TEST_LIBS_test_planner_ga := -lm

@@ -273,10 +273,16 @@ static am_status run_begin(astar_run *r, am_error *err)
 }
 
 /* The plan to node i followed by module last (KEY_SET_NONE: none) into out;
- * returns its length. */
+ * returns its length. The parents' chain, not g, gives the length: a
+ * parent whose cost fell after its child was made leaves the child's g
+ * stale until the parent is expanded again, and the chain is then shorter.
+ * (The chain has no cycle: a parent's (peak, g) is always below its
+ * child's, and only ever falls.) */
 static size_t path_to(const astar_run *r, uint32_t i, uint32_t last, uint32_t *out)
 {
-    size_t len = r->node[i].g + (last != KEY_SET_NONE);
+    size_t len = last != KEY_SET_NONE;
+    for (uint32_t j = i; r->node[j].parent != KEY_SET_NONE; j = r->node[j].parent)
+        len++;
     size_t k = len;
     if (last != KEY_SET_NONE)
         out[--k] = last;
@@ -356,7 +362,8 @@ static am_status new_plan(astar_run *r, uint32_t from, uint32_t m, uint32_t len,
     r->have_plan = 1;
     r->plan_parent = from;
     r->plan_module = m;
-    r->plan_length = len;
+    r->plan_length = (uint32_t)path_to(r, from, m, r->path); /* <= len: see path_to */
+    len = r->plan_length;
     r->plan_peak = pk;
     char b[128];
     if (r->bottleneck)
@@ -466,6 +473,13 @@ static am_status expand(astar_run *r, uint32_t i, int bottleneck, search_end *en
     return AM_OK;
 }
 
+/* The best plan's chain may have shortened since it was found. */
+static void refresh_plan(astar_run *r)
+{
+    if (r->have_plan && r->plan_parent != KEY_SET_NONE)
+        r->plan_length = (uint32_t)path_to(r, r->plan_parent, r->plan_module, r->path);
+}
+
 /* Expand until the open list cannot beat the best plan. */
 static am_status improve(astar_run *r, int bottleneck, search_end *end, am_error *err)
 {
@@ -573,6 +587,7 @@ static am_status anytime(astar_run *r, search_end *end, char *msg, size_t size, 
         am_status st = improve(r, 0, end, err);
         if (st != AM_OK)
             return st;
+        refresh_plan(r);
         if (*end != SEARCH_DONE || !r->have_plan)
             break;
         if (r->w <= 1) {
@@ -637,6 +652,7 @@ static am_status search(const astar *a, astar_run *r, uint32_t *plan, size_t *le
         return nomem(r, err);
     if ((st = improve(r, 1, &end, err)) != AM_OK)
         return st;
+    refresh_plan(r);
     if (!r->have_plan)
         return no_plan(r, end, err);
     const double least = r->plan_peak;
@@ -681,6 +697,7 @@ static am_status search(const astar *a, astar_run *r, uint32_t *plan, size_t *le
     for (;;) {
         if ((st = improve(r, 0, &end, err)) != AM_OK)
             return st;
+        refresh_plan(r);
         if (end != SEARCH_DONE || r->w <= 1 || !a->anytime)
             break;
         r->w = r->w - a->weight_step > 1 ? r->w - a->weight_step : 1;
