@@ -141,9 +141,13 @@ static void test_robot_mismatch_and_missing(void **state)
     assert_string_equal(r.err, "amplan: " TASKS "toy_good.yaml:3:8: the task is for robot 'toy', "
                                "but -r gives robot 'libra'\n");
     assert_int_equal(RUN("-t", TASKS "unknown_robot.yaml"), 3);
-    char want[256];
-    snprintf(want, sizeof want, "amplan: no robot plugin named 'walker9' (found: older, failing, toy");
+    /* The fixture robots, in the folder's order (which the file system
+     * chooses). */
+    const char want[] = "amplan: no robot plugin named 'walker9' (found: ";
     assert_memory_equal(r.err, want, strlen(want));
+    const char *names[] = {" older,", " older12,", " failing,", " toy,"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        assert_non_null(strstr(r.err, names[i]));
 }
 
 static void test_refused_plugins_by_path(void **state)

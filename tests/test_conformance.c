@@ -9,7 +9,8 @@
  *   unknown name) is refused and changes nothing;
  * - create/destroy twice (two instances side by side), destroy(NULL);
  * - repeatable results: two instances given the same inputs give the same
- *   outputs, byte for byte (robots: every module from the start and a walk;
+ *   outputs, byte for byte (robots: every module from the start and a walk,
+ *   and the optional search heuristic, finite and >= 0, at every stage;
  *   simulation: overlaps and distances; filters: task and configuration
  *   verdicts; fitness: scores; planners: the plan file of two runs).
  *
@@ -279,6 +280,14 @@ static void same_views(const am_robot_def *d, void *a, void *b, const void *stat
         d->progress(b, state, st, &pb);
         assert_memory_equal(&pa, &pb, sizeof pa);
         assert_true(pa.body >= 0 && pa.limbs >= 0);
+        /* ABI 1.3's heuristic, where the descriptor has one: a finite
+         * bound >= 0, the same from both instances. */
+        if (d->header.size >= offsetof(am_robot_def, heuristic) + sizeof d->heuristic &&
+            d->heuristic) {
+            double ha = d->heuristic(a, state, st), hb = d->heuristic(b, state, st);
+            assert_true(ha == hb);
+            assert_true(isfinite(ha) && ha >= 0);
+        }
     }
     static am_state_desc da, db;
     memset(&da, 0, sizeof da);

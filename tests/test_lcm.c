@@ -5,7 +5,8 @@
  * say what stdout says); the rate limit holds; --replay publishes each
  * state in order; a URL LCM cannot use costs one warning and changes
  * nothing else; in process over memq://, the broadcaster publishes a plan
- * only when the best improves and holds back progress beyond the rate. */
+ * only when the best improves and holds back progress beyond the rate, and
+ * the astar planner's anytime plans arrive in order, each shorter. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -556,6 +557,65 @@ static void test_memq_rate_holds_back_progress(void **state)
     got_free(&g);
 }
 
+/* The astar planner in process on the modified ladder: its anytime plans
+ * reach T_PLAN in the order found, each reaching the goal and shorter than
+ * the one before, the last being the plan it returns. */
+static void test_memq_astar_plans_in_order(void **state)
+{
+    (void)state;
+    got g;
+    memset(&g, 0, sizeof g);
+    am_session ses;
+    memset(&ses, 0, sizeof ses);
+    am_options o;
+    memset(&o, 0, sizeof o);
+    o.task = "tasks/modified_ladder.yaml";
+    o.planner = "astar";
+    o.quiet = 1;
+    am_error err = {0};
+    assert_int_equal(am_session_open(&ses, &o, &err), AM_OK);
+    assert_int_equal(am_session_planner(&ses, &o, &err), AM_OK);
+    am_broadcast *b = NULL;
+    assert_int_equal(am_broadcast_open("memq://", "T_", 0, &b, &err), AM_OK);
+    lcm_t *l = am_broadcast_lcm(b);
+    amplan_plan_t_subscription_t *spl = amplan_plan_t_subscribe(l, "T_PLAN", on_plan, &g);
+    am_search_config cfg = {0};
+    cfg.jobs = 1;
+    cfg.seed = 1;
+    cfg.on_report = am_broadcast_report;
+    cfg.on_report_ctx = b;
+    am_search *s = NULL;
+    assert_int_equal(am_search_new(&ses, &cfg, &s, NULL, &err), AM_OK);
+    am_broadcast_bind(b, &ses, s, "astar");
+
+    const am_planner_def *pd = (const am_planner_def *)ses.planner_plugin->header;
+    am_params pp = am_plugin_params(ses.planner_plugin);
+    void *planner = NULL;
+    assert_int_equal(pd->create(NULL, &pp, &planner, &err), AM_OK);
+    static uint32_t plan[4096];
+    size_t len = 0;
+    assert_int_equal(pd->run(planner, am_search_table(), s, plan, 4096, &len, &err), AM_OK);
+    pd->destroy(planner);
+    while (lcm_handle_timeout(l, 0) > 0)
+        ;
+    assert_null(am_broadcast_failure(b));
+    assert_true(g.n_plan >= 2); /* w = 3's plan, then shorter ones */
+    for (size_t i = 0; i < g.n_plan; i++) {
+        assert_true(g.plan[i]->reached);
+        if (i)
+            assert_true(g.plan[i]->n_modules < g.plan[i - 1]->n_modules);
+    }
+    const amplan_plan_t *last = g.plan[g.n_plan - 1];
+    assert_int_equal(last->n_modules, (int32_t)len);
+    for (size_t i = 0; i < len; i++)
+        assert_string_equal(last->module[i], ses.modules[am_search_slot_module(s, plan[i])].id);
+    amplan_plan_t_unsubscribe(l, spl);
+    got_free(&g);
+    am_search_free(s);
+    am_broadcast_free(b);
+    am_session_close(&ses);
+}
+
 static void test_bad_urls_refused_in_process(void **state)
 {
     (void)state;
@@ -582,6 +642,7 @@ int main(void)
         cmocka_unit_test(test_bad_url_warns_once),
         cmocka_unit_test(test_memq_every_report_without_limit),
         cmocka_unit_test(test_memq_rate_holds_back_progress),
+        cmocka_unit_test(test_memq_astar_plans_in_order),
         cmocka_unit_test(test_bad_urls_refused_in_process),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

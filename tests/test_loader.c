@@ -274,7 +274,7 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 5); /* toy, failing, fixplan, fixfit, older */
+    assert_int_equal(c.good - base.good, 6); /* toy, failing, fixplan, fixfit, older, older12 */
     assert_int_equal(c.refused - base.refused, 5); /* the five broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);
