@@ -6,7 +6,9 @@
  *   exceeds it; h is not trivially 0;
  * - a robot built for ABI 1.2 (no hook in its descriptor, a wrong one in
  *   the bytes after it) is searched with h = 0;
- * - on the ladder, astar at w = 1 plans as short as bfs. */
+ * - on the ladder, astar at w = 1 plans as short as bfs;
+ * - the taller ladders' task (130 pegs) loads: pegs past 90 are grabbed by
+ *   modules Np<id>, which no N91..N99 can be, and every id is unique. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -201,6 +203,32 @@ static void test_ladder_as_short_as_bfs(void **state)
     assert_int_equal(astar, bfs);
 }
 
+static void test_tall_ladder_module_ids(void **state)
+{
+    (void)state;
+    am_session ses;
+    am_test_open_session(&ses, AM_SRC_DIR "/tasks/ladder_k8.yaml", 0);
+    size_t n = ses.n_modules, found = 0;
+    assert_int_equal(n, 21 + 3 * 130);
+    for (size_t i = 0; i < n; i++) {
+        const am_module_info *m = &ses.modules[i];
+        for (size_t j = 0; j < i; j++)
+            assert_string_not_equal(m->id, ses.modules[j].id);
+        if (strcmp(m->id, "190") == 0) {
+            assert_string_equal(m->name, "leg 1 grab peg 90");
+            found++;
+        } else if (strcmp(m->id, "191") == 0) {
+            assert_string_equal(m->name, "leg 1 grab nearest open peg");
+            found++;
+        } else if (strcmp(m->id, "3p130") == 0) {
+            assert_string_equal(m->name, "leg 3 grab peg 130");
+            found++;
+        }
+    }
+    assert_int_equal(found, 3);
+    am_session_close(&ses);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +236,7 @@ int main(void)
         cmocka_unit_test(test_libra_admissible_subgoal),
         cmocka_unit_test(test_abi12_robot_gets_zero),
         cmocka_unit_test(test_ladder_as_short_as_bfs),
+        cmocka_unit_test(test_tall_ladder_module_ids),
     };
     return cmocka_run_group_tests_name("astar_libra", tests, NULL, NULL);
 }

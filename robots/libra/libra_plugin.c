@@ -31,7 +31,7 @@ typedef enum libra_module_kind {
     LIBRA_RELEASE,       /* N00 */
     LIBRA_GRAB_NEAREST,  /* N91..N93: arg = 0, 1, 2 (k-th nearest) */
     LIBRA_GRAB_RANDOM,   /* N99 */
-    LIBRA_GRAB_PEG       /* NXX: arg = peg index */
+    LIBRA_GRAB_PEG       /* NXX, Np<id> past peg 90 (libra_task.h): arg = peg index */
 } libra_module_kind;
 
 typedef struct libra_module {
@@ -112,7 +112,11 @@ static void build_inventory(libra *r)
     }
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
         for (size_t p = 0; p < r->task.n_pegs; p++) {
-            snprintf(id, sizeof id, "%d%02d", leg + 1, r->task.peg[p].id);
+            const int pid = r->task.peg[p].id;
+            if (pid <= LIBRA_PEG_ID_SHORT)
+                snprintf(id, sizeof id, "%d%02d", leg + 1, pid);
+            else /* cannot read as N91..N99 (libra_task.h) */
+                snprintf(id, sizeof id, "%dp%d", leg + 1, pid);
             snprintf(name, sizeof name, "leg %d grab peg %d", leg + 1, r->task.peg[p].id);
             add_module(r, LIBRA_GRAB_PEG, leg, (int)p, id, name);
         }

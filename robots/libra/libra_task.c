@@ -53,7 +53,7 @@ static am_status read_world(const am_tree *t, const am_node *world, libra_task *
     if (t->type(pegs) != AM_NODE_SEQ)
         return t->fail(pegs ? pegs : world, err, "'world.pegs' must be a sequence of pegs");
     if (t->length(pegs) > LIBRA_MAX_PEGS)
-        return t->fail(pegs, err, "at most %d pegs (ids 1..90)", LIBRA_MAX_PEGS);
+        return t->fail(pegs, err, "at most %d pegs (ids 1..%d)", LIBRA_MAX_PEGS, LIBRA_MAX_PEGS);
     const am_node *id_node[LIBRA_MAX_PEGS];
     for (size_t i = 0; i < t->length(pegs); i++) {
         const am_node *p = t->item(pegs, i);

@@ -9,11 +9,16 @@
 
 #include "libra_model.h"
 
-#define LIBRA_MAX_PEGS 90 /* peg ids are 01..90 (module ids NXX) */
+/* Pegs a task may have, and the largest peg id. Leg N's grab of peg XX is
+ * module NXX for ids up to LIBRA_PEG_ID_SHORT (01..90; N91..N93 and N99 are
+ * the grabs whose peg the robot picks); past it, Np<id> ("1p91", "3p140"),
+ * which no three-digit id can be. */
+#define LIBRA_MAX_PEGS 999
+#define LIBRA_PEG_ID_SHORT 90
 #define LIBRA_MAX_STAGES 32
 
 typedef struct libra_peg {
-    int id;        /* 1..90 */
+    int id;        /* 1..LIBRA_MAX_PEGS */
     double at[2];  /* m, world */
 } libra_peg;
 

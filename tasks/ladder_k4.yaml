@@ -1,0 +1,86 @@
+# tasks/ladder.yaml made 4 times taller, written by tests/bench/tall_ladder.sh 4:
+# 33 rows of two pegs, the goal 96 in above the start.
+task: ladder_k4
+description: Climb a two-column ladder of pegs 4 times as tall
+robot: libra
+units: {length: in, angle: deg, torque: oz-in}
+world:
+  pegs:
+    - {id: 1, at: [-10, 0]}
+    - {id: 2, at: [10, 0]}
+    - {id: 3, at: [-10, 6]}
+    - {id: 4, at: [10, 6]}
+    - {id: 5, at: [-10, 12]}
+    - {id: 6, at: [10, 12]}
+    - {id: 7, at: [-10, 18]}
+    - {id: 8, at: [10, 18]}
+    - {id: 9, at: [-10, 24]}
+    - {id: 10, at: [10, 24]}
+    - {id: 11, at: [-10, 30]}
+    - {id: 12, at: [10, 30]}
+    - {id: 13, at: [-10, 36]}
+    - {id: 14, at: [10, 36]}
+    - {id: 15, at: [-10, 42]}
+    - {id: 16, at: [10, 42]}
+    - {id: 17, at: [-10, 48]}
+    - {id: 18, at: [10, 48]}
+    - {id: 19, at: [-10, 54]}
+    - {id: 20, at: [10, 54]}
+    - {id: 21, at: [-10, 60]}
+    - {id: 22, at: [10, 60]}
+    - {id: 23, at: [-10, 66]}
+    - {id: 24, at: [10, 66]}
+    - {id: 25, at: [-10, 72]}
+    - {id: 26, at: [10, 72]}
+    - {id: 27, at: [-10, 78]}
+    - {id: 28, at: [10, 78]}
+    - {id: 29, at: [-10, 84]}
+    - {id: 30, at: [10, 84]}
+    - {id: 31, at: [-10, 90]}
+    - {id: 32, at: [10, 90]}
+    - {id: 33, at: [-10, 96]}
+    - {id: 34, at: [10, 96]}
+    - {id: 35, at: [-10, 102]}
+    - {id: 36, at: [10, 102]}
+    - {id: 37, at: [-10, 108]}
+    - {id: 38, at: [10, 108]}
+    - {id: 39, at: [-10, 114]}
+    - {id: 40, at: [10, 114]}
+    - {id: 41, at: [-10, 120]}
+    - {id: 42, at: [10, 120]}
+    - {id: 43, at: [-10, 126]}
+    - {id: 44, at: [10, 126]}
+    - {id: 45, at: [-10, 132]}
+    - {id: 46, at: [10, 132]}
+    - {id: 47, at: [-10, 138]}
+    - {id: 48, at: [10, 138]}
+    - {id: 49, at: [-10, 144]}
+    - {id: 50, at: [10, 144]}
+    - {id: 51, at: [-10, 150]}
+    - {id: 52, at: [10, 150]}
+    - {id: 53, at: [-10, 156]}
+    - {id: 54, at: [10, 156]}
+    - {id: 55, at: [-10, 162]}
+    - {id: 56, at: [10, 162]}
+    - {id: 57, at: [-10, 168]}
+    - {id: 58, at: [10, 168]}
+    - {id: 59, at: [-10, 174]}
+    - {id: 60, at: [10, 174]}
+    - {id: 61, at: [-10, 180]}
+    - {id: 62, at: [10, 180]}
+    - {id: 63, at: [-10, 186]}
+    - {id: 64, at: [10, 186]}
+    - {id: 65, at: [-10, 192]}
+    - {id: 66, at: [10, 192]}
+start:
+  body: {at: [0, 7], theta: 0}
+  legs: {1: 7, 2: 8, 3: 2}
+goal:
+  body: {at: [0, 103], tolerance: 1}
+inventory:
+  body_step: 1
+  rotate_step: 5
+limits:
+  joint_torque: 3000
+planner: {name: ga, seed: 1}
+fitness: {name: weighted}
