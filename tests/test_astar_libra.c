@@ -7,6 +7,7 @@
  * - a robot built for ABI 1.2 (no hook in its descriptor, a wrong one in
  *   the bytes after it) is searched with h = 0;
  * - on the ladder, astar at w = 1 plans as short as bfs;
+ * - the plan file (outside run:) is the same for --jobs 1 and 2;
  * - the taller ladders' task (130 pegs) loads: pegs past 90 are grabbed by
  *   modules Np<id>, which no N91..N99 can be, and every id is unique. */
 #include <stdarg.h>
@@ -203,6 +204,31 @@ static void test_ladder_as_short_as_bfs(void **state)
     assert_int_equal(astar, bfs);
 }
 
+static char *plan_body_with_jobs(const char *jobs)
+{
+    char out[512];
+    am_test_tmp_path(out, sizeof out, "astar_jobs.plan.yaml");
+    const char *args[] = {"-t", "tasks/modified_ladder.yaml", "--planner", "astar", "--param",
+                          "astar.objective=peak", "--jobs", jobs, "--no-lcm", "--quiet", "--out",
+                          out, NULL};
+    static am_test_result r;
+    assert_int_equal(am_test_amplan_run(args, &r), 0);
+    assert_int_equal(r.status, 0);
+    char *body = am_test_plan_body(out);
+    assert_non_null(body);
+    remove(out);
+    return body;
+}
+
+static void test_same_plan_for_any_jobs(void **state)
+{
+    (void)state;
+    char *one = plan_body_with_jobs("1"), *two = plan_body_with_jobs("2");
+    assert_string_equal(one, two);
+    free(one);
+    free(two);
+}
+
 static void test_tall_ladder_module_ids(void **state)
 {
     (void)state;
@@ -236,6 +262,7 @@ int main(void)
         cmocka_unit_test(test_libra_admissible_subgoal),
         cmocka_unit_test(test_abi12_robot_gets_zero),
         cmocka_unit_test(test_ladder_as_short_as_bfs),
+        cmocka_unit_test(test_same_plan_for_any_jobs),
         cmocka_unit_test(test_tall_ladder_module_ids),
     };
     return cmocka_run_group_tests_name("astar_libra", tests, NULL, NULL);
