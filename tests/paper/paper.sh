@@ -130,6 +130,24 @@ if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
         fi
         add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
             "comparison plan (hand-written to SG1, torque-blind search after; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
+        # Next to the GA's: the least-peak plan (planner astar, objective
+        # peak), certified least over this inventory and discretisation.
+        run -t tasks/h_task.yaml --planner astar --param astar.objective=peak \
+            --param astar.max_states=6000000 --time-limit 900 \
+            --out "$out/h_task_least_peak.plan.yaml" > "$out/h_task_least_peak.txt" || true
+        rp=$(result "$out/h_task_least_peak.plan.yaml" reached)
+        pp=$(ozin "$(result "$out/h_task_least_peak.plan.yaml" peak_torque)")
+        lp=$(result "$out/h_task_least_peak.plan.yaml" length)
+        case "$(grep '^planner: ' "$out/h_task_least_peak.txt")" in
+        *", certified:"*) cp="certified least over this inventory and discretisation (sound filters only)" ;;
+        *) cp="not certified (the search stopped first)" ;;
+        esac
+        fp="the fewest at that peak not proved"
+        grep -q '^planner: .*(proved)' "$out/h_task_least_peak.txt" && fp="the fewest at that peak"
+        h6p=no
+        [ "$rp" = true ] && [ "$pp" -lt 1500 ] && h6p=yes
+        add "6 H task: the least-peak plan, next to the GA's" "GA < 1500" \
+            "astar, objective peak (1500 oz-in limit): reaches B: $rp, peak $pp oz-in, $cp; $lp modules, $fp" "$h6p"
     else
         add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
             "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
