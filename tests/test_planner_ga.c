@@ -245,6 +245,7 @@ static const am_search_api mock_api = {
     m_state_size,          m_key_size,  m_start,       m_step,        m_key,
     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
     m_checkpoint_due,      m_checkpoint, m_resume_blob,
+    NULL,                  NULL, /* ABI 1.3's heuristic and step_peak: the GA uses neither */
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
