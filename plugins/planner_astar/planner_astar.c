@@ -373,8 +373,12 @@ static am_status new_plan(astar_run *r, uint32_t from, uint32_t m, uint32_t len,
             strncat(b, " at that peak", sizeof b - strlen(b) - 1);
     else
         bound_text(len, lower_bound(r, from), b, sizeof b);
-    say(r->a, "plan of %u modules at w = %g, %s; %llu states", len, r->w, b,
-        (unsigned long long)r->set.count);
+    if (r->bottleneck)
+        say(r->a, "plan of %u modules, %s; %llu states", len, b,
+            (unsigned long long)r->set.count);
+    else
+        say(r->a, "plan of %u modules at w = %g, %s; %llu states", len, r->w, b,
+            (unsigned long long)r->set.count);
     return report(r, from, err);
 }
 
