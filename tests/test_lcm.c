@@ -453,6 +453,21 @@ static void got_free(got *g)
         amplan_summary_t_destroy(g->summary[i]);
 }
 
+/* A one-thread search on ses whose reports go to broadcaster b. */
+static am_search *memq_search(am_session *ses, am_broadcast *b, const char *planner)
+{
+    am_search_config cfg = {0};
+    cfg.jobs = 1;
+    cfg.seed = 1;
+    cfg.on_report = am_broadcast_report;
+    cfg.on_report_ctx = b;
+    am_search *s = NULL;
+    am_error err = {0};
+    assert_int_equal(am_search_new(ses, &cfg, &s, NULL, &err), AM_OK);
+    am_broadcast_bind(b, ses, s, planner);
+    return s;
+}
+
 /* Reports with a fixed best plan: plans go out only when the best rises;
  * a rate of one message in ~11 days holds back all but the first progress
  * report until the end. */
@@ -471,14 +486,7 @@ static void memq_run(double rate, got *g)
     amplan_summary_t_subscription_t *ss =
         amplan_summary_t_subscribe(l, "T_SUMMARY", on_summary, g);
 
-    am_search_config cfg = {0};
-    cfg.jobs = 1;
-    cfg.seed = 1;
-    cfg.on_report = am_broadcast_report;
-    cfg.on_report_ctx = b;
-    am_search *s = NULL;
-    assert_int_equal(am_search_new(&ses, &cfg, &s, NULL, &err), AM_OK);
-    am_broadcast_bind(b, &ses, s, "test");
+    am_search *s = memq_search(&ses, b, "test");
     am_broadcast_start(b, 1, 1, 0);
 
     const am_search_api *api = am_search_table();
@@ -579,14 +587,7 @@ static void test_memq_astar_plans_in_order(void **state)
     assert_int_equal(am_broadcast_open("memq://", "T_", 0, &b, &err), AM_OK);
     lcm_t *l = am_broadcast_lcm(b);
     amplan_plan_t_subscription_t *spl = amplan_plan_t_subscribe(l, "T_PLAN", on_plan, &g);
-    am_search_config cfg = {0};
-    cfg.jobs = 1;
-    cfg.seed = 1;
-    cfg.on_report = am_broadcast_report;
-    cfg.on_report_ctx = b;
-    am_search *s = NULL;
-    assert_int_equal(am_search_new(&ses, &cfg, &s, NULL, &err), AM_OK);
-    am_broadcast_bind(b, &ses, s, "astar");
+    am_search *s = memq_search(&ses, b, "astar");
 
     const am_planner_def *pd = (const am_planner_def *)ses.planner_plugin->header;
     am_params pp = am_plugin_params(ses.planner_plugin);
