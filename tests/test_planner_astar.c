@@ -426,6 +426,24 @@ static void test_budget_and_interrupt(void **state)
     assert_int_equal(o.st, AM_OK);
     check_reaches(maze, &o);
     assert_non_null(strstr(o.err.msg, "was interrupted"));
+    /* The budget spent after a first plan (one state short of the whole
+     * run's): that plan, with a bound that still holds. */
+    world(&s, maze);
+    run(&s, 1e6, 3, 1, "length", &o);
+    const char *n = strrchr(o.err.msg, ';');
+    assert_non_null(n);
+    const double total = strtod(n + 1, NULL);
+    world(&s, maze);
+    run(&s, total - 1, 3, 1, "length", &o);
+    assert_int_equal(o.st, AM_OK);
+    check_reaches(maze, &o);
+    assert_non_null(strstr(o.err.msg, "ran out of its state budget"));
+    const char *p = strstr(o.err.msg, "within ");
+    if (p) { /* else "a shortest plan": proved before the budget ran out */
+        double bound = 0;
+        assert_int_equal(sscanf(p, "within %lf x", &bound), 1);
+        assert_true((double)o.length <= bound * oracle(maze, INFINITY, NULL) + 1e-9);
+    }
 }
 
 /* The least peak (2) by the way round, not the shortest way (peak 9); the

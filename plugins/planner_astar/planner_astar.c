@@ -92,6 +92,7 @@ typedef struct astar_run {
     uint32_t plan_parent, plan_module, plan_length;
     double plan_peak;
     uint32_t iteration;
+    uint32_t partial;    /* a node whose expansion the budget cut short, or KEY_SET_NONE */
     int bottleneck;      /* the least-peak search is running */
     double w;
     uint64_t expanded;
@@ -248,6 +249,7 @@ static am_status run_begin(astar_run *r, am_error *err)
                  r->n_modules);
         return err->code = AM_ERR_INTERNAL;
     }
+    r->partial = KEY_SET_NONE;
     size_t ks = api->key_size(r->s);
     if (key_set_init(&r->set, ks) != 0)
         return nomem(r, err);
@@ -322,7 +324,8 @@ static am_status report(astar_run *r, uint32_t i, am_error *err)
 
 /* A lower bound on the shortest plan's length (within the peak cap): the
  * best plan's, or less, over the states whose cost may still fall. cur is
- * a node being expanded, or KEY_SET_NONE. */
+ * a node being expanded, or KEY_SET_NONE (then the node whose expansion the
+ * budget cut, if any, stands in for it). */
 static double lower_bound(const astar_run *r, uint32_t cur)
 {
     double lb = r->have_plan ? (double)r->plan_length : INFINITY;
@@ -339,6 +342,8 @@ static double lower_bound(const astar_run *r, uint32_t cur)
         if ((double)n->g + n->h < lb)
             lb = (double)n->g + n->h;
     }
+    if (cur == KEY_SET_NONE)
+        cur = r->partial;
     if (cur != KEY_SET_NONE && (double)r->node[cur].g + r->node[cur].h < lb)
         lb = (double)r->node[cur].g + r->node[cur].h;
     return lb;
@@ -431,6 +436,7 @@ static am_status expand(astar_run *r, uint32_t i, int bottleneck, search_end *en
         if (x == KEY_SET_NONE) {
             if (r->set.count >= r->a->max_states) {
                 *end = SEARCH_BUDGET;
+                r->partial = i; /* its successors are not all in: it bounds too */
                 return AM_OK;
             }
             x = key_set_put(&r->set, slot, r->key);
