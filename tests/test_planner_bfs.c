@@ -16,7 +16,7 @@
 
 #include <amplan/planner.h>
 
-#include "../plugins/planner_bfs/bfs_set.h"
+#include "../plugins/shared/key_set.h"
 
 const am_plugin_header *amplan_plugin(uint32_t index);
 
@@ -536,33 +536,33 @@ static void test_key_set_compares_whole_keys(void **state)
 {
     (void)state;
     enum { N = 4000, K = 48 };
-    bfs_set set;
-    assert_int_equal(bfs_set_init(&set, K), 0);
+    key_set set;
+    assert_int_equal(key_set_init(&set, K), 0);
     unsigned char key[K];
     memset(key, 0x3c, sizeof key);
     for (uint32_t i = 0; i < N; i++) {
         memcpy(key + K - sizeof i, &i, sizeof i);
-        assert_int_equal(bfs_set_reserve(&set), 0);
+        assert_int_equal(key_set_reserve(&set), 0);
         size_t slot;
-        assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
-        assert_int_equal(bfs_set_put(&set, slot, key), i);
+        assert_int_equal(key_set_find(&set, key, &slot), KEY_SET_NONE);
+        assert_int_equal(key_set_put(&set, slot, key), i);
     }
     for (uint32_t i = 0; i < N; i++) {
         memcpy(key + K - sizeof i, &i, sizeof i);
         size_t slot;
-        assert_int_equal(bfs_set_find(&set, key, &slot), i);
+        assert_int_equal(key_set_find(&set, key, &slot), i);
     }
     uint32_t absent = N + 7;
     memcpy(key + K - sizeof absent, &absent, sizeof absent);
     size_t slot;
-    assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
+    assert_int_equal(key_set_find(&set, key, &slot), KEY_SET_NONE);
     /* The first byte alone differs: also a different key. */
     uint32_t zero = 0;
     memcpy(key + K - sizeof zero, &zero, sizeof zero);
     key[0] ^= 1;
-    assert_int_equal(bfs_set_find(&set, key, &slot), BFS_NONE);
+    assert_int_equal(key_set_find(&set, key, &slot), KEY_SET_NONE);
     assert_int_equal(set.count, N);
-    bfs_set_free(&set);
+    key_set_free(&set);
 }
 
 static void test_budget_is_no_proof(void **state)

@@ -15,6 +15,7 @@
 
 #include "libra_dynamic.h"
 #include "libra_geometry.h"
+#include "libra_heuristic.h"
 #include "libra_kinematics.h"
 #include "libra_model.h"
 #include "libra_state.h"
@@ -30,7 +31,7 @@ typedef enum libra_module_kind {
     LIBRA_RELEASE,       /* N00 */
     LIBRA_GRAB_NEAREST,  /* N91..N93: arg = 0, 1, 2 (k-th nearest) */
     LIBRA_GRAB_RANDOM,   /* N99 */
-    LIBRA_GRAB_PEG       /* NXX: arg = peg index */
+    LIBRA_GRAB_PEG       /* NXX, Np<id> past peg 90 (libra_task.h): arg = peg index */
 } libra_module_kind;
 
 typedef struct libra_module {
@@ -51,6 +52,7 @@ typedef struct libra {
     int swing_samples;
     libra_dyn_controller controller; /* the dynamic replay's */
     double replay_rate;              /* rad/s, the dynamic replay's pace */
+    libra_heuristic heuristic;
     size_t n_modules;
     libra_module module[LIBRA_MAX_MODULES];
 } libra;
@@ -116,7 +118,11 @@ static void build_inventory(libra *r)
     }
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
         for (size_t p = 0; p < r->task.n_pegs; p++) {
-            snprintf(id, sizeof id, "%d%02d", leg + 1, r->task.peg[p].id);
+            const int pid = r->task.peg[p].id;
+            if (pid <= LIBRA_PEG_ID_SHORT)
+                snprintf(id, sizeof id, "%d%02d", leg + 1, pid);
+            else /* cannot read as N91..N99 (libra_task.h) */
+                snprintf(id, sizeof id, "%dp%d", leg + 1, pid);
             snprintf(name, sizeof name, "leg %d grab peg %d", leg + 1, r->task.peg[p].id);
             add_module(r, LIBRA_GRAB_PEG, leg, (int)p, id, name);
         }
@@ -397,6 +403,8 @@ static int check_state(libra *r, const libra_state *n, am_step *step)
 
 /* ---- the robot ABI ---------------------------------------------------------------- */
 
+static void libra_reach(void *inst, am_robot_reach *out); /* below, with the filters' queries */
+
 static void libra_destroy(void *inst)
 {
     libra *r = inst;
@@ -440,6 +448,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
         if (r->task.joint_torque > 0 && r->task.joint_torque < r->model.actuator[j].torque_limit)
             r->model.actuator[j].torque_limit = r->task.joint_torque;
     build_inventory(r);
+    am_robot_reach reach;
+    libra_reach(r, &reach);
+    libra_heuristic_init(&r->heuristic, &r->task, &reach);
     libra_geometry_init(&r->geom, &r->model, &r->task);
     r->sim = host->sim->def;
     am_error serr = {0};
@@ -692,6 +703,12 @@ static am_status libra_draw(void *inst, const void *state, const am_draw_sink *s
     return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
 }
 
+/* The search heuristic lives in libra_heuristic.c. */
+static double libra_heuristic_hook(void *inst, const void *state, size_t stage)
+{
+    return libra_heuristic_of(&((const libra *)inst)->heuristic, state, stage);
+}
+
 static const am_robot_def libra_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
                      "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
@@ -716,6 +733,7 @@ static const am_robot_def libra_def = {
     libra_stage_target,
     libra_dynamic,
     libra_draw,
+    libra_heuristic_hook,
     libra_dynamic_detail,
 };
 
