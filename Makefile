@@ -134,6 +134,7 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 	$(CC) -std=gnu17 $(OPT) -g $(SANFLAGS) $(if $(SANFLAGS),-fno-sanitize=nonnull-attribute) -fPIC -w $(LCM_INC) -c $< -o $@
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
+$(BUILD)/core/src/sweep_pool.o: | $(LCM_GEN_H)
 
 # The installed plugin folder is compiled into the loader: rebuild it when
 # PREFIX changes (make install PREFIX=... after a plain make).

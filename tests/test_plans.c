@@ -161,7 +161,7 @@ static void test_modified_ladder_default_command(void **state)
     assert_int_equal(RUN("-t", "tasks/modified_ladder.yaml", "--replay", path, "--out", path), 0);
 
     char *rows = slurp(csv);
-    assert_non_null(strstr(rows, "generation,evaluations,best,mean,worst,best_length,best_reached\n"));
+    assert_non_null(strstr(rows, "generation,evaluations,best,mean,worst,best_length,best_reached,elapsed_s\n"));
     double prev = -1e300, jump = 0;
     long jump_gen = -1, last_gen = 0;
     for (char *line = strchr(rows, '\n') + 1; *line; line = strchr(line, '\n') + 1) {

@@ -14,6 +14,7 @@
 #include "amplan_progress_t.h"
 #include "amplan_state_t.h"
 #include "amplan_summary_t.h"
+#include "amplan_sweep_t.h"
 #include "tree.h"
 
 #define BC_CHANNEL_MAX 128
@@ -23,7 +24,7 @@ struct am_broadcast {
     lcm_t *lcm;
     double rate_hz;
     char ch_progress[BC_CHANNEL_MAX], ch_plan[BC_CHANNEL_MAX], ch_state[BC_CHANNEL_MAX],
-        ch_summary[BC_CHANNEL_MAX];
+        ch_summary[BC_CHANNEL_MAX], ch_sweep[BC_CHANNEL_MAX];
     int64_t run_id;
     am_session *ses;
     am_search *s;
@@ -125,6 +126,7 @@ am_status am_broadcast_open(const char *url, const char *prefix, double rate_hz,
     snprintf(b->ch_plan, sizeof b->ch_plan, "%sPLAN", prefix);
     snprintf(b->ch_state, sizeof b->ch_state, "%sSTATE", prefix);
     snprintf(b->ch_summary, sizeof b->ch_summary, "%sSUMMARY", prefix);
+    snprintf(b->ch_sweep, sizeof b->ch_sweep, "%sSWEEP", prefix);
     b->run_id = broadcast_utime() ^ ((int64_t)getpid() << 44);
     b->best_plan = -INFINITY;
     *out = b;
@@ -417,4 +419,23 @@ void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace 
         broadcast_check(b, amplan_state_t_publish(b->lcm, b->ch_state, &m), b->ch_state);
         k++;
     }
+}
+
+void am_broadcast_sweep(am_broadcast *b, const am_sweep_news *n)
+{
+    if (!b->lcm)
+        return;
+    amplan_sweep_t m = {0};
+    m.utime = broadcast_utime();
+    m.sweep_id = b->run_id;
+    m.sweep = (char *)n->sweep;
+    m.phase = (char *)n->phase;
+    m.run = (char *)(n->run ? n->run : "");
+    m.run_ok = n->run_ok ? 1 : 0;
+    m.done = n->done;
+    m.total = n->total;
+    m.failed = n->failed;
+    m.elapsed_s = n->elapsed_s;
+    m.estimate_s = n->estimate_s;
+    broadcast_check(b, amplan_sweep_t_publish(b->lcm, b->ch_sweep, &m), b->ch_sweep);
 }

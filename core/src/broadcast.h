@@ -43,6 +43,16 @@ void am_broadcast_end(am_broadcast *b, const am_trace *t);
  * at most rate_hz per second (sleeps between them; 0: no pause). */
 void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace *t);
 
+/* A sweep's progress, published as sweep_t on <prefix>SWEEP (no rate
+ * limit: one message per run ended). Strings are borrowed. */
+typedef struct am_sweep_news {
+    const char *sweep, *phase, *run; /* run: NULL or "" outside phase "run" */
+    int run_ok;
+    int32_t done, total, failed;
+    double elapsed_s, estimate_s;
+} am_sweep_news;
+void am_broadcast_sweep(am_broadcast *b, const am_sweep_news *n);
+
 /* Why publishing stopped, or NULL if it did not. */
 const char *am_broadcast_failure(const am_broadcast *b);
 

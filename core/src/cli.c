@@ -33,7 +33,8 @@ enum {
     OPT_CHECKPOINT,
     OPT_CHECKPOINT_EVERY,
     OPT_RESUME,
-    OPT_COMPARE
+    OPT_COMPARE,
+    OPT_SWEEP
 };
 
 static const struct option long_options[] = {
@@ -64,6 +65,7 @@ static const struct option long_options[] = {
     {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
     {"resume", required_argument, NULL, OPT_RESUME},
     {"compare", required_argument, NULL, OPT_COMPARE},
+    {"sweep", required_argument, NULL, OPT_SWEEP},
     {NULL, 0, NULL, 0},
 };
 
@@ -73,6 +75,7 @@ void am_cli_help(FILE *f)
           "       amplan --list-plugins\n"
           "       amplan -r ROBOT -t TASK --list-modules\n"
           "       amplan -r ROBOT -t TASK --replay PLAN.yaml\n"
+          "       amplan --sweep FILE --out DIR [--jobs N]   (also under mpirun -n N)\n"
           "\n"
           "Plan a task for a multi-limbed robot by assembling action modules.\n"
           "\n"
@@ -114,6 +117,10 @@ void am_cli_help(FILE *f)
           "      --lcm-rate HZ     at most HZ progress messages a second, and the\n"
           "                        pace of --replay states (default: 10; 0: no limit)\n"
           "      --quiet           no progress display (default: shown on a terminal)\n"
+          "      --sweep FILE      run every task x planner x parameter x seed of sweep\n"
+          "                        file FILE (tasks/README.md), results under --out DIR;\n"
+          "                        --jobs N runs at once (default: the number of cores);\n"
+          "                        an interrupted sweep goes on where it stopped\n"
           "      --list-plugins    list every plugin on the search path and exit\n"
           "      --list-modules    list the task's inventory and what filters removed\n"
           "  -h, --help            this text\n"
@@ -221,6 +228,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             every_given = 1;
             break;
         case OPT_RESUME: o->resume = optarg; break;
+        case OPT_SWEEP: o->sweep = optarg; break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
                 return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
@@ -239,6 +247,16 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     }
     if (optind < argc)
         return am_fail(err, AM_ERR_INPUT, "unexpected argument '%s' (see --help)", argv[optind]);
+    if (o->sweep) {
+        if (!o->out)
+            return am_fail(err, AM_ERR_INPUT, "--sweep FILE needs --out DIR, the results folder");
+        if (o->task || o->robot || o->replay || o->resume || o->checkpoint || o->report ||
+            o->learn || o->planner || o->seed >= 0 || o->n_params || o->n_libraries ||
+            o->time_limit > 0 || o->progress_csv || o->list_modules)
+            return am_fail(err, AM_ERR_INPUT,
+                           "--sweep takes its tasks, planners, seeds and parameters from the "
+                           "sweep file; only --out, --jobs, --quiet and the LCM options go with it");
+    }
     if (o->dynamic && !o->replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
     if (every_given && !o->checkpoint)

@@ -34,6 +34,7 @@ typedef struct am_options {
     const char *checkpoint;  /* --checkpoint FILE */
     long checkpoint_every;   /* --checkpoint-every K generations; default 10 */
     const char *resume;      /* --resume FILE */
+    const char *sweep;       /* --sweep FILE (with --out DIR; --jobs: runs at once) */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

@@ -1,12 +1,16 @@
 /* The amplan command. */
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "listing.h"
 #include "run.h"
 #include "session.h"
+#include "sweep.h"
 #include "tree.h"
 
 /* The one mutable global: a signal handler can only talk through one. The
@@ -48,6 +52,34 @@ static int fail(const am_error *err)
     return exit_code(err->code);
 }
 
+/* --sweep. Under mpirun (Open MPI sets OMPI_COMM_WORLD_SIZE, MPICH's
+ * launcher PMI_SIZE) the sweep is amplan-mpi's, built beside amplan where
+ * mpicc exists, so that amplan itself never links MPI. */
+static int sweep(char **argv, const am_options *o)
+{
+    char self[PATH_MAX], mpi[PATH_MAX + 16];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        fprintf(stderr, "amplan: cannot find its own executable to start the runs\n");
+        return 3;
+    }
+    self[n] = '\0';
+    if (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE")) {
+        char *slash = strrchr(self, '/');
+        snprintf(mpi, sizeof mpi, "%.*s/amplan-mpi", (int)(slash - self), self);
+        execv(mpi, argv);
+        fprintf(stderr,
+                "amplan: --sweep under mpirun needs %s, built by make when mpicc is installed "
+                "(make deps-mpi)\n",
+                mpi);
+        return 3;
+    }
+    am_sweep_opts so = {o->sweep, o->out, o->jobs, self, o->quiet, o->no_lcm, o->lcm_url,
+                        o->lcm_prefix};
+    catch_signals();
+    return am_sweep_main(&so, &stop_requested);
+}
+
 int main(int argc, char **argv)
 {
     am_options o;
@@ -64,6 +96,8 @@ int main(int argc, char **argv)
     }
     if (o.list_plugins)
         return exit_code(am_list_plugins(stdout));
+    if (o.sweep)
+        return sweep(argv, &o);
 
     am_session s;
     am_status st = am_session_open(&s, &o, &err);

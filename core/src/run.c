@@ -224,7 +224,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
                            o->progress_csv, strerror(errno));
         }
         fprintf(cfg.progress_csv,
-                "generation,evaluations,best,mean,worst,best_length,best_reached\n");
+                "generation,evaluations,best,mean,worst,best_length,best_reached,elapsed_s\n");
     }
     am_broadcast *bc = open_broadcast(o, "planning");
     if (bc) {

@@ -227,10 +227,10 @@ static void api_report(am_search *s, const am_progress_report *r)
     if (s->cfg.on_report)
         s->cfg.on_report(s->cfg.on_report_ctx, s, r);
     if (s->cfg.progress_csv)
-        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d\n",
+        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d,%.6f\n",
                 (unsigned long long)r->generation,
                 (unsigned long long)am_search_evaluations(s), r->best, r->mean, r->worst,
-                r->best_length, r->best_eval.reached ? 1 : 0);
+                r->best_length, r->best_eval.reached ? 1 : 0, am_search_elapsed(s));
     /* A row at a time, so a watcher (or a test) sees the run's progress. */
     if (s->cfg.progress_csv)
         fflush(s->cfg.progress_csv);
