@@ -9,6 +9,8 @@
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
 #   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
+#   make deps-mpi  Open MPI and OMPL's benchmark tools: build/amplan-mpi for
+#                 sweeps under mpirun, and the MPI and OMPL-log tests
 #   make install  install amplan, the plugins, the headers, the LCM types and
 #                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
@@ -78,6 +80,12 @@ PKGS_FUZZ := clang
 PKGS_VALGRIND := valgrind
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
 
+PKGS_MPI := openmpi-bin libopenmpi-dev ompl-demos
+
+# The MPI helper is built when Open MPI's compiler wrapper is installed.
+MPICC ?= mpicc
+AMPLAN_MPI := $(if $(shell command -v $(MPICC) 2>/dev/null),$(BUILD)/amplan-mpi)
+
 # ---- sources ----------------------------------------------------------------
 # LCM message types: C generated from core/lcm/*.lcm under $(BUILD)/lcm
 # (never in the tree), built into the core library.
@@ -110,10 +118,10 @@ TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
 .PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build \
-        fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind
+        fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind deps-mpi
 .DEFAULT_GOAL := all
 
-all: $(BUILD)/amplan $(PLUGINS) amplan-link
+all: $(BUILD)/amplan $(PLUGINS) amplan-link $(AMPLAN_MPI)
 
 # ./amplan at the top level is the release build.
 amplan-link: $(BUILD)/amplan
@@ -151,6 +159,12 @@ $(CORE_LIB): $(CORE_OBJS)
 
 $(BUILD)/amplan: $(BUILD)/core/src/main.o $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
+# amplan-mpi: sweeps over MPI ranks (README, "Sweeps"), only where mpicc
+# exists (make deps-mpi), so amplan itself never links MPI; amplan --sweep
+# under mpirun hands over to it.
+$(BUILD)/amplan-mpi: core/mpi/sweep_mpi.c $(CORE_LIB) Makefile
+	$(MPICC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(LCM_INC) -Icore/src -o $@ $< $(CORE_LIB) $(CORE_LIBS)
 
 # One rule set per plugin folder.
 define PLUGIN_RULES
@@ -353,5 +367,8 @@ deps-fuzz: deps-run
 
 deps-valgrind: deps-run
 	$(call INSTALL_PKGS,$(PKGS_VALGRIND))
+
+deps-mpi: deps-run
+	$(call INSTALL_PKGS,$(PKGS_MPI))
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)
