@@ -230,7 +230,7 @@ static int leader(const am_sweep *sw, const am_sweep_opts *o, int size)
     size_t local_run = 0;
     int passed_on = 0;
     buf msg = {0};
-    while (workers > 0 || local_pid || busy) {
+    while (workers > 0 || local_pid || busy || (!stop_requested && next < n_pending)) {
         int idle = 1;
         if (stop_requested && local_pid && !passed_on) {
             kill((pid_t)local_pid, SIGINT);
