@@ -9,7 +9,7 @@
 
 static const char *const top_keys[] = {"sweep",  "robot",  "jobs",    "time_limit",
                                        "tasks",  "seeds",  "params",  "planners", NULL};
-static const char *const planner_keys[] = {"name", "seeds", "time_limit", "params", NULL};
+static const char *const planner_keys[] = {"name", "seeds", "time_limit", "params", "tasks", NULL};
 
 static am_status nomem(am_error *err) { return am_fail(err, AM_ERR_NOMEM, "out of memory"); }
 
@@ -170,8 +170,8 @@ static void safe_copy(char *dst, size_t size, const char *src)
 }
 
 static am_status add_config(am_sweep *sw, const char *planner, double time_limit,
-                            const uint64_t *seeds, size_t n_seeds, const axis *axes, size_t n_axes,
-                            const size_t *pick, am_error *err)
+                            const uint64_t *seeds, size_t n_seeds, const unsigned char *on_task,
+                            const axis *axes, size_t n_axes, const size_t *pick, am_error *err)
 {
     am_sweep_config *grown = realloc(sw->configs, (sw->n_configs + 1) * sizeof *grown);
     if (!grown)
@@ -186,6 +186,9 @@ static am_status add_config(am_sweep *sw, const char *planner, double time_limit
     if (!(c->seeds = malloc(n_seeds * sizeof *c->seeds)))
         return nomem(err);
     memcpy(c->seeds, seeds, n_seeds * sizeof *seeds);
+    if (!(c->on_task = malloc(sw->n_tasks)))
+        return nomem(err);
+    memcpy(c->on_task, on_task, sw->n_tasks);
     size_t label_len = strlen(planner) + 3;
     if (n_axes && !(c->params = calloc(n_axes, sizeof *c->params)))
         return nomem(err);
@@ -220,6 +223,29 @@ static am_status add_config(am_sweep *sw, const char *planner, double time_limit
     return AM_OK;
 }
 
+/* A planner entry's tasks: [...]: which of the sweep's tasks it runs on. */
+static am_status read_on_task(const am_sweep *sw, const am_node *list, unsigned char *on_task,
+                              am_error *err)
+{
+    const am_tree *t = am_tree_reader();
+    if (t->type(list) != AM_NODE_SEQ || t->length(list) == 0)
+        return t->fail(list, err, "a planner's tasks must be a list of the sweep's task files");
+    memset(on_task, 0, sw->n_tasks);
+    for (size_t i = 0; i < t->length(list); i++) {
+        const char *file;
+        am_status st = plain_scalar(t->item(list, i), "a task file", &file, err);
+        if (st != AM_OK)
+            return st;
+        size_t k = 0;
+        while (k < sw->n_tasks && strcmp(sw->tasks[k], file) != 0)
+            k++;
+        if (k == sw->n_tasks)
+            return t->fail(t->item(list, i), err, "'%s' is not one of the sweep's tasks", file);
+        on_task[k] = 1;
+    }
+    return AM_OK;
+}
+
 /* One planner entry: its configurations, one per point of its grid (the
  * sweep's params that apply to it, then its own). */
 static am_status read_planner(am_sweep *sw, const am_node *entry, const am_node *planners,
@@ -230,19 +256,27 @@ static am_status read_planner(am_sweep *sw, const am_node *entry, const am_node 
     const char *name;
     const am_node *own = NULL;
     uint64_t *own_seeds = NULL;
+    unsigned char *on_task = malloc(sw->n_tasks);
+    if (!on_task)
+        return nomem(err);
+    memset(on_task, 1, sw->n_tasks);
     am_status st = AM_OK;
     if (t->type(entry) == AM_NODE_MAP) {
         if ((st = t->check_keys(entry, planner_keys, err)) != AM_OK)
-            return st;
-        if (!t->get(entry, "name"))
-            return t->fail(entry, err, "a planner entry needs 'name'");
+            goto out;
+        if (!t->get(entry, "name")) {
+            st = t->fail(entry, err, "a planner entry needs 'name'");
+            goto out;
+        }
         if ((st = plain_scalar(t->get(entry, "name"), "the planner's name", &name, err)) != AM_OK)
-            return st;
+            goto out;
         if (t->get(entry, "seeds")) {
             if ((st = read_seeds(t->get(entry, "seeds"), &n_seeds, &own_seeds, err)) != AM_OK)
-                return st;
+                goto out;
             seeds = own_seeds;
         }
+        if (t->get(entry, "tasks") && (st = read_on_task(sw, t->get(entry, "tasks"), on_task, err)) != AM_OK)
+            goto out;
         if (t->get(entry, "time_limit") &&
             (st = read_time_limit(t->get(entry, "time_limit"), &time_limit, err)) != AM_OK)
             goto out;
@@ -252,7 +286,7 @@ static am_status read_planner(am_sweep *sw, const am_node *entry, const am_node 
             goto out;
         }
     } else if ((st = plain_scalar(entry, "a planner", &name, err)) != AM_OK) {
-        return st;
+        goto out;
     }
     if (strchr(name, '/')) {
         st = t->fail(entry, err, "planner '%s' must be a plugin name, not a path", name);
@@ -277,8 +311,8 @@ static am_status read_planner(am_sweep *sw, const am_node *entry, const am_node 
     /* Every point of the grid, the first parameter varying slowest. */
     size_t pick[64] = {0};
     for (;;) {
-        if ((st = add_config(sw, name, time_limit, seeds, n_seeds, axes, n_axes, pick, err)) !=
-            AM_OK)
+        if ((st = add_config(sw, name, time_limit, seeds, n_seeds, on_task, axes, n_axes, pick,
+                             err)) != AM_OK)
             goto out;
         size_t a = n_axes;
         while (a > 0 && ++pick[a - 1] == axis_len(&axes[a - 1]))
@@ -288,6 +322,7 @@ static am_status read_planner(am_sweep *sw, const am_node *entry, const am_node 
     }
 out:
     free(own_seeds);
+    free(on_task);
     return st;
 }
 
@@ -330,16 +365,18 @@ static am_status make_runs(am_sweep *sw, const am_node *where, am_error *err)
 {
     const am_tree *t = am_tree_reader();
     size_t total = 0;
-    for (size_t c = 0; c < sw->n_configs; c++)
-        total += sw->configs[c].n_seeds;
-    if (total * sw->n_tasks > AM_SWEEP_MAX_RUNS)
-        return t->fail(where, err, "the sweep has %zu runs; at most %d", total * sw->n_tasks,
-                       AM_SWEEP_MAX_RUNS);
-    if (!(sw->runs = calloc(total * sw->n_tasks, sizeof *sw->runs)))
+    for (size_t k = 0; k < sw->n_tasks; k++)
+        for (size_t c = 0; c < sw->n_configs; c++)
+            total += sw->configs[c].on_task[k] ? sw->configs[c].n_seeds : 0;
+    if (total > AM_SWEEP_MAX_RUNS)
+        return t->fail(where, err, "the sweep has %zu runs; at most %d", total, AM_SWEEP_MAX_RUNS);
+    if (!total)
+        return t->fail(where, err, "the sweep has no runs");
+    if (!(sw->runs = calloc(total, sizeof *sw->runs)))
         return nomem(err);
     for (size_t k = 0; k < sw->n_tasks; k++)
         for (size_t c = 0; c < sw->n_configs; c++)
-            for (size_t s = 0; s < sw->configs[c].n_seeds; s++) {
+            for (size_t s = 0; s < sw->configs[c].n_seeds && sw->configs[c].on_task[k]; s++) {
                 am_sweep_run *r = &sw->runs[sw->n_runs++];
                 r->task = k;
                 r->config = c;
@@ -450,6 +487,7 @@ void am_sweep_free(am_sweep *sw)
         free(cf->seeds);
         free(cf->label);
         free(cf->planner);
+        free(cf->on_task);
     }
     free(sw->configs);
     free(sw->tasks);

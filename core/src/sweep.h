@@ -33,6 +33,7 @@ typedef struct am_sweep_config {
     uint64_t *seeds;
     size_t n_params;
     char **params;     /* "PLUGIN.NAME=VALUE", as passed to --param */
+    unsigned char *on_task; /* n_tasks flags: the tasks it runs on (its entry's tasks:) */
 } am_sweep_config;
 
 typedef struct am_sweep_run {

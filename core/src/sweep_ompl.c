@@ -115,9 +115,11 @@ static void write_log(FILE *f, void *vctx)
     size_t runs_per = 0;
     int same_runs = 1;
     for (size_t k = 0; k < sw->n_configs; k++) {
+        if (!sw->configs[k].on_task[c->task])
+            continue;
         if (sw->configs[k].time_limit > limit)
             limit = sw->configs[k].time_limit;
-        if (k && sw->configs[k].n_seeds != runs_per)
+        if (runs_per && sw->configs[k].n_seeds != runs_per)
             same_runs = 0;
         runs_per = sw->configs[k].n_seeds;
     }
@@ -146,9 +148,14 @@ static void write_log(FILE *f, void *vctx)
         if (sw->runs[i].task == c->task)
             total += c->results[i].wall_s;
     fprintf(f, "%.9g seconds spent to collect the data\n", total);
-    fprintf(f, "%zu planners\n", sw->n_configs);
+    size_t n_planners = 0;
+    for (size_t k = 0; k < sw->n_configs; k++)
+        n_planners += sw->configs[k].on_task[c->task];
+    fprintf(f, "%zu planners\n", n_planners);
     for (size_t k = 0; k < sw->n_configs; k++) {
         const am_sweep_config *cf = &sw->configs[k];
+        if (!cf->on_task[c->task])
+            continue;
         fprintf(f, "%s\n", cf->label);
         fprintf(f, "%zu common properties\n", cf->n_params + 3);
         fprintf(f, "planner = %s\n", cf->planner);

@@ -124,8 +124,8 @@ static void row_cells(char cells[8][96], const char *task, const char *label, co
 static void write_summary(FILE *f, const table_ctx *c)
 {
     const am_sweep *sw = c->sw;
-    size_t n_rows = sw->n_tasks * sw->n_configs;
-    char(*cells)[8][96] = calloc(n_rows + 1, sizeof *cells);
+    size_t n_rows = 0;
+    char(*cells)[8][96] = calloc(sw->n_tasks * sw->n_configs + 1, sizeof *cells);
     if (!cells)
         return; /* the write fails with it: ferror is not set, but the table is short */
     size_t width[8] = {0};
@@ -135,7 +135,9 @@ static void write_summary(FILE *f, const table_ctx *c)
     }
     for (size_t t = 0; t < sw->n_tasks; t++)
         for (size_t k = 0; k < sw->n_configs; k++) {
-            size_t r = 1 + t * sw->n_configs + k;
+            if (!sw->configs[k].on_task[t])
+                continue;
+            size_t r = 1 + n_rows++;
             row_cells(cells[r], sw->task_names[t], sw->configs[k].label,
                       &c->groups[t * sw->n_configs + k]);
             for (int j = 0; j < 8; j++)
@@ -170,6 +172,8 @@ static void write_summary_tsv(FILE *f, const table_ctx *c)
     for (size_t t = 0; t < sw->n_tasks; t++)
         for (size_t k = 0; k < sw->n_configs; k++) {
             const group *g = &c->groups[t * sw->n_configs + k];
+            if (!sw->configs[k].on_task[t])
+                continue;
             fprintf(f, "%s\t%s\t%zu\t%zu", sw->task_names[t], sw->configs[k].label, g->runs,
                     g->reached);
             const stats *s[F_N] = {&g->goal_s, &g->goal_gen, &g->goal_evals, &g->wall,
@@ -189,19 +193,20 @@ static void write_runs_tsv(FILE *f, const table_ctx *c)
 {
     const am_sweep *sw = c->sw;
     fputs("name\ttask\tconfig\tseed\texit\treached\tlength\tfitness\tpeak_torque\tpower\t"
-          "evaluations\tgenerations\tgoal_generation\tgoal_evaluations\tstates\twall_s\t"
-          "goal_wall_s\tpeak_rss_kib\n",
+          "evaluations\tgenerations\tgoal_generation\tgoal_evaluations\tstates\tstages_reached\t"
+          "stages\twall_s\tgoal_wall_s\tpeak_rss_kib\n",
           f);
     for (size_t i = 0; i < sw->n_runs; i++) {
         const am_sweep_run *run = &sw->runs[i];
         const am_sweep_result *r = &c->res[i];
         fprintf(f, "%s\t%s\t%s\t%llu\t%d\t%d\t%ld\t%.9g\t%.9g\t%.9g\t%llu\t%llu\t%llu\t%llu\t%ld\t"
-                   "%.6f\t%.6f\t%ld\n",
+                   "%ld\t%ld\t%.6f\t%.6f\t%ld\n",
                 run->name, sw->task_names[run->task], sw->configs[run->config].label,
                 (unsigned long long)run->seed, r->exit_code, r->reached, r->length, r->fitness,
                 r->peak_torque, r->power, (unsigned long long)r->evaluations,
                 (unsigned long long)r->generations, (unsigned long long)r->goal_generation,
-                (unsigned long long)r->goal_evaluations, r->states, r->wall_s, r->goal_wall_s,
+                (unsigned long long)r->goal_evaluations, r->states, r->stages_reached, r->stages,
+                r->wall_s, r->goal_wall_s,
                 r->peak_rss_kib);
     }
 }

@@ -8,7 +8,9 @@
 #   tests/bench/bench.sh BUILD OUT_DIR
 #
 # BUILD holds amplan and tests/bench/bench_*; OUT_DIR gets bench.json,
-# bench.md and runs/ (plan files, progress CSVs, logs). Knobs (environment):
+# bench.md and runs/: the bench programs' output and two sweeps (amplan
+# --sweep; runs/bench/ and runs/bench_jobs2/ hold their plan files, progress
+# CSVs, logs, tables and OMPL benchmark logs). Knobs (environment):
 #   BENCH_SEEDS   GA seeds on the modified ladder (default 20: seeds 1..20)
 #   BENCH_LIMIT   --time-limit of each GA run, s (default 60); a run stopped
 #                 by it counts as not reaching the goal
@@ -28,28 +30,28 @@ mkdir -p "$RUNS" || exit 2
 T0=$(date +%s)
 
 # ---- helpers ----------------------------------------------------------------
-# The value of key in the plan file's `result:` or `run:` line.
-field() { # file line key
-    sed -n "s/^$2: {.*[{ ]$3: \([^,}]*\).*/\1/p" "$1" | head -1
+# A figure of the sweep in folder $1: from summary.tsv (a task and
+# configuration's statistics) or results.tsv (one run's), by column name.
+summary() { # sweep-folder config column
+    awk -F'\t' -v c="$2" -v k="$3" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $2 == c { print $(col[k]) }' "$1/summary.tsv"
 }
-# Median, 90th percentile (nearest rank), min, max of the numbers on stdin;
-# "inf" sorts last and stands for a run that did not reach the goal.
-stats() {
-    sort -g | awk '{v[NR] = $1} END {
-        if (NR == 0) { print "- - - -"; exit }
-        m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] == "inf" || v[NR / 2 + 1] == "inf") ? "inf" : (v[NR / 2] + v[NR / 2 + 1]) / 2
-        k = int(0.9 * NR + 0.999999); if (k < 1) k = 1
-        print m, v[k], v[1], v[NR] }'
+result() { # sweep-folder run-name column
+    awk -F'\t' -v n="$2" -v k="$3" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $1 == n { print $(col[k]) }' "$1/results.tsv"
 }
 fmt() { # number [digits]: "inf" reads "not reached"
     if [ "$1" = inf ] || [ "$1" = - ]; then echo "not reached"; else printf "%.${2:-2}f" "$1"; fi
 }
-run_amplan() { # name args...: one run, its plan file runs/name.plan.yaml, log runs/name.log
-    local name=$1
-    shift
-    "$AMPLAN" -r libra -t $TASK --no-lcm --quiet --out "$RUNS/$name.plan.yaml" "$@" \
-        >"$RUNS/$name.log" 2>&1
+# A sweep of this script's runs (tasks/README.md, "Sweep files") from the
+# knobs above, one run at a time so that each has a core to itself, as the
+# figures assume: the sweep file's planners: entries come on stdin.
+sweep() { # name
+    { echo "sweep: $1"; echo "robot: libra"; echo "tasks: [$TASK]"; cat; } >"$RUNS/$1_sweep.yaml"
+    "$AMPLAN" --sweep "$RUNS/$1_sweep.yaml" --out "$RUNS/$1" --jobs 1 --no-lcm --quiet \
+        >"$RUNS/$1.txt" 2>&1 || { cat "$RUNS/$1.txt" >&2; exit 3; }
 }
+STEM=$(basename "$TASK" .yaml)
 
 # ---- 1, 2, 4a, 6: the bench programs ----------------------------------------------
 echo "bench: module applications (bench_libra)" >&2
@@ -57,43 +59,39 @@ echo "bench: module applications (bench_libra)" >&2
 echo "bench: plan evaluations (bench_search)" >&2
 "$BUILD/tests/bench/bench_search" $TASK "$RUNS/search.json" >"$RUNS/search.txt" || exit 3
 
-# ---- 3: the GA on the modified ladder, seeds 1..SEEDS, one core -------------------
-echo "bench: planner ga, seeds 1..$SEEDS, --jobs 1, --time-limit $LIMIT" >&2
-: >"$RUNS/ga_seeds.tsv"
-for s in $(seq 1 "$SEEDS"); do
-    run_amplan "ga_seed$s" --seed "$s" --jobs 1 --time-limit "$LIMIT" \
-        --progress-csv "$RUNS/ga_seed$s.csv"
-    rc=$?
-    f=$RUNS/ga_seed$s.plan.yaml
-    reached=$([ $rc = 0 ] && echo 1 || echo 0)
-    if [ $reached = 1 ]; then
-        gt=$(field "$f" run goal_wall_s)
-        gg=$(field "$f" result goal_generation)
-        ge=$(field "$f" result goal_evaluations)
-    else
-        gt=inf gg=inf ge=inf
-    fi
-    printf "%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n" "$s" "$reached" "$gt" "$gg" "$ge" \
-        "$(field "$f" run wall_s)" "$(field "$f" result length)" \
-        "$(field "$f" run peak_rss_kib)" "$(field "$f" result evaluations)" >>"$RUNS/ga_seeds.tsv"
-done
-col() { cut -f"$1" "$RUNS/ga_seeds.tsv"; }
-solved=$(col 2 | awk '{n += $1} END {print n + 0}')
-read -r t_med t_p90 t_min t_max < <(col 3 | stats)
-read -r g_med g_p90 _ _ < <(col 4 | stats)
-read -r e_med e_p90 _ _ < <(col 5 | stats)
-read -r w_med w_p90 _ _ < <(col 6 | stats)
-read -r l_med _ l_min l_max < <(col 7 | stats)
-read -r _ _ _ rss_max < <(col 8 | stats)
-rss1=$(awk -F'\t' '$1 == 1 {print $8}' "$RUNS/ga_seeds.tsv")
+# ---- 3, 5: ga on seeds 1..SEEDS, bfs, the generic GA: one sweep, --jobs 1 -------
+echo "bench: sweep: ga seeds 1..$SEEDS (--time-limit $LIMIT), bfs, simplega seeds 1..$BASE_SEEDS (--time-limit $BASE_LIMIT)" >&2
+sweep bench <<SWEEP
+jobs: 1
+planners:
+  - {name: ga, seeds: {from: 1, to: $SEEDS}, time_limit: $LIMIT}
+  - {name: bfs, seeds: [1], time_limit: $LIMIT}
+  - {name: simplega, seeds: {from: 1, to: $BASE_SEEDS}, time_limit: $BASE_LIMIT, params: {simplega.generations: 1000000000}}
+SWEEP
+S=$RUNS/bench
+solved=$(summary "$S" ga reached)
+t_med=$(summary "$S" ga goal_s_median) t_p90=$(summary "$S" ga goal_s_p90)
+t_min=$(summary "$S" ga goal_s_min) t_max=$(summary "$S" ga goal_s_max)
+g_med=$(summary "$S" ga goal_generation_median) g_p90=$(summary "$S" ga goal_generation_p90)
+e_med=$(summary "$S" ga goal_evaluations_median) e_p90=$(summary "$S" ga goal_evaluations_p90)
+w_med=$(summary "$S" ga wall_s_median) w_p90=$(summary "$S" ga wall_s_p90)
+l_med=$(summary "$S" ga length_median) l_min=$(summary "$S" ga length_min)
+l_max=$(summary "$S" ga length_max)
+rss_max=$(summary "$S" ga peak_rss_kib_max)
+rss1=$(result "$S" "$STEM-ga-s1" peak_rss_kib)
 
 # ---- 4b: thread scaling of a whole run (seed 1) -----------------------------------
-echo "bench: planner ga, seed 1, --jobs 2" >&2
-run_amplan ga_seed1_jobs2 --seed 1 --jobs 2 --time-limit "$LIMIT"
-f1=$RUNS/ga_seed1.plan.yaml f2=$RUNS/ga_seed1_jobs2.plan.yaml
-rate() { awk -v e="$(field "$1" result evaluations)" -v w="$(field "$1" run wall_s)" \
+echo "bench: sweep: ga seed 1, --jobs 2" >&2
+sweep bench_jobs2 <<SWEEP
+jobs: 2
+planners:
+  - {name: ga, seeds: [1], time_limit: $LIMIT}
+SWEEP
+S2=$RUNS/bench_jobs2
+f1=$S/runs/$STEM-ga-s1.plan.yaml f2=$S2/runs/$STEM-ga-s1.plan.yaml
+rate() { awk -v e="$(result "$1" "$STEM-ga-s1" evaluations)" -v w="$(result "$1" "$STEM-ga-s1" wall_s)" \
     'BEGIN {printf "%.0f", (w > 0 ? e / w : 0)}'; }
-r1=$(rate "$f1") r2=$(rate "$f2")
+r1=$(rate "$S") r2=$(rate "$S2")
 scale=$(awk -v a="$r1" -v b="$r2" 'BEGIN {printf "%.2f", (a > 0 ? b / a : 0)}')
 same=$(cmp -s <(grep -v '^run:' "$f1") <(grep -v '^run:' "$f2") && echo yes || echo no)
 j1_1=$(sed -n 's/.*"evaluations_per_s_jobs1_no_reuse": {"median": \([^,]*\).*/\1/p' "$RUNS/search.json")
@@ -102,28 +100,14 @@ j1_r=$(sed -n 's/.*"evaluations_per_s_jobs1_reuse": {"median": \([^,]*\).*/\1/p'
 j2_r=$(sed -n 's/.*"evaluations_per_s_jobs2_reuse": {"median": \([^,]*\).*/\1/p' "$RUNS/search.json")
 scale_eval=$(awk -v a="$j1_1" -v b="$j2_1" 'BEGIN {printf "%.2f", (a > 0 ? b / a : 0)}')
 
-# ---- 5: baselines on the same task ---------------------------------------------
-echo "bench: planner bfs" >&2
-run_amplan bfs --planner bfs --jobs 1 --time-limit "$LIMIT"
-bfs_rc=$?
-fb=$RUNS/bfs.plan.yaml
-bfs_t=$(field "$fb" run wall_s) bfs_len=$(field "$fb" result length)
-echo "bench: planner simplega, seeds 1..$BASE_SEEDS, --time-limit $BASE_LIMIT" >&2
-: >"$RUNS/simplega.tsv"
-for s in $(seq 1 "$BASE_SEEDS"); do
-    run_amplan "simplega_seed$s" --planner simplega --seed "$s" --jobs 1 \
-        --time-limit "$BASE_LIMIT" --param simplega.generations=1000000000
-    rc=$?
-    f=$RUNS/simplega_seed$s.plan.yaml
-    if [ $rc = 0 ]; then gt=$(field "$f" run goal_wall_s); else gt=inf; fi
-    printf "%s\t%s\t%s\t%s\t%s\t%s\n" "$s" "$([ $rc = 0 ] && echo 1 || echo 0)" "$gt" \
-        "$(field "$f" result length)" "$(field "$f" result evaluations)" \
-        "$(field "$f" result generations)" >>"$RUNS/simplega.tsv"
-done
-sga_solved=$(cut -f2 "$RUNS/simplega.tsv" | awk '{n += $1} END {print n + 0}')
-read -r sga_t _ _ _ < <(cut -f3 "$RUNS/simplega.tsv" | stats)
-read -r sga_len _ _ _ < <(cut -f4 "$RUNS/simplega.tsv" | stats)
-read -r sga_evals _ _ _ < <(cut -f5 "$RUNS/simplega.tsv" | stats)
+# ---- 5: the baselines' figures ---------------------------------------------------
+bfs_rc=$([ "$(summary "$S" bfs reached)" = 1 ] && echo 0 || echo 1)
+bfs_t=$(summary "$S" bfs wall_s_median)
+bfs_len=$(fmt "$(summary "$S" bfs length_median)" 0)
+sga_solved=$(summary "$S" simplega reached)
+sga_t=$(summary "$S" simplega goal_s_median)
+sga_len=$(summary "$S" simplega length_median)
+sga_evals=$(summary "$S" simplega evaluations_median)
 # The GA's time to a plan against the baseline's: at least BASE_LIMIT / t when
 # the baseline reached nothing.
 if [ "$sga_t" = inf ]; then
@@ -193,7 +177,8 @@ q() { [ "$1" = inf ] || [ -z "$1" ] && echo null || echo "$1"; }
     printf '  "run_wall_s": {"median": %s, "p90": %s}, "plan_length_median": %s,\n' "$(q "$w_med")" "$(q "$w_p90")" "$(q "$l_med")"
     printf '  "peak_rss_kib_seed1": %s, "peak_rss_kib_max": %s,\n' "$(q "$rss1")" "$(q "$rss_max")"
     printf '  "per_seed": ['
-    awk -F'\t' '{printf "%s\n    {\"seed\": %s, \"reached\": %s, \"goal_wall_s\": %s, \"goal_generation\": %s, \"goal_evaluations\": %s, \"wall_s\": %s, \"length\": %s, \"peak_rss_kib\": %s, \"evaluations\": %s}", (NR > 1 ? "," : ""), $1, ($2 ? "true" : "false"), ($3 == "inf" ? "null" : $3), ($4 == "inf" ? "null" : $4), ($5 == "inf" ? "null" : $5), $6, $7, $8, $9}' "$RUNS/ga_seeds.tsv"
+    awk -F'\t' 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } $(c["config"]) == "ga" {
+        r = $(c["reached"]); printf "%s\n    {\"seed\": %s, \"reached\": %s, \"goal_wall_s\": %s, \"goal_generation\": %s, \"goal_evaluations\": %s, \"wall_s\": %s, \"length\": %s, \"peak_rss_kib\": %s, \"evaluations\": %s}", (n++ ? "," : ""), $(c["seed"]), (r ? "true" : "false"), (r ? $(c["goal_wall_s"]) : "null"), (r ? $(c["goal_generation"]) : "null"), (r ? $(c["goal_evaluations"]) : "null"), $(c["wall_s"]), $(c["length"]), $(c["peak_rss_kib"]), $(c["evaluations"])}' "$S/results.tsv"
     printf '\n  ]},\n'
     printf '"thread_scaling": {"ga_seed1_evaluations_per_s_jobs1": %s, "ga_seed1_evaluations_per_s_jobs2": %s, "ga_ratio": %s, "plan_files_identical": %s, "evaluator_ratio_no_reuse": %s},\n' \
         "$r1" "$r2" "$scale" "$([ "$same" = yes ] && echo true || echo false)" "$scale_eval"

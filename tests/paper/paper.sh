@@ -1,7 +1,9 @@
 #!/bin/sh
 # make paper: the paper's section 3 findings as experiments (issue: the paper's
-# tasks and findings). Runs each one with fixed seeds, writes plan files, CSVs
-# and logs under OUT (default results/), and prints the table
+# tasks and findings). Runs them with fixed seeds as one sweep (amplan --sweep,
+# one run at a time, one thread each; its plan files, CSVs, logs, tables and
+# OMPL benchmark logs under OUT/sweep/), plus the runs a sweep does not make
+# (learning macros, replaying the human plan), and prints the table
 #   finding | paper | amplan | holds
 # Usage: tests/paper/paper.sh [AMPLAN] [OUT]. Deterministic apart from times.
 set -eu
@@ -10,21 +12,76 @@ out=${2:-results}
 mkdir -p "$out"
 # Runs broadcast nowhere: these are experiments, not monitored runs.
 run() { "$amplan" --no-lcm --quiet --jobs 1 "$@" 2>&1; }
-# result FILE KEY: a field of a plan file's result line.
+# result FILE KEY: a field of a plan file's result line (the runs outside the sweep).
 result() { grep '^result:' "$1" | sed -n "s/.*[{ ]$2: \([^,}]*\).*/\1/p"; }
 ozin() { awk -v t="$1" 'BEGIN { printf "%.0f", t * 141.6119 }'; }
 rows=""
 add() { rows="$rows| $1 | $2 | $3 | $4 |
 "; }
 
-# 1. The ladder's nominal periodic gait.
+# Finding 4's tasks: the modified ladder with coarser body steps, sound filters only.
+steps="6 5 4 3 2 1"
+step_tasks=""
+for st in $steps; do
+    t=$out/modified_ladder_step$st.yaml
+    sed "s/^task: modified_ladder\$/task: modified_ladder_step$st/; s/^  body_step: 1\$/  body_step: $st/; s/^fitness: {name: weighted}\$/fitness: {name: weighted}\nfilters: [reach, support]/" \
+        tasks/modified_ladder.yaml > "$t"
+    step_tasks="$step_tasks${step_tasks:+, }$t"
+done
+
+# Finding 6 compares the GA with the human plan, which must be finished, and
+# kept as written, before any GA run on the H task (the issue's rule): the
+# sweep has the H task only once the human plan reaches the goal.
+have_h=no
+rh=false
+if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
+    have_h=yes
+    run -t tests/fixtures/tasks/h_task_3000.yaml --replay tasks/h_task_human.plan.yaml \
+        --out "$out/h_task_human.replay.yaml" > "$out/h_task_human.txt" || true
+    ph=$(result "$out/h_task_human.replay.yaml" peak_torque)
+    rh=$(result "$out/h_task_human.replay.yaml" reached)
+    sh=$(result "$out/h_task_human.replay.yaml" stages_reached)
+fi
+h_tasks="" h_planners=""
+if [ "$rh" = true ]; then
+    h_tasks=", tasks/h_task.yaml, tasks/h_task_nosub.yaml"
+    h_planners="  - {name: ga, seeds: {from: 1, to: 5}, tasks: [tasks/h_task.yaml]}
+  - {name: ga, seeds: [1], tasks: [tasks/h_task_nosub.yaml]}"
+fi
+
+cat > "$out/paper_sweep.yaml" <<EOF
+# make paper's runs (tests/paper/paper.sh writes this file).
+sweep: paper
+robot: libra
+jobs: 1
+tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml, $step_tasks$h_tasks]
+planners:
+  - {name: ga, seeds: [1], tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml]}
+  - {name: bfs, tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml]}
+  - {name: bfs, params: {bfs.max_states: 4000000}, tasks: [$step_tasks]}
+$h_planners
+EOF
+"$amplan" --sweep "$out/paper_sweep.yaml" --out "$out/sweep" --jobs 1 --no-lcm --quiet \
+    > "$out/sweep.txt" 2>&1 || { cat "$out/sweep.txt" >&2; exit 3; }
+S=$out/sweep
+# A field of a run of the sweep (its results.tsv, by column name); reached
+# reads true or false, as the plan files write it.
+field() { # run-name column
+    awk -F'\t' -v n="$1" -v k="$2" 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+        $1 == n { v = $(col[k]); if (k == "reached") v = v ? "true" : "false"; print v }' "$S/results.tsv"
+}
+# bfs's one line about its search, from the run's log.
+said() { grep '^planner: ' "$S/runs/$1.log" | sed 's/^planner: //'; }
+
+# 1. The ladder's nominal periodic gait; the macros are learned from the same
+# two runs again (a sweep does not learn).
 run -t tasks/ladder.yaml --seed 1 --out "$out/ladder.plan.yaml" \
     --learn "$out/ladder.macros.yaml" > "$out/ladder.txt" || true
 run -t tasks/ladder.yaml --planner bfs --out "$out/ladder_bfs.plan.yaml" \
     --learn "$out/ladder_bfs.macros.yaml" > "$out/ladder_bfs.txt" || true
-l1=$(result "$out/ladder.plan.yaml" length)
-r1=$(result "$out/ladder.plan.yaml" reached)
-lb=$(result "$out/ladder_bfs.plan.yaml" length)
+l1=$(field ladder-ga-s1 length)
+r1=$(field ladder-ga-s1 reached)
+lb=$(field ladder-bfs-s1 length)
 m1=$(grep -c '^  - id:' "$out/ladder.macros.yaml" || true)
 top=$(sed -n 's/^    modules: \[\(.*\)\]/\1/p' "$out/ladder.macros.yaml" | head -n 1 | tr -d '"')
 topb=$(sed -n 's/^    modules: \[\(.*\)\]/\1/p' "$out/ladder_bfs.macros.yaml" | head -n 1 | tr -d '"')
@@ -34,30 +91,21 @@ add "1 ladder: a nominal periodic gait" "a gait (Figure 6)" \
     "GA seed 1 reaches the goal: $r1, $l1 modules (shortest: $lb, bfs); $m1 repeated sequences learned, the one covering most of the plan [$top], of the shortest plan [$topb]; they are runs of body moves, not a leg cycle: regrasps use pegs by id and never repeat" "$h1"
 
 # 2. Modified ladder without 005/006: no plan.
-run -t tasks/modified_ladder_norot.yaml --planner bfs --out "$out/modified_norot_bfs.plan.yaml" \
-    > "$out/modified_norot_bfs.txt" || true
-run -t tasks/modified_ladder_norot.yaml --seed 1 --out "$out/modified_norot_ga.plan.yaml" \
-    > "$out/modified_norot_ga.txt" || true
-proof=$(sed -n 's/^planner: \(no plan: .*\)/\1/p' "$out/modified_norot_bfs.txt")
-r2=$(result "$out/modified_norot_ga.plan.yaml" reached)
+proof=$(said modified_ladder_norot-bfs-s1)
+r2=$(field modified_ladder_norot-ga-s1 reached)
 h2=no
 case "$proof" in "no plan: "*" states explored, none reaches the goal") [ "$r2" = false ] && h2=yes ;; esac
 add "2 modified ladder, no 005/006: no plan" "no plan found" \
     "bfs: $proof; GA seed 1 (2000 generations): reached $r2. Trivially: the plain ladder needs 005/006 too (tasks/README.md)" "$h2"
 
 # 3. Modified ladder with 005/006: a plan (the paper's has 60 steps).
-run -t tasks/modified_ladder.yaml --seed 1 --out "$out/modified_ladder.plan.yaml" \
-    --progress-csv "$out/modified_ladder.fitness.csv" > "$out/modified_ladder.txt" || true
-run -t tasks/modified_ladder.yaml --planner bfs --out "$out/modified_ladder_bfs.plan.yaml" \
-    > "$out/modified_ladder_bfs.txt" || true
-f=$out/modified_ladder.plan.yaml
-r3=$(result "$f" reached)
-l3=$(result "$f" length)
-g3=$(result "$f" generations)
-e3=$(result "$f" evaluations)
-p3=$(result "$f" peak_torque)
-w3=$(sed -n 's/.*[{ ]wall_s: \([^,}]*\).*/\1/p' "$f")
-l3b=$(result "$out/modified_ladder_bfs.plan.yaml" length)
+r3=$(field modified_ladder-ga-s1 reached)
+l3=$(field modified_ladder-ga-s1 length)
+g3=$(field modified_ladder-ga-s1 generations)
+e3=$(field modified_ladder-ga-s1 evaluations)
+p3=$(field modified_ladder-ga-s1 peak_torque)
+w3=$(field modified_ladder-ga-s1 wall_s)
+l3b=$(field modified_ladder-bfs-s1 length)
 h3=no
 [ "$r3" = true ] && h3=yes
 add "3 modified ladder with 005/006: a plan" "found, 60 steps (Table 2)" \
@@ -65,27 +113,24 @@ add "3 modified ladder with 005/006: a plan" "found, 60 steps (Table 2)" \
 
 # 4. A 6-inch body step finds no plan; a finer one does.
 first=""
-steps=""
-for st in 6 5 4 3 2 1; do
-    t=$out/modified_ladder_step$st.yaml
-    sed "s/^task: modified_ladder\$/task: modified_ladder_step$st/; s/^  body_step: 1\$/  body_step: $st/; s/^fitness: {name: weighted}\$/fitness: {name: weighted}\nfilters: [reach, support]/" \
-        tasks/modified_ladder.yaml > "$t"
-    run -t "$t" --planner bfs --param bfs.max_states=4000000 \
-        --out "$out/modified_ladder_step$st.plan.yaml" > "$out/modified_ladder_step$st.txt" || true
-    if [ "$(result "$out/modified_ladder_step$st.plan.yaml" reached)" = true ]; then
-        steps="$steps $st in: plan ($(result "$out/modified_ladder_step$st.plan.yaml" length));"
+found=""
+for st in $steps; do
+    name=modified_ladder_step$st-bfs-s1
+    if [ "$(field "$name" reached)" = true ]; then
+        found="$found $st in: plan ($(field "$name" length));"
         [ -n "$first" ] || first=$st
     else
-        steps="$steps $st in: $(sed -n 's/^planner: no plan: \([0-9]*\) states.*/none (\1 states)/p' "$out/modified_ladder_step$st.txt");"
+        found="$found $st in: $(said "$name" | sed -n 's/^no plan: \([0-9]*\) states.*/none (\1 states)/p');"
     fi
 done
 h4=no
-case "$steps" in " 6 in: none"*) [ -n "$first" ] && h4=yes ;; esac
+case "$found" in " 6 in: none"*) [ -n "$first" ] && h4=yes ;; esac
 add "4 6-in body step: no plan; finer: a plan" "none with 6 in; found with a finer step" \
-    "bfs (sound filters only):$steps largest step with a plan: ${first:-none} in" "$h4"
+    "bfs (sound filters only):$found largest step with a plan: ${first:-none} in" "$h4"
 
 # 5. The fitness curve: a long flat section, then large jumps.
 csv=$out/modified_ladder.fitness.csv
+cp "$S/runs/modified_ladder-ga-s1.csv" "$csv"
 shape=$(awk -F, 'NR == 2 { first = $3 } NR > 1 { g[NR] = $1; b[NR] = $3; n = NR; if ($7 == 1 && !reach) reach = $1 }
     END {
         range = b[n] - first; eps = range * 0.001
@@ -99,41 +144,28 @@ shape=$(awk -F, 'NR == 2 { first = $3 } NR > 1 { g[NR] = $1; b[NR] = $3; n = NR;
         printf "best %.2f to %.2f over %d generations; longest flat stretch generations %d-%d (%d); largest jump +%.1f at generation %d (the goal first reached at %d)", first, b[n], g[n], bs, be, best, j, jg, reach }' "$csv")
 add "5 fitness curve: long flat, then large jumps" "Figure 9" "$shape; CSV: $csv" "partly"
 
-# 6. The H task. The human plan must be finished, and kept as written, before
-# any GA run on the H task (the issue's rule), so the GA runs only once the
-# human plan reaches the goal.
-if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
-    run -t tests/fixtures/tasks/h_task_3000.yaml --replay tasks/h_task_human.plan.yaml \
-        --out "$out/h_task_human.replay.yaml" > "$out/h_task_human.txt" || true
-    ph=$(result "$out/h_task_human.replay.yaml" peak_torque)
-    rh=$(result "$out/h_task_human.replay.yaml" reached)
-    sh=$(result "$out/h_task_human.replay.yaml" stages_reached)
-    if [ "$rh" = true ]; then
-        # The GA with sub-goals on seeds 1..5, then without sub-goals on seed 1.
-        reached=0; best=""
-        for seed in 1 2 3 4 5; do
-            run -t tasks/h_task.yaml --seed $seed --out "$out/h_task.seed$seed.plan.yaml" \
-                > "$out/h_task.seed$seed.txt" || true
-            [ "$(result "$out/h_task.seed$seed.plan.yaml" reached)" = true ] && reached=$((reached + 1))
-            best="$best; seed $seed: $(result "$out/h_task.seed$seed.plan.yaml" stages_reached) of 3 stages, peak $(ozin "$(result "$out/h_task.seed$seed.plan.yaml" peak_torque)") oz-in"
-        done
-        best=${best#; }
-        run -t tasks/h_task_nosub.yaml --seed 1 --out "$out/h_task_nosub.plan.yaml" \
-            > "$out/h_task_nosub.txt" || true
-        rn=$(result "$out/h_task_nosub.plan.yaml" reached)
-        sn=$(result "$out/h_task_nosub.plan.yaml" stages_reached)
-        h6=no
-        if [ "$reached" -gt 0 ]; then
-            if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
-        elif [ "$(ozin "$ph")" -gt 1500 ]; then
-            h6=partly
-        fi
-        add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-            "comparison plan (hand-written to SG1, torque-blind search after; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
-    else
-        add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-            "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
+# 6. The H task.
+if [ "$have_h" = yes ] && [ "$rh" = true ]; then
+    # The GA with sub-goals on seeds 1..5, then without sub-goals on seed 1.
+    reached=0; best=""
+    for seed in 1 2 3 4 5; do
+        [ "$(field h_task-ga-s$seed reached)" = true ] && reached=$((reached + 1))
+        best="$best; seed $seed: $(field h_task-ga-s$seed stages_reached) of 3 stages, peak $(ozin "$(field h_task-ga-s$seed peak_torque)") oz-in"
+    done
+    best=${best#; }
+    rn=$(field h_task_nosub-ga-s1 reached)
+    sn=$(field h_task_nosub-ga-s1 stages_reached)
+    h6=no
+    if [ "$reached" -gt 0 ]; then
+        if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
+    elif [ "$(ozin "$ph")" -gt 1500 ]; then
+        h6=partly
     fi
+    add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
+        "comparison plan (hand-written to SG1, torque-blind search after; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
+elif [ "$have_h" = yes ]; then
+    add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
+        "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
 else
     add "6 H task" "human ~1900, GA < 1500" "not run: tasks/h_task.yaml or the human plan is missing" "no"
 fi
