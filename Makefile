@@ -163,8 +163,10 @@ $(BUILD)/amplan: $(BUILD)/core/src/main.o $(CORE_LIB)
 # amplan-mpi: sweeps over MPI ranks (README, "Sweeps"), only where mpicc
 # exists (make deps-mpi), so amplan itself never links MPI; amplan --sweep
 # under mpirun hands over to it.
-$(BUILD)/amplan-mpi: core/mpi/sweep_mpi.c $(CORE_LIB) Makefile
-	$(MPICC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(LCM_INC) -Icore/src -o $@ $< $(CORE_LIB) $(CORE_LIBS)
+MPI_SRCS := $(wildcard core/mpi/*.c)
+$(BUILD)/amplan-mpi: $(MPI_SRCS) $(wildcard core/mpi/*.h) $(CORE_LIB) Makefile
+	$(MPICC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(LCM_INC) -Icore/src -Icore/mpi -o $@ $(MPI_SRCS) \
+	    $(CORE_LIB) $(CORE_LIBS)
 
 # One rule set per plugin folder.
 define PLUGIN_RULES

@@ -1,4 +1,5 @@
-/* amplan-mpi: a sweep spread over MPI ranks, whichever machines they are on
+/* amplan-mpi: a sweep spread over MPI ranks (below), or GA islands
+ * (islands_mpi.c), whichever machines they are on
  * (`mpirun -n N amplan --sweep FILE --out DIR`; amplan hands over to this
  * program when it finds itself under mpirun). Built only where mpicc exists,
  * so amplan itself never links MPI.
@@ -26,6 +27,7 @@
 
 #include "atomic_file.h"
 #include "cli.h"
+#include "islands_mpi.h"
 #include "sweep.h"
 #include "tree.h"
 
@@ -325,11 +327,13 @@ int main(int argc, char **argv)
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     int rc = 0;
-    if (am_cli_parse(argc, argv, &o, &err) != AM_OK || !o.sweep) {
+    int parsed = am_cli_parse(argc, argv, &o, &err) == AM_OK;
+    if (!parsed || (!o.sweep && !o.islands)) {
         if (rank == 0)
             fprintf(stderr, "amplan-mpi: %s\n",
-                    o.sweep ? am_error_format(&err, line, sizeof line)
-                            : "usage: mpirun -n N amplan --sweep FILE --out DIR");
+                    !parsed ? am_error_format(&err, line, sizeof line)
+                            : "usage: mpirun -n N amplan --sweep FILE --out DIR, or mpirun -n "
+                              "N amplan -t TASK --islands [options]");
         MPI_Finalize();
         return 2;
     }
@@ -340,6 +344,11 @@ int main(int argc, char **argv)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    if (o.islands) {
+        rc = am_islands_main(&o, rank, size, &stop_requested);
+        MPI_Finalize();
+        return rc;
+    }
     /* The runs are amplan, beside this program. */
     char self[PATH_MAX], amplan[PATH_MAX + 16];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);

@@ -34,7 +34,9 @@ enum {
     OPT_CHECKPOINT_EVERY,
     OPT_RESUME,
     OPT_COMPARE,
-    OPT_SWEEP
+    OPT_SWEEP,
+    OPT_ISLANDS,
+    OPT_MIGRATE_EVERY
 };
 
 static const struct option long_options[] = {
@@ -66,6 +68,8 @@ static const struct option long_options[] = {
     {"resume", required_argument, NULL, OPT_RESUME},
     {"compare", required_argument, NULL, OPT_COMPARE},
     {"sweep", required_argument, NULL, OPT_SWEEP},
+    {"islands", no_argument, NULL, OPT_ISLANDS},
+    {"migrate-every", required_argument, NULL, OPT_MIGRATE_EVERY},
     {NULL, 0, NULL, 0},
 };
 
@@ -110,7 +114,10 @@ void am_cli_help(FILE *f)
           "                        inventory (repeatable)\n"
           "      --param P.N=V     set parameter N of plugin P (repeatable;\n"
           "                        default: the task's value, else the plugin's)\n"
-          "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
+          ,
+          f);
+    /* Two strings: C17 compilers need only take 4095 bytes in one. */
+    fputs("      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
           "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
           "      --lcm-channel-prefix P  LCM channel prefix (default: AMPLAN_, so\n"
           "                        AMPLAN_PROGRESS, _PLAN, _STATE, _SUMMARY)\n"
@@ -121,6 +128,10 @@ void am_cli_help(FILE *f)
           "                        file FILE (tasks/README.md), results under --out DIR;\n"
           "                        --jobs N runs at once (default: the number of cores);\n"
           "                        an interrupted sweep goes on where it stopped\n"
+          "      --islands         under mpirun -n N: one GA island per rank (seed S+rank),\n"
+          "                        ring migration of each island's best plan; the best\n"
+          "                        plan of all islands is the result (rank 0 writes it)\n"
+          "      --migrate-every K  generations between migrations (default: 10)\n"
           "      --list-plugins    list every plugin on the search path and exit\n"
           "      --list-modules    list the task's inventory and what filters removed\n"
           "  -h, --help            this text\n"
@@ -154,7 +165,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     o->seed = -1;
     o->lcm_rate = 10.0;
     o->checkpoint_every = 10;
-    int every_given = 0;
+    o->migrate_every = 10;
+    int every_given = 0, migrate_given = 0;
     optind = 1;
     opterr = 0;
     for (;;) {
@@ -229,6 +241,12 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             break;
         case OPT_RESUME: o->resume = optarg; break;
         case OPT_SWEEP: o->sweep = optarg; break;
+        case OPT_ISLANDS: o->islands = 1; break;
+        case OPT_MIGRATE_EVERY:
+            st = parse_long("--migrate-every", optarg, 1, 1000000000L, &v, err);
+            o->migrate_every = v;
+            migrate_given = 1;
+            break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
                 return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
@@ -257,6 +275,13 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
                            "--sweep takes its tasks, planners, seeds and parameters from the "
                            "sweep file; only --out, --jobs, --quiet and the LCM options go with it");
     }
+    if (migrate_given && !o->islands)
+        return am_fail(err, AM_ERR_INPUT, "--migrate-every needs --islands");
+    if (o->islands && (o->sweep || o->replay || o->checkpoint || o->resume || o->learn ||
+                       o->report || o->list_modules))
+        return am_fail(err, AM_ERR_INPUT,
+                       "--islands goes with a search only (not --sweep, --replay, --checkpoint, "
+                       "--resume, --learn, --report or --list-modules)");
     if (o->dynamic && !o->replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic needs --replay PLAN");
     if (every_given && !o->checkpoint)

@@ -35,6 +35,8 @@ typedef struct am_options {
     long checkpoint_every;   /* --checkpoint-every K generations; default 10 */
     const char *resume;      /* --resume FILE */
     const char *sweep;       /* --sweep FILE (with --out DIR; --jobs: runs at once) */
+    int islands;             /* --islands: one GA island per MPI rank (amplan-mpi) */
+    long migrate_every;      /* --migrate-every K generations; default 10 */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

@@ -52,7 +52,7 @@ static int fail(const am_error *err)
     return exit_code(err->code);
 }
 
-/* --sweep. Under mpirun (Open MPI sets OMPI_COMM_WORLD_SIZE, MPICH's
+/* --sweep, and --islands (which only runs under mpirun). Under mpirun (Open MPI sets OMPI_COMM_WORLD_SIZE, MPICH's
  * launcher PMI_SIZE) the sweep is amplan-mpi's, built beside amplan where
  * mpicc exists, so that amplan itself never links MPI. */
 static int sweep(char **argv, const am_options *o)
@@ -69,10 +69,15 @@ static int sweep(char **argv, const am_options *o)
         snprintf(mpi, sizeof mpi, "%.*s/amplan-mpi", (int)(slash - self), self);
         execv(mpi, argv);
         fprintf(stderr,
-                "amplan: --sweep under mpirun needs %s, built by make when mpicc is installed "
+                "amplan: %s under mpirun needs %s, built by make when mpicc is installed "
                 "(make deps-mpi)\n",
-                mpi);
+                o->sweep ? "--sweep" : "--islands", mpi);
         return 3;
+    }
+    if (o->islands) {
+        fprintf(stderr, "amplan: --islands runs one GA island per MPI rank: start it with "
+                        "mpirun -n N amplan ... --islands\n");
+        return 2;
     }
     am_sweep_opts so = {o->sweep, o->out, o->jobs, self, o->quiet, o->no_lcm, o->lcm_url,
                         o->lcm_prefix};
@@ -96,7 +101,7 @@ int main(int argc, char **argv)
     }
     if (o.list_plugins)
         return exit_code(am_list_plugins(stdout));
-    if (o.sweep)
+    if (o.sweep || o.islands)
         return sweep(argv, &o);
 
     am_session s;

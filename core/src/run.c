@@ -200,8 +200,19 @@ static am_status report(const am_options *o, am_session *ses, am_search *s, cons
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
+    return am_run_search_island(ses, o, stop, NULL, NULL, err);
+}
+
+am_status am_run_search_island(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                               size_t (*migrate)(void *ctx, uint64_t generation,
+                                                 const uint32_t *best, size_t best_len,
+                                                 uint32_t *in, size_t cap),
+                               void *ctx, am_error *err)
+{
     long cores = sysconf(_SC_NPROCESSORS_ONLN);
     am_search_config cfg = {0};
+    cfg.migrate = migrate;
+    cfg.migrate_ctx = ctx;
     cfg.jobs = o->jobs > 0 ? (unsigned)o->jobs : cores > 0 ? (unsigned)cores : 1;
     cfg.seed = o->seed >= 0 ? (uint64_t)o->seed : ses->task->seed >= 0 ? (uint64_t)ses->task->seed : 1;
     cfg.time_limit = o->time_limit;

@@ -16,6 +16,14 @@
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err);
 
+/* The same as one GA island (amplan-mpi --islands): the planner's migrate
+ * calls go to migrate(ctx, ...) (search.h's am_search_config). */
+am_status am_run_search_island(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                               size_t (*migrate)(void *ctx, uint64_t generation,
+                                                 const uint32_t *best, size_t best_len,
+                                                 uint32_t *in, size_t cap),
+                               void *ctx, am_error *err);
+
 /* --replay: evaluate the plan file o->replay on the session's task, print
  * its trace and write it (to --out, else <task>.replay.plan.yaml). Returns
  * AM_OK if it reaches the goal, AM_NO_PLAN if it fails or falls short,

@@ -281,11 +281,20 @@ static const void *api_resume_blob(am_search *s, size_t *size)
     return s->cfg.resume ? s->cfg.resume->blob : NULL;
 }
 
+static size_t api_migrate(am_search *s, uint64_t generation, const uint32_t *best,
+                          size_t best_len, uint32_t *in, size_t cap)
+{
+    if (!s->cfg.migrate)
+        return 0;
+    return s->cfg.migrate(s->cfg.migrate_ctx, generation, best, best_len, in, cap);
+}
+
 static const am_search_api table = {
     sizeof(am_search_api), api_n_modules, api_module_info, api_seed, am_search_evaluate,
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
+    api_migrate,
 };
 
 const am_search_api *am_search_table(void) { return &table; }

@@ -48,6 +48,11 @@ typedef struct am_search_config {
     /* --resume: the checkpoint read back (its counters are restored by
      * am_search_new; the planner gets its blob), or NULL. Borrowed. */
     const am_checkpoint *resume;
+    /* --islands (amplan-mpi): the planner's migrate calls go here (the
+     * search API's migrate, planner.h); NULL: no islands. */
+    size_t (*migrate)(void *ctx, uint64_t generation, const uint32_t *best, size_t best_len,
+                      uint32_t *in, size_t cap);
+    void *migrate_ctx;
 } am_search_config;
 
 /* Build a search on an open session whose planner and fitness plugins are

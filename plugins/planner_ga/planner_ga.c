@@ -594,6 +594,12 @@ static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void 
     return AM_OK;
 }
 
+/* The search API has the ABI 1.3 island migration. */
+static int ga_api_islands(const am_search_api *api)
+{
+    return api->size >= offsetof(am_search_api, migrate) + sizeof api->migrate && api->migrate;
+}
+
 /* The search API has the ABI 1.2 checkpoint functions. */
 static int ga_api_checkpoints(const am_search_api *api)
 {
@@ -630,6 +636,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     size_t built = 0;
     ga_init_buffers buf = {w.state, w.state_next, w.admitted};
     int checkpoints = ga_api_checkpoints(api);
+    int islands = ga_api_islands(api);
     size_t blob_size = 0;
     const void *blob = checkpoints ? api->resume_blob(s, &blob_size) : NULL;
     ga_counters k = {0, 0, 0};
@@ -683,6 +690,15 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             stale = 0;
         }
         n = w.pop_n;
+        /* Islands: the best plan goes to the next island; the previous
+         * island's takes the place of the last plan, a bred child (never an
+         * elite), and is evaluated with the next generation. */
+        if (islands && from < w.pop_n) {
+            size_t got = api->migrate(s, gen, w.best, w.has_best ? w.best_len : 0,
+                                      w.pop[w.pop_n - 1].m, w.max_len);
+            if (got)
+                w.pop[w.pop_n - 1].len = got;
+        }
         /* Between two generations: all the next one needs is saved. */
         if (checkpoints && api->checkpoint_due(s, gen)) {
             ga_counters now = {gen, stale, from};

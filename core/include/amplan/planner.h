@@ -108,6 +108,20 @@ typedef struct am_search_api {
      * gets its length. The blob comes from a file: the planner checks it
      * and fails with AM_ERR_INPUT if it does not fit this run. */
     const void *(*resume_blob)(am_search *s, size_t *size);
+
+    /* ---- ABI 1.3: islands (a planner checks size before using it) -------
+     * `--islands` under mpirun runs one search per MPI rank, an island, in a
+     * ring. A planner that keeps a population may call migrate between two
+     * generations (after breeding, before the next evaluation) with its best
+     * plan so far (best_len 0: none yet); every --migrate-every generations
+     * the core sends it to the next island and returns the plan the previous
+     * one sent, copied into in (cap entries), which the planner takes in
+     * place of one plan that is not an elite. Returns the migrant's length,
+     * 0 when there is none (no islands, or not a migration generation). The
+     * exchange is synchronous, so the result is a function of the seed and
+     * the number of islands. */
+    size_t (*migrate)(am_search *s, uint64_t generation, const uint32_t *best, size_t best_len,
+                      uint32_t *in, size_t cap);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */

@@ -26,9 +26,10 @@ extern "C" {
 
 /* Minor versions: 1.0 the first; 1.1 appended am_robot_def.draw (robot.h);
  * 1.2 appended checkpoints: am_search_api's checkpoint_due, checkpoint and
- * resume_blob, and am_planner_def's caps (planner.h). */
+ * resume_blob, and am_planner_def's caps (planner.h); 1.3 appended
+ * am_search_api's migrate (GA islands). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 2
+#define AM_ABI_MINOR 3
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))
