@@ -106,8 +106,11 @@ static void test_islands_deterministic(void **state)
     assert_string_not_equal(y, p);
     print_message("%s", strstr(island_lines, "islands: "));
     /* Island 0 alone is not the plain seed-4 run: it took migrants. */
-    const char *plain_fit = strstr(p, "fitness: ");
+    const char *plain_fit = strstr(p, "\nresult: {");
     assert_non_null(plain_fit);
+    plain_fit = strstr(plain_fit, " fitness: ");
+    assert_non_null(plain_fit);
+    plain_fit++;
     char want[128];
     snprintf(want, sizeof want, "island 0 (seed 4): does not reach the goal, fitness %.6g",
              strtod(plain_fit + 9, NULL));
