@@ -21,6 +21,7 @@
 
 #include "atomic_file.h"
 #include "islands_mpi.h"
+#include "mpi_files.h"
 #include "run.h"
 #include "session.h"
 #include "tree.h"
@@ -73,24 +74,6 @@ static size_t migrate(void *ctx, uint64_t generation, const uint32_t *best, size
     return got;
 }
 
-/* The whole of a file, malloc'd; NULL if it cannot be read. */
-static char *slurp(const char *path, size_t *len)
-{
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return NULL;
-    char *data = NULL;
-    FILE *m = open_memstream(&data, len);
-    char chunk[65536];
-    size_t k;
-    while (m && (k = fread(chunk, 1, sizeof chunk, f)) > 0)
-        fwrite(chunk, 1, k, m);
-    if (m)
-        fclose(m);
-    fclose(f);
-    return data;
-}
-
 /* An island's plan file: reached and fitness from its result: line. */
 static int plan_score(const char *name, const char *text, size_t len, int *reached,
                       double *fitness)
@@ -106,17 +89,6 @@ static int plan_score(const char *name, const char *text, size_t len, int *reach
     *reached = r && t->text(r) && !strcmp(t->text(r), "true");
     am_doc_free(doc);
     return ok;
-}
-
-typedef struct blob {
-    const char *p;
-    size_t n;
-} blob;
-
-static void put_blob(FILE *f, void *ctx)
-{
-    const blob *b = ctx;
-    fwrite(b->p, 1, b->n, f);
 }
 
 int am_islands_main(const am_options *opts, int rank, int size, volatile sig_atomic_t *stop)
@@ -169,7 +141,7 @@ int am_islands_main(const am_options *opts, int rank, int size, volatile sig_ato
 
     /* Rank 0 gathers the islands' plan files and writes the best. */
     size_t len = 0;
-    char *text = searched ? slurp(mine, &len) : NULL;
+    char *text = searched ? am_mpi_slurp(mine, &len) : NULL;
     unlink(mine);
     int n = text ? (int)len : 0;
     int *lens = rank == 0 ? calloc((size_t)size, sizeof *lens) : NULL;
@@ -215,8 +187,8 @@ int am_islands_main(const am_options *opts, int rank, int size, volatile sig_ato
             fprintf(stderr, "amplan: no island made a plan\n");
             rc = 3;
         } else {
-            blob b = {all + offs[best], (size_t)lens[best]};
-            if (am_write_atomic(out, "plan file", put_blob, &b, &err) != AM_OK) {
+            if (am_write_atomic_bytes(out, "plan file", all + offs[best], (size_t)lens[best],
+                                      &err) != AM_OK) {
                 fprintf(stderr, "amplan: %s\n", am_error_format(&err, line, sizeof line));
                 rc = 2;
             } else {

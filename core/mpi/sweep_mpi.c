@@ -28,6 +28,8 @@
 #include "atomic_file.h"
 #include "cli.h"
 #include "islands_mpi.h"
+#include "mpi_files.h"
+#include "signals.h"
 #include "sweep.h"
 #include "tree.h"
 
@@ -71,19 +73,10 @@ static int put_u32(buf *b, uint32_t v) { return put(b, &v, sizeof v); }
 /* A whole file into b, its length first (0 for a missing file). */
 static int put_file(buf *b, const char *path)
 {
-    FILE *f = fopen(path, "rb");
-    char *data = NULL;
     size_t len = 0;
-    if (f) {
-        FILE *m = open_memstream(&data, &len);
-        char chunk[65536];
-        size_t k;
-        while (m && (k = fread(chunk, 1, sizeof chunk, f)) > 0)
-            fwrite(chunk, 1, k, m);
-        if (m)
-            fclose(m);
-        fclose(f);
-    }
+    char *data = am_mpi_slurp(path, &len);
+    if (!data)
+        len = 0;
     int rc = put_u32(b, (uint32_t)len) || (len && put(b, data, len));
     free(data);
     return rc;
@@ -147,17 +140,6 @@ static int worker(const am_sweep *sw, const char *amplan, const char *out, int r
 
 /* ---- rank 0 ------------------------------------------------------------------- */
 
-typedef struct blob_ctx {
-    const char *p;
-    size_t n;
-} blob_ctx;
-
-static void put_blob(FILE *f, void *ctx)
-{
-    const blob_ctx *c = ctx;
-    fwrite(c->p, 1, c->n, f);
-}
-
 /* A worker's result message: its files under DIR/runs/, the record last. */
 static void gathered(const am_sweep *sw, const char *out, const char *msg, size_t n,
                      am_sweep_progress *p)
@@ -189,11 +171,11 @@ static void gathered(const am_sweep *sw, const char *out, const char *msg, size_
         off += 4;
         if (off + len > n)
             return;
-        blob_ctx c = {msg + off, len};
+        const char *data = msg + off;
         off += len;
         if (!am_sweep_path(path, sizeof path, runs, sw->runs[run].name, suffixes[k]))
             continue;
-        st = am_write_atomic(path, "run's file", put_blob, &c, &err);
+        st = am_write_atomic_bytes(path, "run's file", data, len, &err);
     }
     char line[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 64];
     am_sweep_progress_run(p, sw->runs[run].name, st == AM_OK,
@@ -337,13 +319,7 @@ int main(int argc, char **argv)
         MPI_Finalize();
         return 2;
     }
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
+    am_catch_signals(on_signal);
     if (o.islands) {
         rc = am_islands_main(&o, rank, size, &stop_requested);
         MPI_Finalize();

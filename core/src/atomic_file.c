@@ -54,3 +54,21 @@ am_status am_write_atomic(const char *path, const char *what, void (*body)(FILE 
         return am_fail(err, AM_ERR_IO, "%s: cannot write the %s: %s", path, what, strerror(e));
     return AM_OK;
 }
+
+typedef struct bytes {
+    const void *p;
+    size_t n;
+} bytes;
+
+static void put_bytes(FILE *f, void *ctx)
+{
+    const bytes *b = ctx;
+    fwrite(b->p, 1, b->n, f);
+}
+
+am_status am_write_atomic_bytes(const char *path, const char *what, const void *data, size_t n,
+                                am_error *err)
+{
+    bytes b = {data, n};
+    return am_write_atomic(path, what, put_bytes, &b, err);
+}

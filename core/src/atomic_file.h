@@ -16,4 +16,8 @@
 am_status am_write_atomic(const char *path, const char *what, void (*body)(FILE *f, void *ctx),
                           void *ctx, am_error *err);
 
+/* The same for data[0..n) (borrowed). */
+am_status am_write_atomic_bytes(const char *path, const char *what, const void *data, size_t n,
+                                am_error *err);
+
 #endif /* AMPLAN_CORE_ATOMIC_FILE_H */

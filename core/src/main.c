@@ -10,6 +10,7 @@
 #include "listing.h"
 #include "run.h"
 #include "session.h"
+#include "signals.h"
 #include "sweep.h"
 #include "tree.h"
 
@@ -20,18 +21,9 @@ static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig) { stop_requested = sig; }
 
-/* SIGINT and SIGTERM stop the search; a second one ends amplan at once
- * (SA_RESETHAND), which the atomic outputs make safe. */
-static void catch_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
+/* SIGINT and SIGTERM stop the search (or the sweep); a second one ends
+ * amplan at once, which the atomic outputs make safe. */
+static void catch_signals(void) { am_catch_signals(on_signal); }
 
 /* DESIGN.md's exit codes: 2 usage or input error, 3 plugin (or internal). */
 static int exit_code(am_status st)

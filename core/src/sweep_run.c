@@ -185,8 +185,6 @@ am_status am_sweep_collect(const am_sweep *sw, size_t i, const char *work, int s
     return AM_OK;
 }
 
-static void put_text(FILE *f, void *ctx) { fputs(ctx, f); }
-
 am_status am_sweep_commit(const am_sweep *sw, size_t i, const char *dir, const char *record,
                           am_error *err)
 {
@@ -194,7 +192,7 @@ am_status am_sweep_commit(const am_sweep *sw, size_t i, const char *dir, const c
     snprintf(runs, sizeof runs, "%s/runs", dir);
     if (!am_sweep_path(path, sizeof path, runs, sw->runs[i].name, ".result.yaml"))
         return am_fail(err, AM_ERR_IO, "%s: folder name too long", dir);
-    return am_write_atomic(path, "run's result", put_text, (void *)record, err);
+    return am_write_atomic_bytes(path, "run's result", record, strlen(record), err);
 }
 
 static am_status get_long(const am_node *map, const char *key, long *out, am_error *err)
