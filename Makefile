@@ -322,6 +322,7 @@ install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
 	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
+	$(if $(AMPLAN_MPI),install -m 755 $(AMPLAN_MPI) $(DESTDIR)$(PREFIX)/bin/amplan-mpi)
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
