@@ -52,6 +52,11 @@ struct am_search {
     size_t saved_size;
     const void *resume;
     size_t resume_size;
+    /* islands: migrate() calls counted; migrant[0..migrant_len) handed in
+     * at every call if migrant_len > 0 */
+    size_t migrate_calls, migrate_with_best;
+    uint32_t migrant[8];
+    size_t migrant_len;
 };
 
 /* One module applied; 0 if infeasible (out of bounds, +2 from an odd position). */
@@ -240,11 +245,22 @@ static const void *m_resume_blob(am_search *s, size_t *size)
     return s->resume;
 }
 
+static size_t m_migrate(am_search *s, uint64_t generation, const uint32_t *best,
+                        size_t best_len, uint32_t *in, size_t cap)
+{
+    (void)generation;
+    s->migrate_calls++;
+    s->migrate_with_best += best_len > 0 && best != NULL;
+    assert_true(best_len <= s->max_length && s->migrant_len <= cap);
+    memcpy(in, s->migrant, s->migrant_len * sizeof *in);
+    return s->migrant_len;
+}
+
 static const am_search_api mock_api = {
     sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
     m_state_size,          m_key_size,  m_start,       m_step,        m_key,
     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
-    m_checkpoint_due,      m_checkpoint, m_resume_blob,
+    m_checkpoint_due,      m_checkpoint, m_resume_blob, m_migrate,
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
@@ -686,6 +702,31 @@ static void test_same_seed_same_plan(void **state)
     free(s3);
 }
 
+/* Islands (ABI 1.3): migrate is called once per bred generation with the
+ * best plan; a migrant handed back is evaluated, so the search changes. */
+static void test_islands_migrate(void **state)
+{
+    (void)state;
+    ga_setup g;
+    setup_defaults(&g);
+    set_param(&g, "population", 30);
+    set_param(&g, "generations", 20);
+    set_param(&g, "init_length", 4);
+    set_param(&g, "polish", 0);
+    ga_result r1, r2;
+    am_search *s1 = mock_new(11, W_MAX_POS + 1), *s2 = mock_new(11, W_MAX_POS + 1);
+    s2->migrant_len = 3; /* three of module 0 */
+    run_ga(&g, s1, &r1);
+    run_ga(&g, s2, &r2);
+    /* 20 generations evaluated, 19 bred between them. */
+    assert_int_equal(s1->migrate_calls, 19);
+    assert_int_equal(s1->migrate_with_best, 19);
+    assert_int_equal(s2->migrate_calls, 19);
+    assert_true(s1->hash != s2->hash);
+    free(s1);
+    free(s2);
+}
+
 static void test_solves_walker(void **state)
 {
     (void)state;
@@ -948,6 +989,7 @@ int main(void)
         cmocka_unit_test(test_initial_plans),
         cmocka_unit_test(test_same_seed_same_plan),
         cmocka_unit_test(test_solves_walker),
+        cmocka_unit_test(test_islands_migrate),
         cmocka_unit_test(test_checkpoint_resume),
         cmocka_unit_test(test_should_stop),
         cmocka_unit_test(test_one_evaluate_per_generation),

@@ -91,6 +91,31 @@ static long states_explored(const char *log)
     return states;
 }
 
+/* What makes run i the run it is: its arguments without the executable
+ * and its output files ("-t ladder.yaml --planner ga --seed 3 ..."),
+ * malloc'd; NULL when out of memory. A record made with other arguments
+ * (the sweep file changed) is not this run's result. */
+static char *run_args(const am_sweep *sw, size_t i)
+{
+    char **argv = am_sweep_argv(sw, i, "amplan", ".");
+    if (!argv)
+        return NULL;
+    char *text = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&text, &len);
+    for (size_t k = 1; f && argv[k]; k++) {
+        if (!strcmp(argv[k], "--out") || !strcmp(argv[k], "--progress-csv")) {
+            k += argv[k + 1] != NULL;
+            continue;
+        }
+        fprintf(f, "%s%s", k > 1 ? " " : "", argv[k]);
+    }
+    if (f)
+        fclose(f);
+    am_sweep_argv_free(argv);
+    return text;
+}
+
 typedef struct record_ctx {
     const am_sweep *sw;
     size_t i;
@@ -132,6 +157,10 @@ static void write_record(FILE *f, const record_ctx *c)
     am_yaml_quote(f, c->sw->tasks[r->task]);
     fprintf(f, "\nconfig: ");
     am_yaml_quote(f, cf->label);
+    char *args = run_args(c->sw, c->i);
+    fprintf(f, "\nargs: ");
+    am_yaml_quote(f, args ? args : "");
+    free(args);
     fprintf(f, "\nseed: %llu\nexit: %d\nresult: ", (unsigned long long)r->seed, c->code);
     copy_map(f, c->result, result_keys);
     fprintf(f, "\nstates: %ld\n", c->states);
@@ -240,6 +269,18 @@ am_status am_sweep_read(const am_sweep *sw, size_t i, const char *dir, am_sweep_
         st = t->fail(root, err, "the record is not run '%s''s", sw->runs[i].name);
     else if (t->type(res) != AM_NODE_MAP || t->type(m) != AM_NODE_MAP)
         st = t->fail(root, err, "the record has no result: or measured: line");
+    if (st == AM_OK) {
+        char *want = run_args(sw, i);
+        const am_node *args = t->get(root, "args");
+        if (!want)
+            st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+        else if (!args || !t->text(args) || strcmp(t->text(args), want) != 0)
+            st = t->fail(args ? args : root, err,
+                         "the record was made with other arguments than the sweep file gives "
+                         "run '%s' now",
+                         sw->runs[i].name);
+        free(want);
+    }
     if (st == AM_OK && (st = t->integer(t->get(root, "exit"), 0, 1, &v, err)) == AM_OK)
         r->exit_code = (int)v;
     const am_node *reached = t->get(res, "reached");
