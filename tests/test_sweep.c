@@ -2,8 +2,10 @@
  * a grid makes and the command lines they get; a sweep on a pool of
  * processes stopped by SIGINT and restarted redoes only the runs without a
  * result and ends with the results of an uninterrupted one; its OMPL logs
- * read into SQLite with ompl_benchmark_statistics and a query finds the
- * runs; and under mpirun on 1 and 2 ranks the results are the same. The
+ * read into SQLite with ompl_benchmark_statistics, a query finds the runs,
+ * and the resumed sweep's database has the same rows; a changed sweep file
+ * redoes the runs it changed; and under mpirun on 1 and 2 ranks the results
+ * are the same. The
  * OMPL and MPI tests skip when those packages are missing (make deps-mpi).
  * Waiting for the sweep to get going polls for its first result (bounded);
  * nothing sleeps a fixed time. */
@@ -142,7 +144,7 @@ static int count_records(const char *dir)
     return n;
 }
 
-static char ref_dir[256];
+static char ref_dir[256], int_dir[256];
 
 static void run_sweep(const char *dir, const char *jobs)
 {
@@ -173,9 +175,9 @@ static int wait_for_record(const char *dir, int pid, int *status)
 static void test_sweep_resume_after_sigint(void **state)
 {
     (void)state;
-    char dir[256];
+    char *dir = int_dir;
     am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
-    am_test_tmp_path(dir, sizeof dir, "sweep_int");
+    am_test_tmp_path(int_dir, sizeof int_dir, "sweep_int");
     run_sweep(ref_dir, "2");
     assert_int_equal(count_records(ref_dir), 7);
     assert_non_null(strstr(r.out, "ga[generations=8]"));
@@ -218,24 +220,15 @@ static int have(const char *program)
     return system(cmd) == 0;
 }
 
-/* ompl_benchmark_statistics reads the log; SQLite (python3's sqlite3) finds
- * every run with its fields, and the progress rows. */
-static void test_sweep_ompl_database(void **state)
+/* The sweep in dir read into SQLite by ompl_benchmark_statistics, and
+ * queried with python3's sqlite3: the runs' fields that are not times. */
+static char *query(const char *dir)
 {
-    (void)state;
-    if (!have("ompl_benchmark_statistics") || !have("python3")) {
-        print_message("ompl_benchmark_statistics or python3 missing (make deps-mpi): skipped\n");
-        skip();
-    }
-    if (!ref_dir[0]) {
-        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
-        run_sweep(ref_dir, "2");
-    }
     char cmd[2048], db[300];
-    snprintf(db, sizeof db, "%s/bench.db", ref_dir);
+    snprintf(db, sizeof db, "%s/bench.db", dir);
     unlink(db);
     snprintf(cmd, sizeof cmd, "ompl_benchmark_statistics %s/ompl/ladder.log -d %s >/dev/null 2>&1",
-             ref_dir, db);
+             dir, db);
     assert_int_equal(system(cmd), 0);
     snprintf(cmd, sizeof cmd,
              "python3 -c \"import sqlite3; c = sqlite3.connect('%s'); "
@@ -248,10 +241,29 @@ static void test_sweep_ompl_database(void **state)
              db);
     FILE *p = popen(cmd, "r");
     assert_non_null(p);
-    char out[8192];
-    size_t n = fread(out, 1, sizeof out - 1, p);
+    char *out = calloc(1, 8192);
+    assert_non_null(out);
+    size_t n = fread(out, 1, 8191, p);
     out[n] = '\0';
     assert_int_equal(pclose(p), 0);
+    return out;
+}
+
+/* ompl_benchmark_statistics reads the log; SQLite finds every run with its
+ * fields, and the progress rows; the resumed sweep's database has the same
+ * rows. */
+static void test_sweep_ompl_database(void **state)
+{
+    (void)state;
+    if (!have("ompl_benchmark_statistics") || !have("python3")) {
+        print_message("ompl_benchmark_statistics or python3 missing (make deps-mpi): skipped\n");
+        skip();
+    }
+    if (!ref_dir[0]) {
+        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
+        run_sweep(ref_dir, "2");
+    }
+    char *out = query(ref_dir);
     print_message("%s", out);
     assert_true(!strncmp(out, "7\n", 2));
     /* The runs in order with their fields: ga seeds 1..3 with 8 and 12
@@ -261,6 +273,49 @@ static void test_sweep_ompl_database(void **state)
     assert_non_null(strstr(out, "\nbfs 1 0 "));
     assert_non_null(strstr(out, " 8 "));
     assert_non_null(strstr(out, "\n7\n('ladder', 'ladder.yaml', 'tiny')"));
+    if (int_dir[0]) {
+        char *resumed = query(int_dir);
+        assert_string_equal(resumed, out);
+        free(resumed);
+    }
+    free(out);
+}
+
+/* A record made with other arguments is not complete: changing a setting
+ * that is not in the runs' names (ga's population) redoes ga's runs only. */
+static void test_sweep_changed_file(void **state)
+{
+    (void)state;
+    if (!ref_dir[0]) {
+        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
+        run_sweep(ref_dir, "2");
+    }
+    char path[512], changed[256];
+    snprintf(path, sizeof path, "%s/%s", AM_SRC_DIR, TINY);
+    char *text = am_test_slurp(path);
+    assert_non_null(text);
+    char *at = strstr(text, "ga.population: 40");
+    assert_non_null(at);
+    at[16] = '1';
+    am_test_tmp_path(changed, sizeof changed, "changed_sweep.yaml");
+    FILE *f = fopen(changed, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    fclose(f);
+    free(text);
+    am_sweep sw, same;
+    am_error err = {0};
+    assert_int_equal(am_sweep_load(changed, &sw, &err), AM_OK);
+    assert_int_equal(am_sweep_load(path, &same, &err), AM_OK);
+    assert_int_equal(sw.n_runs, 7);
+    for (size_t i = 0; i < sw.n_runs; i++) {
+        int is_ga = !strcmp(sw.configs[sw.runs[i].config].planner, "ga");
+        assert_int_equal(am_sweep_complete(&sw, i, ref_dir), !is_ga);
+        assert_int_equal(am_sweep_complete(&same, i, ref_dir), 1);
+    }
+    am_sweep_free(&sw);
+    am_sweep_free(&same);
+    unlink(changed);
 }
 
 /* Under mpirun on 1 and 2 ranks: the local sweep's results. */
@@ -311,6 +366,7 @@ int main(void)
         cmocka_unit_test(test_sweep_grid),
         cmocka_unit_test(test_sweep_resume_after_sigint),
         cmocka_unit_test(test_sweep_ompl_database),
+        cmocka_unit_test(test_sweep_changed_file),
         cmocka_unit_test(test_sweep_mpi_ranks),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
