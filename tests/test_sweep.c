@@ -154,6 +154,15 @@ static void run_sweep(const char *dir, const char *jobs)
         fail_msg("sweep into %s: exit %d\n%s", dir, st, r.err);
 }
 
+/* The uninterrupted sweep the other tests compare with, made once. */
+static void ensure_reference(void)
+{
+    if (ref_dir[0])
+        return;
+    am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
+    run_sweep(ref_dir, "2");
+}
+
 /* Poll until dir holds at least one result record, or the sweep ends. */
 static int wait_for_record(const char *dir, int pid, int *status)
 {
@@ -259,10 +268,7 @@ static void test_sweep_ompl_database(void **state)
         print_message("ompl_benchmark_statistics or python3 missing (make deps-mpi): skipped\n");
         skip();
     }
-    if (!ref_dir[0]) {
-        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
-        run_sweep(ref_dir, "2");
-    }
+    ensure_reference();
     char *out = query(ref_dir);
     print_message("%s", out);
     assert_true(!strncmp(out, "7\n", 2));
@@ -286,10 +292,7 @@ static void test_sweep_ompl_database(void **state)
 static void test_sweep_changed_file(void **state)
 {
     (void)state;
-    if (!ref_dir[0]) {
-        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
-        run_sweep(ref_dir, "2");
-    }
+    ensure_reference();
     char path[512], changed[256];
     snprintf(path, sizeof path, "%s/%s", AM_SRC_DIR, TINY);
     char *text = am_test_slurp(path);
@@ -329,10 +332,7 @@ static void test_sweep_mpi_ranks(void **state)
         print_message("mpirun or build/amplan-mpi missing (make deps-mpi; make): skipped\n");
         skip();
     }
-    if (!ref_dir[0]) {
-        am_test_tmp_path(ref_dir, sizeof ref_dir, "sweep_ref");
-        run_sweep(ref_dir, "2");
-    }
+    ensure_reference();
     char *want = records(ref_dir);
     /* mpirun refuses root unless told; the test machines run as root. */
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
