@@ -1,12 +1,17 @@
 /* The amplan command. */
+#include <limits.h>
 #include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "listing.h"
 #include "run.h"
 #include "session.h"
+#include "signals.h"
+#include "sweep.h"
 #include "tree.h"
 
 /* The one mutable global: a signal handler can only talk through one. The
@@ -16,18 +21,9 @@ static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig) { stop_requested = sig; }
 
-/* SIGINT and SIGTERM stop the search; a second one ends amplan at once
- * (SA_RESETHAND), which the atomic outputs make safe. */
-static void catch_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sa.sa_flags = SA_RESETHAND;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
+/* SIGINT and SIGTERM stop the search (or the sweep); a second one ends
+ * amplan at once, which the atomic outputs make safe. */
+static void catch_signals(void) { am_catch_signals(on_signal); }
 
 /* DESIGN.md's exit codes: 2 usage or input error, 3 plugin (or internal). */
 static int exit_code(am_status st)
@@ -48,6 +44,39 @@ static int fail(const am_error *err)
     return exit_code(err->code);
 }
 
+/* --sweep, and --islands (which only runs under mpirun). Under mpirun (Open MPI sets OMPI_COMM_WORLD_SIZE, MPICH's
+ * launcher PMI_SIZE) the sweep is amplan-mpi's, built beside amplan where
+ * mpicc exists, so that amplan itself never links MPI. */
+static int sweep(char **argv, const am_options *o)
+{
+    char self[PATH_MAX], mpi[PATH_MAX + 16];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+        fprintf(stderr, "amplan: cannot find its own executable to start the runs\n");
+        return 3;
+    }
+    self[n] = '\0';
+    if (getenv("OMPI_COMM_WORLD_SIZE") || getenv("PMI_SIZE")) {
+        char *slash = strrchr(self, '/');
+        snprintf(mpi, sizeof mpi, "%.*s/amplan-mpi", (int)(slash - self), self);
+        execv(mpi, argv);
+        fprintf(stderr,
+                "amplan: %s under mpirun needs %s, built by make when mpicc is installed "
+                "(make deps-mpi)\n",
+                o->sweep ? "--sweep" : "--islands", mpi);
+        return 3;
+    }
+    if (o->islands) {
+        fprintf(stderr, "amplan: --islands runs one GA island per MPI rank: start it with "
+                        "mpirun -n N amplan ... --islands\n");
+        return 2;
+    }
+    am_sweep_opts so = {o->sweep, o->out, o->jobs, self, o->quiet, o->no_lcm, o->lcm_url,
+                        o->lcm_prefix};
+    catch_signals();
+    return am_sweep_main(&so, &stop_requested);
+}
+
 int main(int argc, char **argv)
 {
     am_options o;
@@ -64,6 +93,8 @@ int main(int argc, char **argv)
     }
     if (o.list_plugins)
         return exit_code(am_list_plugins(stdout));
+    if (o.sweep || o.islands)
+        return sweep(argv, &o);
 
     am_session s;
     am_status st = am_session_open(&s, &o, &err);

@@ -253,10 +253,10 @@ static void api_report(am_search *s, const am_progress_report *r)
     if (s->cfg.on_report)
         s->cfg.on_report(s->cfg.on_report_ctx, s, r);
     if (s->cfg.progress_csv)
-        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d\n",
+        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d,%.6f\n",
                 (unsigned long long)r->generation,
                 (unsigned long long)am_search_evaluations(s), r->best, r->mean, r->worst,
-                r->best_length, r->best_eval.reached ? 1 : 0);
+                r->best_length, r->best_eval.reached ? 1 : 0, am_search_elapsed(s));
     /* A row at a time, so a watcher (or a test) sees the run's progress. */
     if (s->cfg.progress_csv)
         fflush(s->cfg.progress_csv);
@@ -307,12 +307,20 @@ static const void *api_resume_blob(am_search *s, size_t *size)
     return s->cfg.resume ? s->cfg.resume->blob : NULL;
 }
 
+static size_t api_migrate(am_search *s, uint64_t generation, const uint32_t *best,
+                          size_t best_len, uint32_t *in, size_t cap)
+{
+    if (!s->cfg.migrate)
+        return 0;
+    return s->cfg.migrate(s->cfg.migrate_ctx, generation, best, best_len, in, cap);
+}
+
 static const am_search_api table = {
     sizeof(am_search_api), api_n_modules, api_module_info, api_seed, am_search_evaluate,
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
-    api_heuristic,         api_step_peak,
+    api_heuristic,         api_step_peak, api_migrate,
 };
 
 const am_search_api *am_search_table(void) { return &table; }

@@ -124,6 +124,20 @@ typedef struct am_search_api {
      * needs, since a path's peak is the largest of its states'. */
     am_status (*step_peak)(am_search *s, const void *state, uint32_t module, void *next,
                            int *ok, int *goal, double *peak, am_error *err);
+
+    /* ---- ABI 1.5: islands (a planner checks size before using it) -------
+     * `--islands` under mpirun runs one search per MPI rank, an island, in a
+     * ring. A planner that keeps a population may call migrate between two
+     * generations (after breeding, before the next evaluation) with its best
+     * plan so far (best_len 0: none yet); every --migrate-every generations
+     * the core sends it to the next island and returns the plan the previous
+     * one sent, copied into in (cap entries), which the planner takes in
+     * place of one plan that is not an elite. Returns the migrant's length,
+     * 0 when there is none (no islands, or not a migration generation). The
+     * exchange is synchronous, so the result is a function of the seed and
+     * the number of islands. */
+    size_t (*migrate)(am_search *s, uint64_t generation, const uint32_t *best, size_t best_len,
+                      uint32_t *in, size_t cap);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */

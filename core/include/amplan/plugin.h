@@ -29,9 +29,10 @@ extern "C" {
  * resume_blob, and am_planner_def's caps (planner.h); 1.3 appended informed
  * search: am_robot_def.heuristic (robot.h), am_search_api's heuristic and
  * step_peak (planner.h); 1.4 appended am_sim_def.replay_drive_ff (sim.h, a
- * torque-commanded drive) and am_robot_def.dynamic_replay_detail (robot.h). */
+ * torque-commanded drive) and am_robot_def.dynamic_replay_detail (robot.h);
+ * 1.5 appended am_search_api's migrate (GA islands, planner.h). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 4
+#define AM_ABI_MINOR 5
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))
