@@ -4,7 +4,7 @@
  *
  * A grasp by a limb that holds a contact counts as a release first: the limb
  * lets go before it swings, so the other limbs must hold the robot meanwhile
- * (LIBRA.md, "a leg still on a peg releases it first").
+ * (robots/libra/README.md: "a leg still on a peg releases it first").
  */
 #include <amplan/filter.h>
 

@@ -2,7 +2,7 @@
 # plugin at load time (robots/libra/libra_model.c). README.md beside this file
 # gives each number's source (paper / reconstructed / assumed) and why.
 #
-# Frames and angles (../shared/LIBRA.md): the world is a vertical pegboard,
+# Frames and angles (README.md beside this file, "Conventions"): the world is a vertical pegboard,
 # x to the right, y up, gravity along -y. The body frame has its origin at the
 # body's centroid. For leg i with hip direction phi_i:
 #   q1 = angle(link 1) - (body theta + phi_i)     (0: link 1 points radially out)

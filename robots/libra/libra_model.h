@@ -1,6 +1,6 @@
 /* The LIBRA robot model: every number of robots/libra/libra.yaml, in SI.
  *
- * Frames (../shared/LIBRA.md): world x right, y up, gravity along -y; the
+ * Frames (robots/libra/README.md, "Conventions"): world x right, y up, gravity along -y; the
  * body frame's origin is the body's centroid. Leg i's hip sits at
  * circumradius * (cos phi_i, sin phi_i) in the body frame. Joint angles:
  *   q1 = angle(link 1) - (body theta + phi_i)

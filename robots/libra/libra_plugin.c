@@ -271,7 +271,8 @@ static int nth_nearest(libra *r, const libra_state *s, int leg, int k)
 }
 
 /* N99: a "random" open peg that is a fixed function of the state, so a plan
- * evaluates the same way every time (LIBRA.md). */
+ * evaluates the same way every time: the paper's N99 is random, but a
+ * plan must replay to the same states. */
 static int random_open(libra *r, const libra_state *s, int leg)
 {
     uint64_t h = 0x9E3779B97F4A7C15ull * (uint64_t)(leg + 1);

@@ -1,7 +1,7 @@
 /* LIBRA statics: joint torques, the contact-force distribution that keeps
  * them furthest from saturation, and the power to hold a state.
  *
- * Model (../shared/LIBRA.md): a grasp is a pin contact at the peg's centre
+ * Model (robots/libra/README.md, "Statics"): a grasp is a pin contact at the peg's centre
  * (any force, no moment); a leg on no peg hangs from its hip. Gravity acts
  * along -y on the body (at the centroid) and on every link (at its com).
  *
