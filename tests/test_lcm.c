@@ -92,8 +92,10 @@ static void same_run(log_read *lr, int64_t run_id)
     assert_true(run_id == lr->run_id);
 }
 
-static void read_log(const char *path, log_read *lr)
+/* planner: the run's; a GA's best only improves, so its checks are stricter. */
+static void read_log(const char *path, const char *planner, log_read *lr)
 {
+    const int ga = strcmp(planner, "ga") == 0;
     memset(lr, 0, sizeof *lr);
     lr->min_gap = INFINITY;
     lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
@@ -109,12 +111,14 @@ static void read_log(const char *path, log_read *lr)
             same_run(lr, m.run_id);
             assert_string_equal(m.robot, "libra");
             assert_string_equal(m.task, "ladder");
-            assert_string_equal(m.planner, "ga");
-            assert_true(m.generation > last_gen);          /* generations increase */
-            assert_true(m.best_fitness >= last_best);      /* the best never falls */
-            assert_true(m.worst_fitness <= m.mean_fitness + 1e-9);
-            assert_true(m.mean_fitness <= m.best_fitness + 1e-9);
-            assert_true(m.best_length > 0 && m.evaluations > 0);
+            assert_string_equal(m.planner, planner);
+            assert_true(m.generation > last_gen);          /* generations (depths) increase */
+            if (ga) {
+                assert_true(m.best_fitness >= last_best);  /* the best never falls */
+                assert_true(m.worst_fitness <= m.mean_fitness + 1e-9);
+                assert_true(m.mean_fitness <= m.best_fitness + 1e-9);
+                assert_true(m.best_length > 0 && m.evaluations > 0);
+            }
             if (prev_elapsed >= 0) {
                 /* Gaps between published messages; the last one (flushed
                  * at the end) is exempt, so keep one gap in hand. */
@@ -134,7 +138,8 @@ static void read_log(const char *path, log_read *lr)
             amplan_plan_t m;
             assert_true(amplan_plan_t_decode(ev->data, 0, ev->datalen, &m) == ev->datalen);
             same_run(lr, m.run_id);
-            assert_true(m.fitness > last_plan_fitness); /* sent when the best improves */
+            if (ga)
+                assert_true(m.fitness > last_plan_fitness); /* a GA's best changes when it improves */
             last_plan_fitness = m.fitness;
             /* The start, then one state per feasible module. */
             int feasible = 0;
@@ -261,7 +266,7 @@ static void test_file_log_matches_the_run(void **state)
     assert_null(strstr(r.err, "warning"));
 
     log_read lr;
-    read_log(log, &lr);
+    read_log(log, "ga", &lr);
     /* Summaries bracket the run; with no rate limit every report is sent. */
     assert_int_equal(lr.n_summary, 2);
     assert_non_null(lr.start);
@@ -311,7 +316,7 @@ static void test_rate_limits_progress(void **state)
                  "--quiet", "--out", planf, "--lcm-url", url, "--lcm-rate", "20");
     assert_true(st == 0 || st == 1);
     log_read lr;
-    read_log(log, &lr);
+    read_log(log, "ga", &lr);
     print_message("rate 20 Hz: %zu progress messages over %.2f s, smallest gap %.3f s\n",
                   lr.n_progress, lr.last_prog.elapsed_s, lr.min_gap);
     assert_true(lr.n_progress >= 2);
@@ -340,7 +345,7 @@ static void test_replay_publishes_states(void **state)
              "--lcm-rate", "0");
     assert_true(st == 0 || st == 1);
     log_read lr;
-    read_log(log, &lr);
+    read_log(log, "ga", &lr);
     char *plan = slurp(planf);
     static char ids[4096][AM_MODULE_ID_MAX];
     size_t n = plan_file_modules(plan, ids, 4096);
@@ -406,6 +411,88 @@ static void test_bad_url_warns_once(void **state)
     unlink(b);
 }
 
+/* A complete search reports no fitness, yet its plans reach AMPLAN_PLAN: the
+ * last plan message is the plan file's shortest plan, reaching the goal, and
+ * both summaries say the run's seed and jobs. */
+static void test_bfs_plan_reaches_lcm(void **state)
+{
+    (void)state;
+    char log[256], url[300], planf[256];
+    am_test_tmp_path(log, sizeof log, "bfs.log");
+    am_test_tmp_path(planf, sizeof planf, "bfs.plan.yaml");
+    snprintf(url, sizeof url, "file://%s?mode=w", log);
+    int st = RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--seed", "5", "--jobs", "2",
+                 "--quiet", "--out", planf, "--lcm-url", url, "--lcm-rate", "0");
+    assert_int_equal(st, 0);
+    log_read lr;
+    read_log(log, "bfs", &lr);
+    assert_non_null(lr.last_plan);
+    assert_true(lr.n_plan >= 2); /* a path per depth, then the plan */
+    char *plan = slurp(planf);
+    static char ids[4096][AM_MODULE_ID_MAX];
+    size_t n = plan_file_modules(plan, ids, 4096);
+    assert_true(n > 0);
+    assert_int_equal(lr.last_plan->n_modules, (int32_t)n);
+    for (size_t i = 0; i < n; i++)
+        assert_string_equal(lr.last_plan->module[i], ids[i]);
+    assert_int_equal(lr.last_plan->reached, 1);
+    assert_int_equal(lr.last_prog.best_reached, 1);
+    assert_int_equal(lr.last_prog.best_length, (int32_t)n);
+    assert_non_null(lr.start);
+    assert_non_null(lr.end);
+    assert_int_equal(lr.start->seed, 5);
+    assert_int_equal(lr.end->seed, 5);
+    assert_int_equal(lr.start->jobs, 2);
+    assert_int_equal(lr.end->jobs, 2);
+    assert_int_equal(lr.end->reached, 1);
+    assert_int_equal(lr.end->n_task_filters, lr.start->n_task_filters);
+    assert_true(lr.end->n_task_filters >= 1);
+    free(plan);
+    log_free(&lr);
+    unlink(log);
+    unlink(planf);
+}
+
+/* A replay without --lcm-rate sends its states at once (the old default paced
+ * them at 10 a second, 18 s for a long plan, with nothing listening); with
+ * --lcm-rate it paces them and says so. */
+static void test_replay_paces_only_when_asked(void **state)
+{
+    (void)state;
+    char log[256], url[300], planf[256], replayf[256];
+    am_test_tmp_path(log, sizeof log, "pace.log");
+    am_test_tmp_path(planf, sizeof planf, "pace.plan.yaml");
+    am_test_tmp_path(replayf, sizeof replayf, "pace.out.yaml");
+    snprintf(url, sizeof url, "file://%s?mode=w", log);
+    int st = RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--quiet", "--out", planf,
+                 "--no-lcm");
+    assert_int_equal(st, 0);
+    st = RUN("-t", "tasks/ladder.yaml", "--replay", planf, "--out", replayf, "--lcm-url", url);
+    assert_int_equal(st, 0);
+    assert_null(strstr(r.out, "publishing the states on LCM at"));
+    log_read lr;
+    read_log(log, "ga", &lr);
+    assert_true(lr.n_state > 20);
+    /* Paced at 10 Hz the states would span (n - 1) / 10 s at least. */
+    double span = 1e-6 * (double)(lr.states[lr.n_state - 1]->utime - lr.states[0]->utime);
+    print_message("%zu states in %.3f s without --lcm-rate\n", lr.n_state, span);
+    assert_true(span < 0.1 * (double)(lr.n_state - 1));
+    log_free(&lr);
+    unlink(log);
+
+    st = RUN("-t", "tasks/ladder.yaml", "--replay", planf, "--out", replayf, "--lcm-url", url,
+             "--lcm-rate", "500");
+    assert_int_equal(st, 0);
+    assert_non_null(strstr(r.out, "publishing the states on LCM at 500 a second (--lcm-rate)\n"));
+    read_log(log, "ga", &lr);
+    for (size_t i = 1; i < lr.n_state; i++)
+        assert_true(lr.states[i]->utime - lr.states[i - 1]->utime >= 1000); /* 1/500 s, in us, floored */
+    log_free(&lr);
+    unlink(log);
+    unlink(planf);
+    unlink(replayf);
+}
+
 /* ---- in process, memq:// ---------------------------------------------------- */
 
 typedef struct got {
@@ -452,7 +539,8 @@ static void got_free(got *g)
         amplan_summary_t_destroy(g->summary[i]);
 }
 
-/* Reports with a fixed best plan: plans go out only when the best rises;
+/* Reports with a fixed best plan: plans go out each time the reported plan
+ * changes, whatever its fitness (a complete search reports none);
  * a rate of one message in ~11 days holds back all but the first progress
  * report until the end. */
 static void memq_run(double rate, got *g)
@@ -483,7 +571,7 @@ static void memq_run(double rate, got *g)
     const am_search_api *api = am_search_table();
     uint32_t plan[3] = {0, 1, 2};
     size_t lens[4] = {1, 1, 2, 3};
-    double best[4] = {1.0, 1.0, 2.0, 1.5}; /* improves at reports 0 and 2 only */
+    double best[4] = {1.0, 1.0, 2.0, 1.5}; /* the plan changes at reports 0, 2 and 3 */
     for (int i = 0; i < 4; i++) {
         am_progress_report rep = {0};
         rep.generation = (uint64_t)i + 1;
@@ -500,9 +588,10 @@ static void memq_run(double rate, got *g)
         ;
     assert_null(am_broadcast_failure(b));
 
-    assert_int_equal(g->n_plan, 2);
+    assert_int_equal(g->n_plan, 3);
     assert_int_equal(g->plan[0]->generation, 1);
     assert_int_equal(g->plan[1]->generation, 3);
+    assert_int_equal(g->plan[2]->generation, 4);
     /* The second plan is slots 0 and 1, traced as the run would. */
     const amplan_plan_t *p = g->plan[1];
     assert_int_equal(p->n_modules, (int32_t)t.n);
@@ -524,6 +613,20 @@ static void memq_run(double rate, got *g)
     assert_string_equal(g->summary[1]->phase, "end");
     assert_true(g->summary[1]->fitness == t.fitness);
     assert_int_equal(g->summary[1]->generations, 4);
+    /* The end repeats the start's settings, inventory and filters. */
+    for (size_t k = 0; k < 2; k++) {
+        assert_int_equal(g->summary[k]->seed, 1);
+        assert_int_equal(g->summary[k]->jobs, 1);
+    }
+    assert_int_equal(g->summary[1]->n_task_filters, g->summary[0]->n_task_filters);
+    for (int32_t i = 0; i < g->summary[0]->n_task_filters; i++) {
+        assert_string_equal(g->summary[1]->task_filter[i], g->summary[0]->task_filter[i]);
+        assert_int_equal(g->summary[1]->removed[i], g->summary[0]->removed[i]);
+        assert_int_equal(g->summary[1]->left[i], g->summary[0]->left[i]);
+    }
+    assert_int_equal(g->summary[1]->n_config_filters, g->summary[0]->n_config_filters);
+    for (int32_t i = 0; i < g->summary[0]->n_config_filters; i++)
+        assert_string_equal(g->summary[1]->config_filter[i], g->summary[0]->config_filter[i]);
 
     amplan_progress_t_unsubscribe(l, sp);
     amplan_plan_t_unsubscribe(l, spl);
@@ -579,6 +682,8 @@ int main(void)
         cmocka_unit_test(test_file_log_matches_the_run),
         cmocka_unit_test(test_rate_limits_progress),
         cmocka_unit_test(test_replay_publishes_states),
+        cmocka_unit_test(test_bfs_plan_reaches_lcm),
+        cmocka_unit_test(test_replay_paces_only_when_asked),
         cmocka_unit_test(test_bad_url_warns_once),
         cmocka_unit_test(test_memq_every_report_without_limit),
         cmocka_unit_test(test_memq_rate_holds_back_progress),

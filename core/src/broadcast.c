@@ -33,9 +33,26 @@ struct am_broadcast {
     double last_progress;
     int pending;
     amplan_progress_t held;
-    double best_plan; /* fitness of the last plan_t; -inf before the first */
+    /* The plan of the last plan_t: a planner's best plan reaches LCM each
+     * time it changes, whatever the planner's notion of better (a complete
+     * search reports no fitness). */
+    uint32_t *sent;
+    size_t sent_length, sent_cap;
+    int sent_any;
+    /* What summary_t "start" said, for "end" too. */
+    uint64_t seed;
+    unsigned jobs;
+    size_t n_macros;
     char failure[AM_ERROR_MSG_MAX];
 };
+
+/* The inventory's filter figures as print_filters shows them: the exclude
+ * list first, then each task filter; the configuration filters by name. */
+typedef struct bc_filters {
+    char *tname[AM_TASK_MAX_FILTERS + 1], *cname[AM_TASK_MAX_FILTERS + 1];
+    int32_t removed[AM_TASK_MAX_FILTERS + 1], left[AM_TASK_MAX_FILTERS + 1];
+    int32_t nt, nc;
+} bc_filters;
 
 /* Storage behind one state_t's arrays (LCM's 2-D arrays are row pointers). */
 typedef struct bc_state_buf {
@@ -126,7 +143,6 @@ am_status am_broadcast_open(const char *url, const char *prefix, double rate_hz,
     snprintf(b->ch_state, sizeof b->ch_state, "%sSTATE", prefix);
     snprintf(b->ch_summary, sizeof b->ch_summary, "%sSUMMARY", prefix);
     b->run_id = broadcast_utime() ^ ((int64_t)getpid() << 44);
-    b->best_plan = -INFINITY;
     *out = b;
     return AM_OK;
 }
@@ -137,6 +153,7 @@ void am_broadcast_free(am_broadcast *b)
         return;
     if (b->lcm)
         lcm_destroy(b->lcm);
+    free(b->sent);
     free(b);
 }
 
@@ -260,6 +277,30 @@ out:
     free(slot_of);
 }
 
+/* Whether r's best plan differs from the last one sent; if so it becomes
+ * the last one sent (a plan that cannot be remembered is sent every time). */
+static int broadcast_plan_changed(am_broadcast *b, const am_progress_report *r)
+{
+    if (b->sent_any && r->best_length == b->sent_length &&
+        (r->best_length == 0 ||
+         memcmp(r->best_plan, b->sent, r->best_length * sizeof *b->sent) == 0))
+        return 0;
+    if (r->best_length > b->sent_cap) {
+        uint32_t *p = realloc(b->sent, r->best_length * sizeof *p);
+        if (!p) {
+            b->sent_any = 0;
+            return 1;
+        }
+        b->sent = p;
+        b->sent_cap = r->best_length;
+    }
+    if (r->best_length)
+        memcpy(b->sent, r->best_plan, r->best_length * sizeof *b->sent);
+    b->sent_length = r->best_length;
+    b->sent_any = 1;
+    return 1;
+}
+
 void am_broadcast_report(void *ctx, const am_search *s, const am_progress_report *r)
 {
     am_broadcast *b = ctx;
@@ -291,14 +332,33 @@ void am_broadcast_report(void *ctx, const am_search *s, const am_progress_report
         b->pending = 0;
         broadcast_check(b, amplan_progress_t_publish(b->lcm, b->ch_progress, m), b->ch_progress);
     }
-    if (b->lcm && r->best > b->best_plan && r->best_plan) {
-        b->best_plan = r->best;
+    if (b->lcm && r->best_plan && broadcast_plan_changed(b, r))
         broadcast_plan(b, r);
+}
+
+static void broadcast_filters(const am_session *ses, bc_filters *f)
+{
+    f->nt = f->nc = 0;
+    f->tname[f->nt] = "exclude";
+    f->removed[f->nt] = (int32_t)(ses->n_modules - ses->kept_after_excludes);
+    f->left[f->nt++] = (int32_t)ses->kept_after_excludes;
+    size_t before = ses->kept_after_excludes;
+    for (size_t i = 0; i < ses->n_filters; i++) {
+        if (ses->filter_def[i]->stage == AM_FILTER_TASK) {
+            f->tname[f->nt] = (char *)ses->filter_def[i]->header.name;
+            f->removed[f->nt] = (int32_t)(before - ses->kept_after[i]);
+            f->left[f->nt++] = (int32_t)ses->kept_after[i];
+            before = ses->kept_after[i];
+        } else if (ses->filter_def[i]->stage == AM_FILTER_CONFIG) {
+            f->cname[f->nc++] = (char *)ses->filter_def[i]->header.name;
+        }
     }
 }
 
-/* The fields both summaries share. */
-static void broadcast_summary_head(am_broadcast *b, amplan_summary_t *m, const char *phase)
+/* The fields both summaries share: who, the run's settings, the inventory
+ * and filters. f must outlive the publish. */
+static void broadcast_summary_head(am_broadcast *b, amplan_summary_t *m, const char *phase,
+                                   bc_filters *f)
 {
     const am_session *ses = b->ses;
     m->utime = broadcast_utime();
@@ -308,43 +368,29 @@ static void broadcast_summary_head(am_broadcast *b, amplan_summary_t *m, const c
     m->task = (char *)ses->task->name;
     m->planner = (char *)(b->planner ? b->planner : "");
     m->fitness_plugin = (char *)(ses->fitness_plugin ? ses->fitness_plugin->header->name : "");
+    m->seed = (int64_t)b->seed;
+    m->jobs = (int32_t)b->jobs;
+    m->n_macros = (int32_t)b->n_macros;
+    m->n_inventory = (int32_t)ses->n_modules;
+    broadcast_filters(ses, f);
+    m->n_task_filters = f->nt;
+    m->task_filter = f->tname;
+    m->removed = f->removed;
+    m->left = f->left;
+    m->n_config_filters = f->nc;
+    m->config_filter = f->cname;
 }
 
 void am_broadcast_start(am_broadcast *b, uint64_t seed, unsigned jobs, size_t n_macros)
 {
     if (!b || !b->lcm || !b->ses)
         return;
-    const am_session *ses = b->ses;
-    /* The exclude list first, then each task filter, as print_filters shows them. */
-    char *tname[AM_TASK_MAX_FILTERS + 1], *cname[AM_TASK_MAX_FILTERS + 1];
-    int32_t removed[AM_TASK_MAX_FILTERS + 1], left[AM_TASK_MAX_FILTERS + 1];
-    int32_t nt = 0, nc = 0;
-    tname[nt] = "exclude";
-    removed[nt] = (int32_t)(ses->n_modules - ses->kept_after_excludes);
-    left[nt++] = (int32_t)ses->kept_after_excludes;
-    size_t before = ses->kept_after_excludes;
-    for (size_t i = 0; i < ses->n_filters; i++) {
-        if (ses->filter_def[i]->stage == AM_FILTER_TASK) {
-            tname[nt] = (char *)ses->filter_def[i]->header.name;
-            removed[nt] = (int32_t)(before - ses->kept_after[i]);
-            left[nt++] = (int32_t)ses->kept_after[i];
-            before = ses->kept_after[i];
-        } else if (ses->filter_def[i]->stage == AM_FILTER_CONFIG) {
-            cname[nc++] = (char *)ses->filter_def[i]->header.name;
-        }
-    }
+    b->seed = seed;
+    b->jobs = jobs;
+    b->n_macros = n_macros;
     amplan_summary_t m = {0};
-    broadcast_summary_head(b, &m, "start");
-    m.seed = (int64_t)seed;
-    m.jobs = (int32_t)jobs;
-    m.n_inventory = (int32_t)ses->n_modules;
-    m.n_task_filters = nt;
-    m.task_filter = tname;
-    m.removed = removed;
-    m.left = left;
-    m.n_config_filters = nc;
-    m.config_filter = cname;
-    m.n_macros = (int32_t)n_macros;
+    bc_filters f;
+    broadcast_summary_head(b, &m, "start", &f);
     broadcast_check(b, amplan_summary_t_publish(b->lcm, b->ch_summary, &m), b->ch_summary);
 }
 
@@ -361,8 +407,8 @@ void am_broadcast_end(am_broadcast *b, const am_trace *t)
     }
     const am_search *s = b->s;
     amplan_summary_t m = {0};
-    broadcast_summary_head(b, &m, "end");
-    m.n_inventory = (int32_t)b->ses->n_modules;
+    bc_filters f;
+    broadcast_summary_head(b, &m, "end", &f);
     m.reached = (int8_t)t->reached;
     m.length = (int32_t)(t->failed ? t->n - 1 : t->n);
     m.failed_step = t->failed ? (int32_t)t->n : 0;
@@ -392,7 +438,8 @@ static void broadcast_wait_until(double at)
     }
 }
 
-void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace *t)
+void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace *t,
+                         double pace_hz)
 {
     if (!b || !b->lcm)
         return;
@@ -402,8 +449,8 @@ void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace 
     for (size_t i = 0; i <= t->n && k < n && b->lcm; i++) {
         if (i > 0 && !t->step[i - 1].step.ok)
             break;
-        if (b->rate_hz > 0 && k > 0) {
-            next += 1.0 / b->rate_hz;
+        if (pace_hz > 0 && k > 0) {
+            next += 1.0 / pace_hz;
             broadcast_wait_until(next);
         }
         amplan_state_t m = {0};

@@ -24,7 +24,7 @@ void am_broadcast_free(am_broadcast *b); /* NULL is a no-op */
 /* The lcm_t, for in-process (memq://) readers. */
 void *am_broadcast_lcm(am_broadcast *b);
 
-/* Attach to a search: s is traced when the best plan improves. Call after
+/* Attach to a search: s is traced when the reported best plan changes. Call after
  * am_search_new, before the planner runs; planner names it in messages. */
 void am_broadcast_bind(am_broadcast *b, am_session *ses, am_search *s, const char *planner);
 
@@ -40,8 +40,10 @@ void am_broadcast_start(am_broadcast *b, uint64_t seed, unsigned jobs, size_t n_
 void am_broadcast_end(am_broadcast *b, const am_trace *t);
 
 /* --replay: state_t for the start and each feasible step of t, in order,
- * at most rate_hz per second (sleeps between them; 0: no pause). */
-void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace *t);
+ * at most pace_hz per second (sleeps between them; 0: no pause, the
+ * default: a viewer that wants an animation asks for one with --lcm-rate). */
+void am_broadcast_replay(am_broadcast *b, const am_session *ses, const am_trace *t,
+                         double pace_hz);
 
 /* Why publishing stopped, or NULL if it did not. */
 const char *am_broadcast_failure(const am_broadcast *b);

@@ -111,8 +111,9 @@ void am_cli_help(FILE *f)
           "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
           "      --lcm-channel-prefix P  LCM channel prefix (default: AMPLAN_, so\n"
           "                        AMPLAN_PROGRESS, _PLAN, _STATE, _SUMMARY)\n"
-          "      --lcm-rate HZ     at most HZ progress messages a second, and the\n"
-          "                        pace of --replay states (default: 10; 0: no limit)\n"
+          "      --lcm-rate HZ     at most HZ progress messages a second (default: 10;\n"
+          "                        0: no limit); given with --replay, the pace of its\n"
+          "                        states (default: no pause)\n"
           "      --quiet           no progress display (default: shown on a terminal)\n"
           "      --list-plugins    list every plugin on the search path and exit\n"
           "      --list-modules    list the task's inventory and what filters removed\n"
@@ -203,6 +204,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
                                "--lcm-rate must be a number of messages per second >= 0, got '%s'",
                                optarg);
             o->lcm_rate = hz;
+            o->lcm_rate_given = 1;
             break;
         }
         case OPT_QUIET: o->quiet = 1; break;

@@ -22,7 +22,8 @@ typedef struct am_options {
     const char *lcm_url;     /* --lcm-url; NULL: LCM's default */
     int no_lcm;              /* --no-lcm */
     const char *lcm_prefix;  /* --lcm-channel-prefix; NULL: AMPLAN_ */
-    double lcm_rate;         /* --lcm-rate Hz; progress (and replay) messages; 0: no limit */
+    double lcm_rate;         /* --lcm-rate Hz; progress messages; 0: no limit */
+    int lcm_rate_given;      /* --lcm-rate was given: a replay paces its states at it */
     int quiet;               /* --quiet */
     int list_plugins;        /* --list-plugins */
     int list_modules;        /* --list-modules */

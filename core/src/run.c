@@ -473,7 +473,12 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
         goto out;
     fflush(f);
     if ((bc = open_broadcast(o, "replaying")) != NULL) {
-        am_broadcast_replay(bc, ses, &t);
+        const double pace = o->lcm_rate_given ? o->lcm_rate : 0;
+        if (pace > 0) {
+            fprintf(f, "publishing the states on LCM at %g a second (--lcm-rate)\n", pace);
+            fflush(f);
+        }
+        am_broadcast_replay(bc, ses, &t, pace);
         if (!am_broadcast_failure(bc))
             fprintf(f, "published %zu states on LCM\n", t.n_states);
     }
