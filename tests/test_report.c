@@ -179,6 +179,38 @@ static void test_replay_report_with_compare(void **state)
     free(tq);
 }
 
+/* A --compare plan that fails: its failing step's torque is drawn (a red
+ * cross above the task's limit, inside the axes) and the caption says where
+ * and why, so the peak a reader looks for is not left out. */
+static void test_compare_draws_the_failing_step(void **state)
+{
+    (void)state;
+    char dir[256], out[256];
+    am_test_tmp_path(dir, sizeof dir, "report_compare_fails");
+    am_test_tmp_path(out, sizeof out, "report_compare_fails.plan.yaml");
+    int st = RUN("-t", "tasks/h_task.yaml", "--planner", "bfs", "--param", "bfs.max_states=300",
+                 "--no-lcm", "--quiet", "--out", out, "--report", dir, "--compare",
+                 "tasks/h_task_human.plan.yaml");
+    assert_int_equal(st, 1);
+    char *tq = slurp(dir, "torque.svg");
+    assert_non_null(strstr(tq, ">h_task_human.plan.yaml (fails at step 88)<"));
+    const char *g = strstr(tq, "<g class=\"fail\" data-x=\"88\" data-y=\"");
+    assert_non_null(g);
+    double y = strtod(g + strlen("<g class=\"fail\" data-x=\"88\" data-y=\""), NULL);
+    assert_true(y > 1500); /* over the task's limit: the torque that failed */
+    assert_non_null(strstr(tq, ">step 88 fails: "));
+    /* The y axis reaches it: a tick label above it exists. */
+    char tick[32];
+    snprintf(tick, sizeof tick, ">%d<", ((int)y / 500 + 1) * 500);
+    assert_non_null(strstr(tq, tick));
+    free(tq);
+    char *html = slurp(dir, "index.html");
+    assert_non_null(strstr(html, "<figcaption class=\"fail\">h_task_human.plan.yaml fails at "
+                                 "step 88 (module 300, peak joint torque "));
+    assert_non_null(strstr(html, "exceeds the limit"));
+    free(html);
+}
+
 /* A robot without a draw hook still gets a report: the plots and tables,
  * and a note where the pictures of the robot would be. */
 static void test_robot_that_cannot_draw(void **state)
@@ -385,6 +417,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_planning_run_report),
         cmocka_unit_test(test_replay_report_with_compare),
+        cmocka_unit_test(test_compare_draws_the_failing_step),
         cmocka_unit_test(test_robot_that_cannot_draw),
         cmocka_unit_test(test_usage_errors),
         cmocka_unit_test(test_page_in_chromium),

@@ -237,8 +237,8 @@ static void fitness_svg(FILE *f, void *ctx)
             best[i] = log->point[i].best;
             mean[i] = log->point[i].mean;
         }
-        am_plot_series s[2] = {{"best", log->n, x, best, "#1f5fbf", 0, 0},
-                               {"mean", log->n, x, mean, "#e08000", 1, 0}};
+        am_plot_series s[2] = {{"best", log->n, x, best, "#1f5fbf", 0, 0, 0, 0, 0, NULL},
+                               {"mean", log->n, x, mean, "#e08000", 1, 0, 0, 0, 0, NULL}};
         char xl[128];
         snprintf(xl, sizeof xl, "generation (planner %.60s)", r->in->meta->planner);
         am_plot p = {"fitness", "Fitness per generation", xl,
@@ -270,6 +270,28 @@ static double *trace_torques(const report *r, const am_trace *t, double **x)
     return y;
 }
 
+/* A plan that fails: its failing step's torque on the plot, marked (the
+ * peak a reader must see is often the very one that fails). */
+static void fail_point(const report *r, const am_trace *t, am_plot_series *s, char *label,
+                       size_t size)
+{
+    if (!t->failed || !t->n)
+        return;
+    const am_step *st = &t->step[t->n - 1].step;
+    const char *unit;
+    s->fail = 1;
+    s->fail_x = (double)t->n;
+    if (isfinite(st->peak_torque) && st->peak_torque > 0) {
+        s->fail_y = task_torque(r->in->ses, st->peak_torque, &unit);
+        snprintf(label, size, "step %zu fails: %.0f %s", t->n, s->fail_y, unit);
+    } else {
+        /* No torque for this failure (e.g. out of reach): at the last state's. */
+        s->fail_y = task_torque(r->in->ses, state_peak(t, t->n_states - 1), &unit);
+        snprintf(label, size, "step %zu fails", t->n);
+    }
+    s->fail_label = label;
+}
+
 static void torque_svg(FILE *f, void *ctx)
 {
     const report *r = ctx;
@@ -286,13 +308,20 @@ static void torque_svg(FILE *f, void *ctx)
         snprintf(main_label, sizeof main_label, "%.150s", base_name(r->in->meta->replayed_from));
     else
         snprintf(main_label, sizeof main_label, "this plan (planner %.100s)", r->in->meta->planner);
+    char fail_label[2][96];
+    if (r->has_compare) {
+        if (r->compare.failed)
+            snprintf(cmp_label, sizeof cmp_label, "%.120s (fails at step %zu)",
+                     base_name(r->in->compare), r->compare.n);
+        else
+            snprintf(cmp_label, sizeof cmp_label, "%.120s%s", base_name(r->in->compare),
+                     !r->compare.reached ? " (falls short of the goal)" : "");
+    }
+    am_plot_series s[2] = {{main_label, y0 ? r->in->trace->n_states : 0, x0, y0, "#1f5fbf", 0, 1, 0, 0, 0, NULL},
+                           {cmp_label, y1 ? r->compare.n_states : 0, x1, y1, "#c05000", 1, 1, 0, 0, 0, NULL}};
+    fail_point(r, r->in->trace, &s[0], fail_label[0], sizeof fail_label[0]);
     if (r->has_compare)
-        snprintf(cmp_label, sizeof cmp_label, "%.120s%s", base_name(r->in->compare),
-                 r->compare.failed     ? " (fails part way)"
-                 : !r->compare.reached ? " (falls short of the goal)"
-                                       : "");
-    am_plot_series s[2] = {{main_label, y0 ? r->in->trace->n_states : 0, x0, y0, "#1f5fbf", 0, 1},
-                           {cmp_label, y1 ? r->compare.n_states : 0, x1, y1, "#c05000", 1, 1}};
+        fail_point(r, &r->compare, &s[1], fail_label[1], sizeof fail_label[1]);
     am_plot p = {"torque", "Peak joint torque per step",
                  "step (modules applied; 0: the start state)", ylabel, PLOT_W, PLOT_H,
                  r->has_compare ? 2 : 1, s, 1, ses->task->joint_torque > 0, limit, limit_label,
@@ -302,6 +331,34 @@ static void torque_svg(FILE *f, void *ctx)
     free(y0);
     free(x1);
     free(y1);
+}
+
+/* Where and why each failing plan of the torque plot fails. */
+static void torque_caption(FILE *f, const report *r)
+{
+    const am_trace *t[2] = {r->in->trace, r->has_compare ? &r->compare : NULL};
+    const char *name[2] = {r->in->meta->replay ? base_name(r->in->meta->replayed_from)
+                                               : "This plan",
+                           r->has_compare ? base_name(r->in->compare) : NULL};
+    int any = 0;
+    for (int k = 0; k < 2; k++) {
+        if (!t[k] || !t[k]->failed || !t[k]->n)
+            continue;
+        const am_trace_step *ts = &t[k]->step[t[k]->n - 1];
+        fprintf(f, "%s", any ? " " : "<figcaption class=\"fail\">");
+        any = 1;
+        am_xml_text(f, name[k]);
+        fprintf(f, " fails at step %zu (module %s", t[k]->n, r->in->ses->modules[ts->module].id);
+        if (isfinite(ts->step.peak_torque) && ts->step.peak_torque > 0) {
+            fprintf(f, ", peak joint torque ");
+            torque_text(f, r->in->ses, ts->step.peak_torque);
+        }
+        fprintf(f, "): ");
+        am_xml_text(f, ts->step.reason);
+        fprintf(f, "; the cross marks that step.");
+    }
+    if (any)
+        fprintf(f, "</figcaption>\n");
 }
 
 /* ---- the page -------------------------------------------------------------------------- */
@@ -630,6 +687,7 @@ static void page(FILE *f, void *ctx)
     summary_table(f, r);
     fprintf(f, "<figure>\n");
     torque_svg(f, (void *)r);
+    torque_caption(f, r);
     fprintf(f, "</figure>\n<p class=\"files\">Pictures as files: %s%s"
                "<a href=\"torque.svg\">torque.svg</a>.</p>\n",
             r->drawn ? "<a href=\"plan.svg\">plan.svg</a>, " : "",

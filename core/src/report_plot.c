@@ -59,6 +59,13 @@ static void range_of(const am_plot *p, frame *fr)
             y0 = fmin(y0, p->series[s].y[i]);
             y1 = fmax(y1, p->series[s].y[i]);
         }
+    for (size_t s = 0; s < p->n_series; s++)
+        if (p->series[s].fail) {
+            x0 = fmin(x0, p->series[s].fail_x);
+            x1 = fmax(x1, p->series[s].fail_x);
+            y0 = fmin(y0, p->series[s].fail_y);
+            y1 = fmax(y1, p->series[s].fail_y);
+        }
     if (p->has_limit) {
         y0 = fmin(y0, p->limit);
         y1 = fmax(y1, p->limit);
@@ -83,6 +90,26 @@ static void range_of(const am_plot *p, frame *fr)
     double sx = am_nice_step(x1 - x0, 8);
     fr->x0 = x0 >= 0 && x0 < sx ? 0 : x0;
     fr->x1 = x1;
+}
+
+/* The failing point: a dotted line from the series' last point, a red
+ * cross, and its label beside it (left of it near the right edge). */
+static void fail_mark(FILE *f, const frame *fr, const am_plot_series *ps)
+{
+    const double x = fx(fr, ps->fail_x), y = fy(fr, ps->fail_y);
+    fprintf(f, "<g class=\"fail\" data-x=\"%g\" data-y=\"%g\">", ps->fail_x, ps->fail_y);
+    if (ps->n)
+        fprintf(f, "<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"%s\" "
+                   "stroke-width=\"1.5\" stroke-dasharray=\"2 3\"/>",
+                fx(fr, ps->x[ps->n - 1]), fy(fr, ps->y[ps->n - 1]), x, y, ps->colour);
+    fprintf(f, "<path d=\"M%.1f %.1f L%.1f %.1f M%.1f %.1f L%.1f %.1f\" stroke=\"#c00\" "
+               "stroke-width=\"2.5\"/>",
+            x - 5, y - 5, x + 5, y + 5, x - 5, y + 5, x + 5, y - 5);
+    const int left = x > (fr->l + fr->r) / 2;
+    fprintf(f, "<text x=\"%.1f\" y=\"%.1f\" text-anchor=\"%s\" fill=\"#c00\">", left ? x - 9 : x + 9,
+            y + (y < fr->t + 14 ? 16 : -7), left ? "end" : "start");
+    am_xml_text(f, ps->fail_label);
+    fprintf(f, "</text></g>\n");
 }
 
 void am_plot_svg(FILE *f, const am_plot *p)
@@ -161,6 +188,8 @@ void am_plot_svg(FILE *f, const am_plot *p)
         if (ps->n == 1)
             fprintf(f, "<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\"/>\n",
                     fx(&fr, ps->x[0]), fy(&fr, ps->y[0]), ps->colour);
+        if (ps->fail)
+            fail_mark(f, &fr, ps);
     }
     if (p->cursor && p->id)
         fprintf(f, "<line id=\"%s-cursor\" x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" "

@@ -13,6 +13,12 @@ typedef struct am_plot_series {
     const char *colour;  /* an SVG colour, e.g. "#1f5fbf" */
     int dashed;
     int steps;           /* draw as a staircase (value held until the next x) */
+    /* A point where the series fails (a plan's infeasible step): drawn as a
+     * red cross joined to the series' last point, labelled, and inside the
+     * axes' range. */
+    int fail;
+    double fail_x, fail_y;
+    const char *fail_label;
 } am_plot_series;
 
 typedef struct am_plot {

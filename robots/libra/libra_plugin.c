@@ -210,6 +210,9 @@ static int check_statics(libra *r, const libra_state *s, am_step *step, const li
                     out.n_grasp, out.n_grasp == 1 ? "" : "s");
     if (!out.within_limits) {
         int leg = out.ratio_leg, j = out.ratio_joint;
+        /* The torque that failed: a report plots it where the plan breaks. */
+        step->peak_torque = out.peak_torque;
+        step->torque_ratio = out.ratio;
         return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m",
                     when_text(when, w, sizeof w),
                     leg + 1, j == 0 ? "hip" : "knee", fabs(out.torque[leg][j]),

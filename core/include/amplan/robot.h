@@ -45,8 +45,10 @@ typedef struct am_module_info {
 typedef struct am_step {
     int ok;                      /* 0: the module violated a constraint */
     char reason[AM_REASON_MAX];  /* when !ok: what a person can act on */
-    double peak_torque;          /* N*m, largest |joint torque| in the new state */
-    double torque_ratio;         /* largest |tau_j| / tau_limit_j */
+    double peak_torque;          /* N*m, largest |joint torque| in the new state; for a
+                                  * step that fails on a torque limit, the state's that
+                                  * failed (0 where the failure left none, e.g. reach) */
+    double torque_ratio;         /* largest |tau_j| / tau_limit_j (likewise) */
     double power;                /* W, power to hold the new state */
     double stability;            /* robot-defined, >= 0, larger is less stable */
 } am_step;
