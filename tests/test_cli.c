@@ -224,6 +224,10 @@ static void test_list_plugins(void **state)
                                   "1]): body step of modules 001..004\n"));
     assert_non_null(strstr(r.out, "refused  " FIXTURES "/small_descriptor.so: robot plugin 'small'"));
     assert_non_null(strstr(r.out, "refused  " FIXTURES "/bad_default.so: robot plugin 'baddefault'"));
+    /* Integers in full, not as %g's 2e+06. */
+    assert_non_null(strstr(r.out, "--param bfs.max_states (int, default 2000000, range [1, "
+                                  "4294967294]): "));
+    assert_null(strstr(r.out, "default 2e+06"));
 }
 
 /* A planner that no plugin provides stops the run with exit 3. */

@@ -424,6 +424,11 @@ static void test_bfs_plan_reaches_lcm(void **state)
     int st = RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--seed", "5", "--jobs", "2",
                  "--quiet", "--out", planf, "--lcm-url", url, "--lcm-rate", "0");
     assert_int_equal(st, 0);
+    /* Its summary speaks of depth and robot steps, not of the evaluations and
+     * generations it does not have. */
+    assert_non_null(strstr(r.out, "\nsearch: "));
+    assert_null(strstr(r.out, " evaluations, "));
+    assert_non_null(strstr(r.out, "\ngoal first reached: at depth "));
     log_read lr;
     read_log(log, "bfs", &lr);
     assert_non_null(lr.last_plan);
@@ -485,8 +490,10 @@ static void test_replay_paces_only_when_asked(void **state)
     assert_int_equal(st, 0);
     assert_non_null(strstr(r.out, "publishing the states on LCM at 500 a second (--lcm-rate)\n"));
     read_log(log, "ga", &lr);
-    for (size_t i = 1; i < lr.n_state; i++)
-        assert_true(lr.states[i]->utime - lr.states[i - 1]->utime >= 1000); /* 1/500 s, in us, floored */
+    /* Paced: state i leaves no earlier than i / 500 s after the first (after a
+     * late one the next waits less, so only the span is sure). */
+    span = 1e-6 * (double)(lr.states[lr.n_state - 1]->utime - lr.states[0]->utime);
+    assert_true(span >= (double)(lr.n_state - 1) / 500 - 1e-3);
     log_free(&lr);
     unlink(log);
     unlink(planf);

@@ -1,5 +1,6 @@
 /* --list-plugins and --list-modules. */
 #include "listing.h"
+#include "param_text.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -34,9 +35,13 @@ static void print_plugin(void *vf, const char *path, am_plugin *p, const am_erro
         if (s->type == AM_PARAM_STRING)
             fprintf(f, "         --param %s.%s (string, default \"%s\")", h->name, s->name,
                     s->def_str);
-        else
-            fprintf(f, "         --param %s.%s (%s, default %g%s%s, range [%g, %g])", h->name,
-                    s->name, param_type(s->type), s->def, *unit ? " " : "", unit, s->min, s->max);
+        else {
+            char def[32], lo[32], hi[32];
+            fprintf(f, "         --param %s.%s (%s, default %s%s%s, range [%s, %s])", h->name,
+                    s->name, param_type(s->type), am_param_text(def, sizeof def, s->type, s->def),
+                    *unit ? " " : "", unit, am_param_text(lo, sizeof lo, s->type, s->min),
+                    am_param_text(hi, sizeof hi, s->type, s->max));
+        }
         fprintf(f, "%s%s\n", s->help ? ": " : "", s->help ? s->help : "");
     }
 }

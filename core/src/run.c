@@ -319,16 +319,29 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     am_broadcast_end(bc, &t);
     double wall = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
-    fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
-               "%llu robot steps simulated, %llu reused from the cache%s\n",
-            (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
-            wall > 0 ? (double)evals / wall : 0.0, (unsigned long long)am_search_steps(s),
-            (unsigned long long)am_search_cached_steps(s),
-            am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "");
-    if (am_search_goal_generation(s))
-        fprintf(f, "goal first reached: generation %llu, after %llu evaluations\n",
-                (unsigned long long)am_search_goal_generation(s),
-                (unsigned long long)am_search_goal_evaluations(s));
+    const char *why_stopped =
+        am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "";
+    if (evals > 0) {
+        fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
+                   "%llu robot steps simulated, %llu reused from the cache%s\n",
+                (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
+                wall > 0 ? (double)evals / wall : 0.0, (unsigned long long)am_search_steps(s),
+                (unsigned long long)am_search_cached_steps(s), why_stopped);
+        if (am_search_goal_generation(s))
+            fprintf(f, "goal first reached: generation %llu, after %llu evaluations\n",
+                    (unsigned long long)am_search_goal_generation(s),
+                    (unsigned long long)am_search_goal_evaluations(s));
+    } else {
+        /* A planner that steps states (bfs) evaluates no plans and has no
+         * generations: its progress counter is the depth searched. */
+        fprintf(f, "search: %llu robot steps simulated, %.2f s (%.0f steps/s), depth %llu%s\n",
+                (unsigned long long)am_search_steps(s), wall,
+                wall > 0 ? (double)am_search_steps(s) / wall : 0.0,
+                (unsigned long long)am_search_generations(s), why_stopped);
+        if (am_search_goal_generation(s))
+            fprintf(f, "goal first reached: at depth %llu\n",
+                    (unsigned long long)am_search_goal_generation(s));
+    }
     if (perr.msg[0])
         fprintf(f, "planner: %s\n", perr.msg);
     size_t kept = am_search_n_primitive(s);

@@ -201,14 +201,25 @@ static void print_progress(am_search *s, const am_progress_report *r, int final)
     if (!final && t - s->last_print < 0.2)
         return;
     s->last_print = t;
-    double rate = t > 0 ? (double)am_search_evaluations(s) / t : 0;
-    char left[32] = "";
+    const uint64_t evals = am_search_evaluations(s);
+    char left[32] = "", stages[48] = "", speed[48];
     if (s->cfg.time_limit > 0)
         snprintf(left, sizeof left, ", %.0f s left",
                  s->cfg.time_limit > t ? s->cfg.time_limit - t : 0.0);
-    fprintf(stderr, "\r\033[Kgeneration %llu: best %.4g, length %zu, %s, %.0f evaluations/s%s",
-            (unsigned long long)r->generation, r->best, r->best_length,
-            r->best_eval.reached ? "reaches the goal" : "short of the goal", rate, left);
+    if (r->best_eval.terms.n_stages > 1)
+        snprintf(stages, sizeof stages, " (%zu of %zu stages)",
+                 r->best_eval.reached ? r->best_eval.terms.n_stages : r->best_eval.terms.stage,
+                 r->best_eval.terms.n_stages);
+    /* A planner that steps states evaluates no plans: show its step rate. */
+    if (evals > 0)
+        snprintf(speed, sizeof speed, "%.0f evaluations/s", t > 0 ? (double)evals / t : 0);
+    else
+        snprintf(speed, sizeof speed, "%.0f robot steps/s",
+                 t > 0 ? (double)am_search_steps(s) / t : 0);
+    fprintf(stderr, "\r\033[K%.1f s, %s %llu: best %.4g, length %zu, %s%s, %s%s", t,
+            evals > 0 ? "generation" : "depth", (unsigned long long)r->generation, r->best,
+            r->best_length, r->best_eval.reached ? "reaches the goal" : "short of the goal",
+            stages, speed, left);
     if (final)
         fputc('\n', stderr);
     fflush(stderr);
