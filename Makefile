@@ -9,8 +9,11 @@
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
 #   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
-#   make install  install amplan, the plugins, the headers, the LCM types and
-#                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
+#   make install  install amplan, the plugins, the headers, the LCM types, the
+#                 robot models, the example tasks and amplan.pc under $(PREFIX)
+#                 (bindir, libdir, datadir, includedir, plugindir; staged under
+#                 $(DESTDIR) if given)
+#   make uninstall  remove what make install put there
 #   make clean    remove build outputs
 #
 # Plugins are discovered: every folder plugins/<kind>_<name>/ and robots/<name>/
@@ -36,7 +39,15 @@ endif
 
 ROOT := $(CURDIR)
 VERSION := 0.1.0
-PLUGIN_INSTALL_DIR := $(PREFIX)/lib/amplan/plugins
+# The usual installation folders (GNU coding standards' names).
+bindir ?= $(PREFIX)/bin
+libdir ?= $(PREFIX)/lib
+datadir ?= $(PREFIX)/share
+includedir ?= $(PREFIX)/include
+plugindir ?= $(libdir)/amplan/plugins
+pkgconfigdir ?= $(libdir)/pkgconfig
+PLUGIN_INSTALL_DIR := $(plugindir)
+DATA_INSTALL_DIR := $(datadir)/amplan
 
 OPT := -O2
 SANFLAGS :=
@@ -47,7 +58,8 @@ endif
 
 WARN := -Wall -Wextra -Wpedantic -Werror
 DEFS := -D_GNU_SOURCE -DAM_BUILD_DIR='"$(ROOT)/$(BUILD)"' -DAM_SRC_DIR='"$(ROOT)"' \
-        -DAM_PLUGIN_INSTALL_DIR='"$(PLUGIN_INSTALL_DIR)"' -DAM_VERSION='"$(VERSION)"'
+        -DAM_PLUGIN_INSTALL_DIR='"$(PLUGIN_INSTALL_DIR)"' -DAM_VERSION='"$(VERSION)"' \
+        -DAM_BIN_DIR='"$(bindir)"' -DAM_DATA_DIR='"$(DATA_INSTALL_DIR)"'
 
 # Lazily expanded: pkg-config is only asked when a recipe needs it, so
 # `make deps` works before the packages exist.
@@ -109,7 +121,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build \
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install uninstall tests-build \
         fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind
 .DEFAULT_GOAL := all
 
@@ -135,12 +147,13 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
 
-# The installed plugin folder is compiled into the loader: rebuild it when
-# PREFIX changes (make install PREFIX=... after a plain make).
+# The installation folders are compiled into the loader and paths.c: rebuild
+# them when PREFIX or a folder changes (make install PREFIX=... after a plain make).
+INSTALL_DIRS_TEXT = $(PLUGIN_INSTALL_DIR) $(bindir) $(DATA_INSTALL_DIR)
 $(BUILD)/plugin_dir.txt: FORCE
 	@mkdir -p $(dir $@)
-	@echo '$(PLUGIN_INSTALL_DIR)' | cmp -s - $@ || echo '$(PLUGIN_INSTALL_DIR)' > $@
-$(BUILD)/core/src/loader.o: $(BUILD)/plugin_dir.txt
+	@echo '$(INSTALL_DIRS_TEXT)' | cmp -s - $@ || echo '$(INSTALL_DIRS_TEXT)' > $@
+$(BUILD)/core/src/loader.o $(BUILD)/core/src/paths.o: $(BUILD)/plugin_dir.txt
 .PHONY: FORCE
 FORCE:
 
@@ -299,20 +312,48 @@ test-valgrind: deps-valgrind
 # the LCM types and amplan.pc, so a plugin outside the tree builds with
 #   cc -shared -fPIC $(pkg-config --cflags amplan) myrobot.c -o myrobot.so
 # DESTDIR stages the whole tree (packaging); PREFIX is where it will run.
-LCM_INSTALL_DIR := $(PREFIX)/share/amplan/lcm
-PC_INSTALL_DIR := $(PREFIX)/lib/pkgconfig
+# The installed amplan finds its plugins in $(plugindir) and its robot models
+# and example tasks under $(datadir)/amplan, so it needs nothing of this tree.
+LCM_INSTALL_DIR := $(DATA_INSTALL_DIR)/lcm
+PC_INSTALL_DIR := $(pkgconfigdir)
+HEADERS := $(wildcard core/include/amplan/*.h)
+MODEL_FILES := $(wildcard robots/*/*.yaml)
+TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
+EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
+# amplan.pc names its folders relative to ${prefix} where they lie under it.
+pc_dir = $(patsubst $(PREFIX)/%,$${prefix}/%,$(1))
 install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
-	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
-	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
-	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
+	install -d $(DESTDIR)$(bindir) $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(includedir)/amplan \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
+	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart
+	install -m 755 $(BUILD)/amplan $(DESTDIR)$(bindir)/amplan
+	install -m 644 $(HEADERS) $(DESTDIR)$(includedir)/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
-	install -d $(DESTDIR)$(PREFIX)/share/amplan/examples/cart
-	install -m 644 examples/cart/cart.c examples/cart/cart.yaml $(DESTDIR)$(PREFIX)/share/amplan/examples/cart/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(PLUGIN_INSTALL_DIR)|' \
+	for f in $(MODEL_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
+	    install -m 644 $$f $(DESTDIR)$(DATA_INSTALL_DIR)/$$f || exit 1; done
+	install -m 644 $(TASK_FILES) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks/
+	install -m 644 $(EXAMPLE_FILES) $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(call pc_dir,$(PLUGIN_INSTALL_DIR))|' \
+	    -e 's|@INCLUDE_DIR@|$(call pc_dir,$(includedir))|' \
+	    -e 's|@LCM_DIR@|$(call pc_dir,$(LCM_INSTALL_DIR))|' \
 	    -e 's|@VERSION@|$(VERSION)|' core/amplan.pc.in > $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 	chmod 644 $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+
+# Removes exactly what install put there, then the folders it made if empty.
+uninstall:
+	rm -f $(DESTDIR)$(bindir)/amplan $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+	rm -f $(HEADERS:core/include/amplan/%=$(DESTDIR)$(includedir)/amplan/%)
+	rm -f $(foreach so,$(PLUGINS),$(DESTDIR)$(PLUGIN_INSTALL_DIR)/$(notdir $(so)))
+	rm -f $(LCM_TYPES:core/lcm/%=$(DESTDIR)$(LCM_INSTALL_DIR)/%)
+	rm -f $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%)
+	rm -f $(TASK_FILES:tasks/%=$(DESTDIR)$(DATA_INSTALL_DIR)/tasks/%)
+	rm -f $(EXAMPLE_FILES:examples/%=$(DESTDIR)$(DATA_INSTALL_DIR)/examples/%)
+	-rmdir $(DESTDIR)$(includedir)/amplan $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(libdir)/amplan \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
+	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart $(DESTDIR)$(DATA_INSTALL_DIR)/examples \
+	    $(sort $(dir $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%))) \
+	    $(DESTDIR)$(DATA_INSTALL_DIR)/robots $(DESTDIR)$(DATA_INSTALL_DIR) 2>/dev/null
 
 clean:
 	rm -rf build amplan

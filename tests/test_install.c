@@ -53,6 +53,14 @@ static int setup(void **state)
 static int teardown(void **state)
 {
     (void)state;
+    /* The real install rebuilt the release amplan for its PREFIX: build it
+     * back for the default one. */
+    char make[600];
+    snprintf(make, sizeof make,
+             "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s all BUILD=build SAN=0",
+             AM_SRC_DIR);
+    if (sh(make) != 0)
+        return -1;
     char cmd[600];
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", stage);
     return system(cmd) == 0 ? 0 : -1;
@@ -88,13 +96,21 @@ static void test_install_layout(void **state)
     assert_installed("share/amplan/lcm/progress_t.lcm");
     assert_installed("share/amplan/examples/cart/cart.c");
     assert_installed("share/amplan/examples/cart/cart.yaml");
+    /* The robot models and example tasks: an installed amplan needs no tree. */
+    assert_installed("share/amplan/robots/libra/libra.yaml");
+    assert_installed("share/amplan/robots/rover/rover.yaml");
+    assert_installed("share/amplan/tasks/ladder.yaml");
+    assert_installed("share/amplan/tasks/modified_ladder.yaml");
+    assert_installed("share/amplan/tasks/h_task_human.plan.yaml");
 
     char pc[1024];
     snprintf(pc, sizeof pc, "%s" PREFIX "/lib/pkgconfig/amplan.pc", stage);
     char *text = am_test_slurp(pc);
     assert_non_null(text);
     assert_non_null(strstr(text, "prefix=" PREFIX "\n"));
-    assert_non_null(strstr(text, "plugindir=" PREFIX "/lib/amplan/plugins\n"));
+    /* Folders relative to ${prefix}, so a relocated SDK still resolves. */
+    assert_non_null(strstr(text, "plugindir=${prefix}/lib/amplan/plugins\n"));
+    assert_non_null(strstr(text, "includedir=${prefix}/include\n"));
     assert_non_null(strstr(text, "Cflags: -I${includedir}\n"));
     free(text);
 }
@@ -161,6 +177,63 @@ static void test_out_of_tree_plugin_builds_loads_and_plans(void **state)
     assert_int_equal(r.status, 0);
 }
 
+/* An installed amplan needs nothing of the source tree: installed for real
+ * (no DESTDIR) under a temporary PREFIX, it plans the default task by name,
+ * loads its own plugins first and reads its model from share/amplan, while
+ * the source tree (and with it the build tree) is hidden under an empty
+ * tmpfs in a private mount namespace. A missing model names its file.
+ * make uninstall then leaves no file behind. */
+static void test_installed_amplan_runs_without_the_tree(void **state)
+{
+    (void)state;
+    if (system("unshare -m true >/dev/null 2>&1") != 0)
+        skip(); /* needs root (CI and make test as root have it) */
+    char prefix[400], cmd[4096];
+    snprintf(prefix, sizeof prefix, "%s/real", stage);
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s install BUILD=build "
+             "SAN=0 PREFIX='%s'",
+             AM_SRC_DIR, prefix);
+    assert_int_equal(sh(cmd), 0);
+    /* From / with the tree hidden: nothing of it can be read. */
+    snprintf(cmd, sizeof cmd,
+             "unshare -m sh -c \"mount -t tmpfs none '%s' && cd / && test ! -e '%s/Makefile' && "
+             "'%s/bin/amplan' --list-plugins > '%s/list.txt' && "
+             "'%s/bin/amplan' -t modified_ladder.yaml --planner bfs --no-lcm --quiet "
+             "--out '%s/ml.plan.yaml' > '%s/run.txt' && "
+             "{ '%s/bin/amplan' -t ladder.yaml --param libra.model=nosuch/libra.yaml --no-lcm "
+             "--quiet --out '%s/x.yaml' 2> '%s/err.txt'; test \\$? -eq 3; }\"",
+             AM_SRC_DIR, AM_SRC_DIR, prefix, stage, prefix, stage, stage, prefix, stage, stage);
+    assert_int_equal(sh(cmd), 0);
+    char path[600];
+    snprintf(path, sizeof path, "%s/list.txt", stage);
+    char *list = am_test_slurp(path);
+    assert_non_null(list);
+    char want[800];
+    snprintf(want, sizeof want, "search path: %s/lib/amplan/plugins\n", prefix);
+    assert_non_null(strstr(list, want)); /* its own plugins, and no build tree */
+    assert_null(strstr(list, AM_SRC_DIR));
+    free(list);
+    snprintf(path, sizeof path, "%s/ml.plan.yaml", stage);
+    char *plan = am_test_slurp(path);
+    assert_non_null(plan);
+    assert_non_null(strstr(plan, "result: {reached: true"));
+    snprintf(want, sizeof want, "%s/share/amplan/tasks/modified_ladder.yaml", prefix);
+    assert_non_null(strstr(plan, want));
+    free(plan);
+    snprintf(path, sizeof path, "%s/err.txt", stage);
+    char *err = am_test_slurp(path);
+    assert_non_null(err);
+    assert_non_null(strstr(err, "could not start: nosuch/libra.yaml: cannot open: "));
+    free(err);
+
+    snprintf(cmd, sizeof cmd,
+             "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s uninstall BUILD=build "
+             "SAN=0 PREFIX='%s' && test -z \"$(find '%s' -type f)\"",
+             AM_SRC_DIR, prefix, prefix);
+    assert_int_equal(sh(cmd), 0);
+}
+
 /* The installed header set stands alone: every public header compiles on
  * its own with only the installed include folder. */
 static void test_installed_headers_stand_alone(void **state)
@@ -185,6 +258,7 @@ int main(void)
         cmocka_unit_test(test_install_layout),
         cmocka_unit_test(test_out_of_tree_plugin_builds_loads_and_plans),
         cmocka_unit_test(test_installed_headers_stand_alone),
+        cmocka_unit_test(test_installed_amplan_runs_without_the_tree),
     };
     return cmocka_run_group_tests_name("install", tests, setup, teardown);
 }

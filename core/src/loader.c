@@ -1,5 +1,6 @@
 /* Plugin loader: search path, dlopen, descriptor checks, reference counts. */
 #include "loader.h"
+#include "paths.h"
 
 #include <amplan/filter.h>
 #include <amplan/fitness.h>
@@ -114,8 +115,12 @@ am_status am_loader_new(const char *plugin_path, am_loader **out, am_error *err)
             rc |= add_dir(l, tok);
         free(copy);
     }
-    rc |= add_dir(l, AM_BUILD_DIR "/plugins");
-    rc |= add_dir(l, AM_BUILD_DIR "/robots");
+    /* The installed amplan loads its own plugins, never a build tree's
+     * (which may be gone, or of another version). */
+    if (!am_paths_installed()) {
+        rc |= add_dir(l, AM_BUILD_DIR "/plugins");
+        rc |= add_dir(l, AM_BUILD_DIR "/robots");
+    }
     rc |= add_dir(l, AM_PLUGIN_INSTALL_DIR);
     if (rc) {
         am_loader_free(l);

@@ -4,8 +4,9 @@
  * the last instance made from it are gone).
  *
  * Search path, in order: each folder of $AMPLAN_PLUGIN_PATH (colon-separated),
- * the build tree (AM_BUILD_DIR: its plugins/ and robots/ folders), then the
- * installed plugin folder (AM_PLUGIN_INSTALL_DIR). A folder is searched for
+ * the build tree (AM_BUILD_DIR: its plugins/ and robots/ folders; not for the
+ * installed amplan, paths.h), then the installed plugin folder
+ * (AM_PLUGIN_INSTALL_DIR). A folder is searched for
  * *.so files in it and in its direct sub-folders.
  *
  * Permissions: before a file is opened (dlopen runs its code), the file and

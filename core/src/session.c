@@ -1,5 +1,6 @@
 /* Opening a run: task, plugins, parameters, robot instance, excludes. */
 #include "session.h"
+#include "paths.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -25,11 +26,12 @@ void am_host_log(void *vctx, am_log_level level, const char *fmt, ...)
 
 int am_find_task_file(const char *name, char *buf, size_t size)
 {
-    const char *fmts[] = {"%s", "tasks/%s", AM_SRC_DIR "/tasks/%s"};
-    for (size_t i = 0; i < sizeof fmts / sizeof fmts[0]; i++) {
+    /* As given, under ./tasks, then among amplan's own example tasks. */
+    const char *dirs[] = {"", "tasks/", am_paths_data_dir()};
+    for (size_t i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
         if (i > 0 && name[0] == '/')
             break;
-        snprintf(buf, size, fmts[i], name);
+        snprintf(buf, size, i == 2 ? "%s/tasks/%s" : "%s%s", dirs[i], name);
         if (access(buf, R_OK) == 0)
             return 1;
     }
@@ -169,8 +171,9 @@ am_status am_session_robot_create(am_session *s, void **robot, am_error *err)
     am_status st = s->robot_def->create(&s->robot_host, &rp, &s->task->view, robot, &cerr);
     if (st != AM_OK) {
         *robot = NULL;
+        char why[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 32];
         return am_fail(err, AM_ERR_PLUGIN, "robot plugin '%s' could not start: %s",
-                       s->robot_def->header.name, cerr.msg);
+                       s->robot_def->header.name, am_error_format(&cerr, why, sizeof why));
     }
     return AM_OK;
 }
@@ -300,8 +303,11 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
             *err = cerr;
             return st;
         }
+        /* The file it could not use is named too (cerr.file). */
+        char why[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 32];
         return am_fail(err, AM_ERR_PLUGIN, "%s: robot plugin '%s' could not start: %s",
-                       s->robot_plugin->path, s->robot_def->header.name, cerr.msg);
+                       s->robot_plugin->path, s->robot_def->header.name,
+                       am_error_format(&cerr, why, sizeof why));
     }
 
     /* A start the robot cannot stand in is the task's error, found now. */

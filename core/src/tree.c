@@ -5,6 +5,7 @@
  * aliases silently and loses the difference between a plain `~` and a quoted
  * "~"; with events we see both, and we check duplicate keys as they come. */
 #include "tree.h"
+#include "paths.h"
 
 #include <yaml.h>
 
@@ -555,7 +556,8 @@ static am_status r_load(const char *path, const am_node **root, am_error *err)
     assert(path && root);
     *root = NULL;
     am_doc *doc;
-    am_status st = am_doc_load(path, &doc, err);
+    char data[4096];
+    am_status st = am_doc_load(am_paths_data_file(path, data, sizeof data), &doc, err);
     if (st != AM_OK)
         return st;
     const am_node *units = r_get(doc->root, "units");

@@ -80,7 +80,7 @@ typedef struct rover {
 enum { PARAM_MODEL, PARAM_SWING_SAMPLES, N_PARAMS };
 
 static const am_param_spec rover_params[N_PARAMS] = {
-    {"model", AM_PARAM_STRING, 0, AM_SRC_DIR "/robots/rover/rover.yaml", 0, 0, "",
+    {"model", AM_PARAM_STRING, 0, "robots/rover/rover.yaml", 0, 0, "",
      "the robot model file (every number of the model)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference, torque and tip-over along an arm swing"},

@@ -192,6 +192,9 @@ typedef struct am_tree {
      * MAP. */
     am_status (*check_keys)(const am_node *map, const char *const *allowed, am_error *err);
     /* Load another YAML file (e.g. a robot's model parameters) as a tree.
+     * A relative path that names no file from the current folder is looked
+     * up in amplan's data folder (the source tree, or an installed amplan's
+     * share/amplan), so a plugin names its model "robots/NAME/NAME.yaml".
      * number() converts with the file's own top-level `units:` map if it has
      * one, else with the task-file defaults (m, deg, N*m, N, kg, s). *root is
      * the caller's; free it with release(). Errors say file:line:col. */
