@@ -266,7 +266,15 @@ $(SPY_JAR): $(LCM_TYPES)
 	javac -nowarn -cp $(LCM_JAR) -d $(SPY_DIR)/classes $(SPY_DIR)/java/amplan/*.java
 	jar cf $@ -C $(SPY_DIR)/classes .
 
+# lcm-spy is a window: without a display it would die with a Java stack
+# trace, so say what to do instead.
 spy: deps-spy
+	@if [ -z "$$DISPLAY" ]; then \
+	    echo "amplan: make spy: no display (DISPLAY is not set), and lcm-spy is a window."; \
+	    echo "  Run it where there is one (a desktop, ssh -X), or headless under Xvfb:"; \
+	    echo "    xvfb-run -a -s '-screen 0 1280x800x24' make spy"; \
+	    echo "  and take a screenshot of that display with ImageMagick's import -window root."; \
+	    exit 1; fi
 	$(MAKE) $(SPY_JAR)
 	CLASSPATH=$(ROOT)/$(SPY_JAR) JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions lcm-spy $(SPY_ARGS)
 

@@ -80,6 +80,8 @@ typedef struct log_read {
     int64_t run_id;
     amplan_progress_t last_prog;
     amplan_plan_t *last_plan;   /* copy */
+    size_t n_plan_state;        /* PLAN_STATE messages */
+    size_t plan_states_seen;    /* of the last plan_t, so far */
     amplan_summary_t *start, *end; /* copies */
     amplan_state_t *states[512]; /* copies, in order */
     double min_gap;              /* smallest elapsed_s between published progress, but the last */
@@ -147,11 +149,10 @@ static void read_log(const char *path, const char *planner, log_read *lr)
                 feasible += m.ok[i] != 0;
             assert_int_equal(m.n_states, feasible + 1);
             assert_int_equal(m.failed, m.n_modules > 0 && !m.ok[m.n_modules - 1]);
-            for (int32_t i = 0; i < m.n_states; i++) {
-                assert_int_equal(m.state[i].index, i);
-                assert_int_equal(m.state[i].n_limbs, 3);
-                assert_string_equal(m.state[i].module, i ? m.module[i - 1] : "");
-            }
+            /* The previous plan's states all came before this plan. */
+            if (lr->last_plan)
+                assert_int_equal(lr->plan_states_seen, lr->last_plan->n_states);
+            lr->plan_states_seen = 0;
             lr->n_plan++;
             if (lr->last_plan)
                 amplan_plan_t_destroy(lr->last_plan);
@@ -173,6 +174,24 @@ static void read_log(const char *path, const char *planner, log_read *lr)
             }
             lr->n_summary++;
             amplan_summary_t_decode_cleanup(&m);
+        } else if (strcmp(ev->channel, "AMPLAN_PLAN_STATE") == 0) {
+            /* The states of the last plan_t, in order, matching its figures. */
+            amplan_state_t m;
+            assert_true(amplan_state_t_decode(ev->data, 0, ev->datalen, &m) == ev->datalen);
+            same_run(lr, m.run_id);
+            const amplan_plan_t *p = lr->last_plan;
+            assert_non_null(p);
+            assert_true(m.generation == p->generation);
+            assert_int_equal(m.index, (int32_t)lr->plan_states_seen);
+            assert_int_equal(m.n_states, p->n_states);
+            assert_true(m.body_x == p->body_x[m.index] && m.body_y == p->body_y[m.index]);
+            assert_true(m.body_theta == p->body_theta[m.index]);
+            assert_true(m.peak_torque == p->state_peak_torque[m.index]);
+            assert_int_equal(m.n_limbs, 3);
+            assert_string_equal(m.module, m.index ? p->module[m.index - 1] : "");
+            lr->plan_states_seen++;
+            lr->n_plan_state++;
+            amplan_state_t_decode_cleanup(&m);
         } else if (strcmp(ev->channel, "AMPLAN_STATE") == 0) {
             amplan_state_t m;
             assert_true(amplan_state_t_decode(ev->data, 0, ev->datalen, &m) == ev->datalen);
@@ -279,6 +298,9 @@ static void test_file_log_matches_the_run(void **state)
     assert_true(lr.last_prog.evaluations <= lr.end->evaluations);
     assert_true(lr.n_plan >= 1);
     assert_int_equal(lr.n_state, 0);
+    /* Every plan's states followed it on PLAN_STATE, the last one's too. */
+    assert_true(lr.n_plan_state >= lr.n_plan);
+    assert_int_equal(lr.plan_states_seen, lr.last_plan->n_states);
 
     /* The last plan message is the plan file's plan. */
     char *plan = slurp(planf);
@@ -506,6 +528,8 @@ typedef struct got {
     size_t n_progress, n_plan, n_summary;
     int64_t gen[8];
     amplan_plan_t *plan[8];
+    size_t n_plan_state;
+    amplan_state_t *plan_start[8]; /* index 0 of each plan's states */
     amplan_summary_t *summary[2];
 } got;
 
@@ -528,6 +552,21 @@ static void on_plan(const lcm_recv_buf_t *rb, const char *ch, const amplan_plan_
     g->plan[g->n_plan++] = amplan_plan_t_copy(m);
 }
 
+static void on_plan_state(const lcm_recv_buf_t *rb, const char *ch, const amplan_state_t *m,
+                          void *u)
+{
+    (void)rb;
+    (void)ch;
+    got *g = u;
+    g->n_plan_state++;
+    if (m->index == 0) {
+        assert_true(g->n_plan >= 1 && g->n_plan <= 8);
+        assert_null(g->plan_start[g->n_plan - 1]);
+        assert_true(m->generation == g->plan[g->n_plan - 1]->generation);
+        g->plan_start[g->n_plan - 1] = amplan_state_t_copy(m);
+    }
+}
+
 static void on_summary(const lcm_recv_buf_t *rb, const char *ch, const amplan_summary_t *m,
                        void *u)
 {
@@ -540,8 +579,11 @@ static void on_summary(const lcm_recv_buf_t *rb, const char *ch, const amplan_su
 
 static void got_free(got *g)
 {
-    for (size_t i = 0; i < g->n_plan; i++)
+    for (size_t i = 0; i < g->n_plan; i++) {
         amplan_plan_t_destroy(g->plan[i]);
+        if (g->plan_start[i])
+            amplan_state_t_destroy(g->plan_start[i]);
+    }
     for (size_t i = 0; i < g->n_summary; i++)
         amplan_summary_t_destroy(g->summary[i]);
 }
@@ -562,6 +604,8 @@ static void memq_run(double rate, got *g)
     amplan_progress_t_subscription_t *sp =
         amplan_progress_t_subscribe(l, "T_PROGRESS", on_progress, g);
     amplan_plan_t_subscription_t *spl = amplan_plan_t_subscribe(l, "T_PLAN", on_plan, g);
+    amplan_state_t_subscription_t *sps =
+        amplan_state_t_subscribe(l, "T_PLAN_STATE", on_plan_state, g);
     amplan_summary_t_subscription_t *ss =
         amplan_summary_t_subscribe(l, "T_SUMMARY", on_summary, g);
 
@@ -607,10 +651,20 @@ static void memq_run(double rate, got *g)
         assert_int_equal(p->ok[i], t.step[i].step.ok != 0);
     }
     assert_true(p->fitness == t.fitness);
-    assert_true(p->state[0].body_x == t.start.body.x && p->state[0].body_y == t.start.body.y);
-    assert_int_equal(p->state[0].peg[0], t.start.limb[0].contact_id);
-    assert_true(p->state[0].q[1][1] == t.start.limb[1].q[1]);
-    assert_true(p->state[0].point_x[2][2] == t.start.limb[2].point[2][0]);
+    assert_true(p->body_x[0] == t.start.body.x && p->body_y[0] == t.start.body.y);
+    assert_true(p->state_peak_torque[0] == t.start.peak_torque);
+    /* Its states, whole, on their own channel. */
+    const amplan_state_t *s0 = g->plan_start[1];
+    assert_non_null(s0);
+    assert_int_equal(s0->n_states, p->n_states);
+    assert_true(s0->body_x == t.start.body.x && s0->body_y == t.start.body.y);
+    assert_int_equal(s0->peg[0], t.start.limb[0].contact_id);
+    assert_true(s0->q[1][1] == t.start.limb[1].q[1]);
+    assert_true(s0->point_x[2][2] == t.start.limb[2].point[2][0]);
+    size_t states = 0;
+    for (size_t i = 0; i < g->n_plan; i++)
+        states += (size_t)g->plan[i]->n_states;
+    assert_int_equal(g->n_plan_state, states);
 
     assert_int_equal(g->n_summary, 2);
     assert_string_equal(g->summary[0]->phase, "start");
@@ -637,6 +691,7 @@ static void memq_run(double rate, got *g)
 
     amplan_progress_t_unsubscribe(l, sp);
     amplan_plan_t_unsubscribe(l, spl);
+    amplan_state_t_unsubscribe(l, sps);
     amplan_summary_t_unsubscribe(l, ss);
     am_trace_free(&t);
     am_search_free(s);

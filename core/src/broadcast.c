@@ -23,7 +23,7 @@ struct am_broadcast {
     lcm_t *lcm;
     double rate_hz;
     char ch_progress[BC_CHANNEL_MAX], ch_plan[BC_CHANNEL_MAX], ch_state[BC_CHANNEL_MAX],
-        ch_summary[BC_CHANNEL_MAX];
+        ch_plan_state[BC_CHANNEL_MAX], ch_summary[BC_CHANNEL_MAX];
     int64_t run_id;
     am_session *ses;
     am_search *s;
@@ -141,6 +141,7 @@ am_status am_broadcast_open(const char *url, const char *prefix, double rate_hz,
     snprintf(b->ch_progress, sizeof b->ch_progress, "%sPROGRESS", prefix);
     snprintf(b->ch_plan, sizeof b->ch_plan, "%sPLAN", prefix);
     snprintf(b->ch_state, sizeof b->ch_state, "%sSTATE", prefix);
+    snprintf(b->ch_plan_state, sizeof b->ch_plan_state, "%sPLAN_STATE", prefix);
     snprintf(b->ch_summary, sizeof b->ch_summary, "%sSUMMARY", prefix);
     b->run_id = broadcast_utime() ^ ((int64_t)getpid() << 44);
     *out = b;
@@ -232,20 +233,18 @@ static void broadcast_plan(am_broadcast *b, const am_progress_report *r)
     size_t ns = t.n_states; /* the start, then one per feasible step */
     char **ids = calloc(t.n + 1, sizeof *ids);
     int8_t *ok = calloc(t.n + 1, sizeof *ok);
-    amplan_state_t *st = calloc(ns, sizeof *st);
-    bc_state_buf *buf = calloc(ns, sizeof *buf);
-    if (ids && ok && st && buf) {
+    double *fig = calloc(4 * (ns + 1), sizeof *fig); /* x, y, theta, peak per state */
+    if (ids && ok && fig) {
         int64_t now = broadcast_utime();
         size_t k = 0;
         for (size_t i = 0; i <= t.n && k < ns; i++) {
             if (i > 0 && !t.step[i - 1].step.ok)
                 break;
             const am_state_desc *d = i == 0 ? &t.start : &t.step[i - 1].desc;
-            st[k].utime = now;
-            st[k].run_id = b->run_id;
-            st[k].index = (int32_t)i;
-            st[k].module = i == 0 ? "" : b->ses->modules[t.step[i - 1].module].id;
-            broadcast_fill_state(&st[k], &buf[k], d);
+            fig[k] = d->body.x;
+            fig[ns + k] = d->body.y;
+            fig[2 * ns + k] = d->body.theta;
+            fig[3 * ns + k] = d->peak_torque;
             k++;
         }
         for (size_t i = 0; i < t.n; i++) {
@@ -264,13 +263,30 @@ static void broadcast_plan(am_broadcast *b, const am_progress_report *r)
         m.module = ids;
         m.ok = ok;
         m.n_states = (int32_t)k;
-        m.state = st;
+        m.body_x = fig;
+        m.body_y = fig + ns;
+        m.body_theta = fig + 2 * ns;
+        m.state_peak_torque = fig + 3 * ns;
         broadcast_check(b, amplan_plan_t_publish(b->lcm, b->ch_plan, &m), b->ch_plan);
+        /* Then each state whole, on its own channel (a nested array of
+         * structs is what lcm-spy cannot show). */
+        for (size_t i = 0; i < k && b->lcm; i++) {
+            amplan_state_t sm = {0};
+            bc_state_buf sb;
+            sm.utime = now;
+            sm.run_id = b->run_id;
+            sm.generation = (int64_t)r->generation;
+            sm.index = (int32_t)i;
+            sm.n_states = (int32_t)k;
+            sm.module = i == 0 ? "" : b->ses->modules[t.step[i - 1].module].id;
+            broadcast_fill_state(&sm, &sb, i == 0 ? &t.start : &t.step[i - 1].desc);
+            broadcast_check(b, amplan_state_t_publish(b->lcm, b->ch_plan_state, &sm),
+                            b->ch_plan_state);
+        }
     }
     free(ids);
     free(ok);
-    free(st);
-    free(buf);
+    free(fig);
 out:
     am_trace_free(&t);
     free(mods);

@@ -1,5 +1,5 @@
 /* The core broadcaster: a run's progress, best plan, summaries and replayed
- * states over LCM (channels <prefix>PROGRESS, PLAN, STATE, SUMMARY; types
+ * states over LCM (channels <prefix>PROGRESS, PLAN, PLAN_STATE, STATE, SUMMARY; types
  * in core/lcm/). Planners know nothing of it: it hangs on the search's
  * on_report hook. A broadcaster that cannot publish stops trying and keeps
  * the reason, so a run plans on whatever LCM does. */

@@ -110,7 +110,7 @@ void am_cli_help(FILE *f)
           "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
           "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
           "      --lcm-channel-prefix P  LCM channel prefix (default: AMPLAN_, so\n"
-          "                        AMPLAN_PROGRESS, _PLAN, _STATE, _SUMMARY)\n"
+          "                        AMPLAN_PROGRESS, _PLAN, _PLAN_STATE, _STATE, _SUMMARY)\n"
           "      --lcm-rate HZ     at most HZ progress messages a second (default: 10;\n"
           "                        0: no limit); given with --replay, the pace of its\n"
           "                        states (default: no pause)\n"
