@@ -330,11 +330,21 @@ TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
 EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
 # amplan.pc names its folders relative to ${prefix} where they lie under it.
 pc_dir = $(patsubst $(PREFIX)/%,$${prefix}/%,$(1))
+# The conformance suite, as a program a plugin author runs on one plugin
+# (amplan-conformance PLUGIN.so TASK.yaml); it needs cmocka, so install
+# builds it only where cmocka is installed.
+HAVE_CMOCKA = $(shell pkg-config --exists cmocka && echo 1)
+$(BUILD)/amplan-conformance: $(BUILD)/tests/test_conformance
+	cp $< $@
 install: all
+	@if [ "$(HAVE_CMOCKA)" = 1 ]; then $(MAKE) --no-print-directory $(BUILD)/amplan-conformance; \
+	else echo "amplan: make install: cmocka is not installed, so amplan-conformance is not (make deps-test)"; fi
 	install -d $(DESTDIR)$(bindir) $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(includedir)/amplan \
 	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
 	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(bindir)/amplan
+	if [ -f $(BUILD)/amplan-conformance ]; then \
+	    install -m 755 $(BUILD)/amplan-conformance $(DESTDIR)$(bindir)/amplan-conformance; fi
 	install -m 644 $(HEADERS) $(DESTDIR)$(includedir)/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
@@ -350,7 +360,8 @@ install: all
 
 # Removes exactly what install put there, then the folders it made if empty.
 uninstall:
-	rm -f $(DESTDIR)$(bindir)/amplan $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
+	rm -f $(DESTDIR)$(bindir)/amplan $(DESTDIR)$(bindir)/amplan-conformance \
+	    $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 	rm -f $(HEADERS:core/include/amplan/%=$(DESTDIR)$(includedir)/amplan/%)
 	rm -f $(foreach so,$(PLUGINS),$(DESTDIR)$(PLUGIN_INSTALL_DIR)/$(notdir $(so)))
 	rm -f $(LCM_TYPES:core/lcm/%=$(DESTDIR)$(LCM_INSTALL_DIR)/%)

@@ -14,7 +14,14 @@
  *   verdicts; fitness: scores; planners: the plan file of two runs).
  *
  * A new robot adds its task to robot_tasks[] below; a robot without one
- * fails the suite, so no plugin escapes it. */
+ * fails the suite, so no plugin escapes it.
+ *
+ * Out of the tree, the same checks run on one plugin file: `make install`
+ * installs this program as amplan-conformance (where cmocka is installed),
+ * and `amplan-conformance PLUGIN.so TASK.yaml` checks every descriptor of
+ * PLUGIN.so, robots on TASK.yaml, and filters, fitness and planners in a
+ * session of TASK.yaml (its robot found by name next to PLUGIN.so, then on
+ * the usual search path), planners through the installed amplan. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -24,6 +31,8 @@
 
 #include <ctype.h>
 #include <dlfcn.h>
+#include <errno.h>
+#include <limits.h>
 #include <glob.h>
 #include <math.h>
 #include <stdio.h>
@@ -53,6 +62,8 @@ typedef struct found {
 
 static found plugins[MAX_PLUGINS];
 static size_t n_plugins;
+/* amplan-conformance PLUGIN.so TASK.yaml: only that file, on that task. */
+static const char *given_plugin, *given_task;
 
 /* Robots and the task each is checked on. */
 static const struct {
@@ -92,12 +103,44 @@ static void add_glob(const char *pattern)
     globfree(&g);
 }
 
+/* The one plugin file given: found by name from its folder, then the
+ * usual search path; planners run with the amplan beside this program. */
+static int setup_given(void)
+{
+    char dir[PATH_MAX], self[1024], amplan[1100];
+    snprintf(dir, sizeof dir, "%s", given_plugin); /* absolute (main) */
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *(slash == dir ? slash + 1 : slash) = '\0';
+    setenv("AMPLAN_PLUGIN_PATH", dir, 1);
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n > 0) {
+        self[n] = '\0';
+        char *s = strrchr(self, '/');
+        if (s) {
+            *s = '\0';
+            snprintf(amplan, sizeof amplan, "%s/amplan", self);
+            if (access(amplan, X_OK) == 0)
+                setenv("AM_TEST_AMPLAN", amplan, 0);
+        }
+    }
+    setenv("AM_TEST_CWD", tmp, 0);
+    add_file(given_plugin);
+    if (!n_plugins) {
+        fprintf(stderr, "amplan-conformance: %s holds no amplan plugin\n", given_plugin);
+        return -1;
+    }
+    return 0;
+}
+
 static int setup(void **state)
 {
     (void)state;
     snprintf(tmp, sizeof tmp, "%s/amplan_conformance_XXXXXX", P_tmpdir);
     if (!mkdtemp(tmp))
         return -1;
+    if (given_plugin)
+        return setup_given();
     char cmd[2048];
     snprintf(cmd, sizeof cmd,
              "cp '%s/examples/cart/cart.yaml' '%s/' && cc -shared -fPIC "
@@ -125,6 +168,8 @@ static int teardown(void **state)
 
 static const char *task_of(const char *robot, char *buf, size_t size)
 {
+    if (given_task)
+        return given_task;
     for (size_t i = 0; i < sizeof robot_tasks / sizeof robot_tasks[0]; i++)
         if (strcmp(robot_tasks[i].robot, robot) == 0) {
             if (robot_tasks[i].task)
@@ -236,6 +281,8 @@ static void test_descriptors_and_parameters(void **state)
         am_plugin_release(p);
         am_loader_free(l);
     }
+    if (given_plugin)
+        return; /* one file: whatever it holds */
     for (int k = 1; k <= 5; k++)
         if (!kinds[k])
             fail_msg("no %s plugin found to check", am_kind_name((am_kind)k));
@@ -386,7 +433,8 @@ static void test_robots(void **state)
             check_robot(&plugins[i]);
             n++;
         }
-    assert_true(n >= 3); /* libra, rover, cart */
+    if (!given_plugin)
+        assert_true(n >= 3); /* libra, rover, cart */
 }
 
 /* ---- the simulation --------------------------------------------------------------- */
@@ -498,8 +546,11 @@ static void check_fitness(am_plugin *p)
 /* The plan file of a run, without the run: section (what the machine measures). */
 static char *plan_without_run(const char *planner, const char *out)
 {
-    char task[300];
-    snprintf(task, sizeof task, "%s/cart.yaml", tmp);
+    char task[1100];
+    if (given_task)
+        snprintf(task, sizeof task, "%s", given_task);
+    else
+        snprintf(task, sizeof task, "%s/cart.yaml", tmp);
     const char *argv[16] = {am_test_amplan(), "-t", task, "--planner", planner, "--seed", "3",
                             "--quiet", "--out", out};
     size_t n = 10;
@@ -510,7 +561,7 @@ static char *plan_without_run(const char *planner, const char *out)
     }
     argv[n] = NULL;
     static am_test_result r;
-    assert_int_equal(am_test_run(argv, tmp, &r), 0);
+    assert_int_equal(am_test_run(argv, given_plugin ? getenv("AMPLAN_PLUGIN_PATH") : tmp, &r), 0);
     if (r.status != 0)
         fail_msg("planner %s on the cart: exit %d: %s", planner, r.status, r.err);
     char *text = am_test_plan_body(out);
@@ -546,7 +597,8 @@ static void test_other_kinds(void **state)
     memset(&s, 0, sizeof s);
     am_options o;
     memset(&o, 0, sizeof o);
-    o.task = AM_SRC_DIR "/tasks/rover_one_sample.yaml"; /* filters need a robot with queries */
+    /* Filters need a robot with queries: the rover's, or the given task's. */
+    o.task = given_task ? given_task : AM_SRC_DIR "/tasks/rover_one_sample.yaml";
     o.quiet = 1;
     am_error err = {0};
     assert_int_equal(am_session_open(&s, &o, &err), AM_OK);
@@ -580,8 +632,23 @@ static void test_other_kinds(void **state)
     am_session_close(&s);
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
+    /* Absolute, since planner runs start in a folder of their own. */
+    static char plugin_abs[PATH_MAX], task_abs[PATH_MAX];
+    if (argc == 3) {
+        if (!realpath(argv[1], plugin_abs) || !realpath(argv[2], task_abs)) {
+            fprintf(stderr, "amplan-conformance: %s: %s\n",
+                    realpath(argv[1], plugin_abs) ? argv[2] : argv[1], strerror(errno));
+            return 2;
+        }
+        given_plugin = plugin_abs;
+        given_task = task_abs;
+    } else if (argc != 1) {
+        fprintf(stderr, "usage: amplan-conformance [PLUGIN.so TASK.yaml]\n"
+                        "  with no arguments (the test suite): every plugin of the build tree\n");
+        return 2;
+    }
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_descriptors_and_parameters),
         cmocka_unit_test(test_robots),

@@ -27,7 +27,7 @@ static char work[300];  /* the plugin author's folder */
 /* Run a shell command line; its output goes to log for failures. */
 static int sh(const char *cmd)
 {
-    char line[8192];
+    char line[16384];
     snprintf(line, sizeof line, "%s >%s/log 2>&1 || { cat %s/log >&2; exit 1; }", cmd, stage,
              stage);
     return system(line);
@@ -188,12 +188,18 @@ static void test_installed_amplan_runs_without_the_tree(void **state)
     (void)state;
     if (system("unshare -m true >/dev/null 2>&1") != 0)
         skip(); /* needs root (CI and make test as root have it) */
-    char prefix[400], cmd[4096];
+    char prefix[300], cmd[8192];
     snprintf(prefix, sizeof prefix, "%s/real", stage);
     snprintf(cmd, sizeof cmd,
              "cd '%s' && env -u MAKEFLAGS -u MFLAGS -u MAKELEVEL make -s install BUILD=build "
              "SAN=0 PREFIX='%s'",
              AM_SRC_DIR, prefix);
+    assert_int_equal(sh(cmd), 0);
+    /* A plugin the conformance suite must refuse, out of the tree. */
+    snprintf(cmd, sizeof cmd,
+             "cc -shared -fPIC -I'%s/core/include' '%s/tests/fixtures/plugins/bad_default.c' "
+             "-o '%s/bad_default.so'",
+             AM_SRC_DIR, AM_SRC_DIR, stage);
     assert_int_equal(sh(cmd), 0);
     /* From / with the tree hidden: nothing of it can be read. */
     snprintf(cmd, sizeof cmd,
@@ -202,8 +208,13 @@ static void test_installed_amplan_runs_without_the_tree(void **state)
              "'%s/bin/amplan' -t modified_ladder.yaml --planner bfs --no-lcm --quiet "
              "--out '%s/ml.plan.yaml' > '%s/run.txt' && "
              "{ '%s/bin/amplan' -t ladder.yaml --param libra.model=nosuch/libra.yaml --no-lcm "
-             "--quiet --out '%s/x.yaml' 2> '%s/err.txt'; test \\$? -eq 3; }\"",
-             AM_SRC_DIR, AM_SRC_DIR, prefix, stage, prefix, stage, stage, prefix, stage, stage);
+             "--quiet --out '%s/x.yaml' 2> '%s/err.txt'; test \\$? -eq 3; } && "
+             "'%s/bin/amplan-conformance' '%s/lib/amplan/plugins/libra.so' "
+             "'%s/share/amplan/tasks/ladder.yaml' > '%s/conformance.txt' 2>&1 && "
+             "{ '%s/bin/amplan-conformance' '%s/bad_default.so' '%s/share/amplan/tasks/ladder.yaml' "
+             "> '%s/refused.txt' 2>&1; test \\$? -ne 0; }\"",
+             AM_SRC_DIR, AM_SRC_DIR, prefix, stage, prefix, stage, stage, prefix, stage, stage,
+             prefix, prefix, prefix, stage, prefix, stage, prefix, stage);
     assert_int_equal(sh(cmd), 0);
     char path[600];
     snprintf(path, sizeof path, "%s/list.txt", stage);
@@ -221,6 +232,19 @@ static void test_installed_amplan_runs_without_the_tree(void **state)
     snprintf(want, sizeof want, "%s/share/amplan/tasks/modified_ladder.yaml", prefix);
     assert_non_null(strstr(plan, want));
     free(plan);
+    /* The installed conformance suite passes the installed libra and refuses
+     * a plugin whose default lies outside its range. */
+    snprintf(path, sizeof path, "%s/conformance.txt", stage);
+    char *conf = am_test_slurp(path);
+    assert_non_null(conf);
+    assert_non_null(strstr(conf, "[  PASSED  ] 3 test(s)."));
+    assert_non_null(strstr(conf, "libra.so"));
+    free(conf);
+    snprintf(path, sizeof path, "%s/refused.txt", stage);
+    char *refused = am_test_slurp(path);
+    assert_non_null(refused);
+    assert_non_null(strstr(refused, "FAILED"));
+    free(refused);
     snprintf(path, sizeof path, "%s/err.txt", stage);
     char *err = am_test_slurp(path);
     assert_non_null(err);

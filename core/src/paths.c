@@ -14,8 +14,12 @@ int am_paths_installed(void)
      * relative PREFIX still matches; an amplan run from the build tree or a
      * test program never does. */
     char self[PATH_MAX], want[PATH_MAX];
-    if (!realpath("/proc/self/exe", self) || !realpath(AM_BIN_DIR "/amplan", want))
+    if (!realpath("/proc/self/exe", self) || !realpath(AM_BIN_DIR, want))
         return 0;
+    char *slash = strrchr(self, '/');
+    if (!slash)
+        return 0;
+    *slash = '\0';
     return strcmp(self, want) == 0;
 }
 

@@ -6,8 +6,9 @@
 
 #include <stddef.h>
 
-/* 1 if this process is the installed amplan: its executable is the one in
- * the bindir it was built for (make install's $(bindir)/amplan). */
+/* 1 if this process is an installed program: its executable lies in the
+ * bindir it was built for (make install's $(bindir)/amplan, or
+ * amplan-conformance beside it). */
 int am_paths_installed(void);
 
 /* The folder of amplan's data: robot model files (robots/<name>/...) and the

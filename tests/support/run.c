@@ -10,7 +10,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-const char *am_test_amplan(void) { return AM_BUILD_DIR "/amplan"; }
+/* AM_TEST_AMPLAN and AM_TEST_CWD let the installed conformance suite
+ * (amplan-conformance) run the installed amplan away from any source tree. */
+const char *am_test_amplan(void)
+{
+    const char *e = getenv("AM_TEST_AMPLAN");
+    return e && *e ? e : AM_BUILD_DIR "/amplan";
+}
 
 static void drain(int fd, char *buf, size_t cap, size_t *used, int *open_)
 {
@@ -40,7 +46,8 @@ int am_test_run(const char *const *argv, const char *plugin_path, am_test_result
         dup2(po[1], 1);
         dup2(pe[1], 2);
         close(po[0]), close(po[1]), close(pe[0]), close(pe[1]);
-        if (chdir(AM_SRC_DIR) != 0)
+        const char *cwd = getenv("AM_TEST_CWD");
+        if (chdir(cwd && *cwd ? cwd : AM_SRC_DIR) != 0)
             _exit(126);
         if (plugin_path)
             setenv("AMPLAN_PLUGIN_PATH", plugin_path, 1);

@@ -10,12 +10,14 @@ typedef struct am_test_result {
     char err[65536]; /* stderr, likewise */
 } am_test_result;
 
-/* Run argv[0] (a path) with argv, in the source tree as working folder, with
+/* Run argv[0] (a path) with argv, in the source tree as working folder
+ * ($AM_TEST_CWD if set), with
  * AMPLAN_PLUGIN_PATH set to plugin_path (or unset when NULL). Returns 0, or
  * -1 if the program could not be started. */
 int am_test_run(const char *const *argv, const char *plugin_path, am_test_result *r);
 
-/* The path of the amplan binary under test. */
+/* The path of the amplan binary under test: $AM_TEST_AMPLAN if set, else
+ * the build tree's. */
 const char *am_test_amplan(void);
 
 /* Run the amplan under test with the NULL-terminated args (at most 30),
