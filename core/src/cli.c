@@ -120,9 +120,10 @@ void am_cli_help(FILE *f)
     fputs("      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
           "      --no-lcm          do not broadcast over LCM (default: broadcast)\n"
           "      --lcm-channel-prefix P  LCM channel prefix (default: AMPLAN_, so\n"
-          "                        AMPLAN_PROGRESS, _PLAN, _STATE, _SUMMARY)\n"
-          "      --lcm-rate HZ     at most HZ progress messages a second, and the\n"
-          "                        pace of --replay states (default: 10; 0: no limit)\n"
+          "                        AMPLAN_PROGRESS, _PLAN, _PLAN_STATE, _STATE, _SUMMARY)\n"
+          "      --lcm-rate HZ     at most HZ progress messages a second (default: 10;\n"
+          "                        0: no limit); given with --replay, the pace of its\n"
+          "                        states (default: no pause)\n"
           "      --quiet           no progress display (default: shown on a terminal)\n"
           "      --sweep FILE      run every task x planner x parameter x seed of sweep\n"
           "                        file FILE (tasks/README.md), results under --out DIR;\n"
@@ -222,6 +223,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
                                "--lcm-rate must be a number of messages per second >= 0, got '%s'",
                                optarg);
             o->lcm_rate = hz;
+            o->lcm_rate_given = 1;
             break;
         }
         case OPT_QUIET: o->quiet = 1; break;

@@ -60,7 +60,7 @@ typedef struct libra {
 enum { PARAM_MODEL, PARAM_SWING_SAMPLES, PARAM_FEEDFORWARD, PARAM_REPLAY_RATE, N_PARAMS };
 
 static const am_param_spec libra_params[N_PARAMS] = {
-    {"model", AM_PARAM_STRING, 0, AM_SRC_DIR "/robots/libra/libra.yaml", 0, 0, "",
+    {"model", AM_PARAM_STRING, 0, "robots/libra/libra.yaml", 0, 0, "",
      "the robot model file (every number of the model)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference along a leg's swing to a peg"},
@@ -222,6 +222,9 @@ static int check_statics(libra *r, const libra_state *s, am_step *step, const li
                     out.n_grasp, out.n_grasp == 1 ? "" : "s");
     if (!out.within_limits) {
         int leg = out.ratio_leg, j = out.ratio_joint;
+        /* The torque that failed: a report plots it where the plan breaks. */
+        step->peak_torque = out.peak_torque;
+        step->torque_ratio = out.ratio;
         return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m",
                     when_text(when, w, sizeof w),
                     leg + 1, j == 0 ? "hip" : "knee", fabs(out.torque[leg][j]),
@@ -283,7 +286,8 @@ static int nth_nearest(libra *r, const libra_state *s, int leg, int k)
 }
 
 /* N99: a "random" open peg that is a fixed function of the state, so a plan
- * evaluates the same way every time (LIBRA.md). */
+ * evaluates the same way every time: the paper's N99 is random, but a
+ * plan must replay to the same states. */
 static int random_open(libra *r, const libra_state *s, int leg)
 {
     uint64_t h = 0x9E3779B97F4A7C15ull * (uint64_t)(leg + 1);
