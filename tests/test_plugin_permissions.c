@@ -197,6 +197,110 @@ static void test_amplan_refuses(void **state)
     free(r);
 }
 
+/* The three ways round the check that stat()ed a name dlopen() looked up
+ * again: each is refused, or loads what was checked. */
+
+/* A link planted by another user in a sticky search folder (others may add
+ * files there) pointing at a file that itself passes. */
+static void test_foreign_link_in_sticky_folder(void **state)
+{
+    scratch *s = *state;
+    if (geteuid() != 0)
+        skip(); /* only root can give a link away */
+    char sticky[400], link[450];
+    snprintf(sticky, sizeof sticky, "%s/sticky", s->dir);
+    snprintf(link, sizeof link, "%s/planted.so", sticky);
+    assert_int_equal(mkdir(sticky, 0755), 0);
+    assert_int_equal(chmod(sticky, 01777), 0);
+    assert_int_equal(symlink(s->file, link), 0);
+    assert_int_equal(lchown(link, 65534, 65534), 0);
+
+    am_loader *l;
+    am_error err = {0};
+    assert_int_equal(am_loader_new(sticky, &l, &err), AM_OK);
+    am_plugin *p = NULL;
+    /* The toy is also in the build tree's fixtures, which is not searched. */
+    assert_int_equal(am_loader_find(l, AM_KIND_ROBOT, "toy", &p, &err), AM_ERR_PLUGIN);
+    assert_null(p);
+    char want[2048];
+    snprintf(want, sizeof want,
+             "; %s was refused: the symbolic link %s is owned by uid 65534, neither root nor "
+             "you (uid 0); whoever owns a link chooses where it leads",
+             link, link);
+    assert_non_null(strstr(err.msg, want));
+    am_loader_free(l);
+
+    char msg[2048];
+    assert_int_equal(open_robot(link, msg, sizeof msg), AM_ERR_PLUGIN);
+    snprintf(want, sizeof want, "%s: refused: the symbolic link %s is owned by uid 65534", link,
+             link);
+    assert_non_null(strstr(msg, want));
+    unlink(link);
+    rmdir(sticky);
+}
+
+/* A link in a trusted folder pointing into a folder others may write: the
+ * folder that counts is the real one. */
+static void test_link_into_writable_folder(void **state)
+{
+    scratch *s = *state;
+    char open_dir[400], target[450], link[450];
+    snprintf(open_dir, sizeof open_dir, "%s/open", s->dir);
+    snprintf(target, sizeof target, "%s/toy_robot.so", open_dir);
+    snprintf(link, sizeof link, "%s/link.so", s->sub);
+    assert_int_equal(mkdir(open_dir, 0755), 0);
+    copy_file(TOY, target);
+    assert_int_equal(chmod(target, 0644), 0);
+    assert_int_equal(chmod(open_dir, 0777), 0);
+    assert_int_equal(symlink(target, link), 0);
+
+    char msg[2048], want[2048];
+    assert_int_equal(open_robot(link, msg, sizeof msg), AM_ERR_PLUGIN);
+    snprintf(want, sizeof want,
+             "%s: refused: its folder %s is writable by its group and others (mode 0777)", link,
+             open_dir);
+    assert_non_null(strstr(msg, want));
+    unlink(link);
+    unlink(target);
+    rmdir(open_dir);
+}
+
+typedef struct swap_ctx {
+    const char *with; /* renamed over the checked name */
+    int calls;
+} swap_ctx;
+
+static void swap_file(void *ctx, const char *path)
+{
+    swap_ctx *c = ctx;
+    c->calls++;
+    assert_int_equal(rename(c->with, path), 0);
+}
+
+/* The file is replaced after its checks and before its load (what a
+ * renameat2(RENAME_EXCHANGE) loop does by chance): what loads is the file
+ * that was checked, not the one now under its name. */
+static void test_swap_between_check_and_load(void **state)
+{
+    scratch *s = *state;
+    char other[400];
+    snprintf(other, sizeof other, "%s/other.so", s->sub);
+    copy_file(AM_BUILD_DIR "/tests/fixtures/plugins/abi10_robot.so", other);
+    assert_int_equal(chmod(other, 0666), 0); /* would be refused */
+
+    am_loader *l;
+    am_error err = {0};
+    assert_int_equal(am_loader_new(NULL, &l, &err), AM_OK);
+    swap_ctx c = {other, 0};
+    am_loader_set_hook(l, swap_file, &c);
+    am_plugin *p = NULL;
+    assert_int_equal(am_loader_open(l, s->file, AM_KIND_ROBOT, &p, &err), AM_OK);
+    assert_int_equal(c.calls, 1);
+    assert_string_equal(p->header->name, "toy"); /* not "older" */
+    am_plugin_release(p);
+    am_loader_free(l);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -208,6 +312,9 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_foreign_owner, setup, teardown),
         cmocka_unit_test_setup_teardown(test_search_path_folders, setup, teardown),
         cmocka_unit_test_setup_teardown(test_amplan_refuses, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_foreign_link_in_sticky_folder, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_link_into_writable_folder, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_swap_between_check_and_load, setup, teardown),
     };
     return cmocka_run_group_tests_name("plugin_permissions", tests, NULL, NULL);
 }

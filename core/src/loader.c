@@ -10,6 +10,7 @@
 #include <dirent.h>
 #include <dlfcn.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -34,6 +35,8 @@ struct am_loader {
     char *dirs[LOADER_MAX_DIRS + 1];
     size_t n_dirs;
     am_library *libs; /* every library opened and not yet closed */
+    am_loader_hook before_load; /* tests only: between the checks and the load */
+    void *before_load_ctx;
 };
 
 static am_status loader_fail(am_error *err, am_status code, const char *path,
@@ -138,6 +141,12 @@ void am_loader_free(am_loader *l)
     free(l);
 }
 
+void am_loader_set_hook(am_loader *l, am_loader_hook fn, void *ctx)
+{
+    l->before_load = fn;
+    l->before_load_ctx = ctx;
+}
+
 const char *const *am_loader_dirs(const am_loader *l)
 {
     return (const char *const *)l->dirs;
@@ -167,21 +176,17 @@ static void library_release(am_library *lib)
  * than its owner, or owned by someone but root or this user. A sticky
  * folder (like /tmp) lets others add only files of their own, which the
  * owner check refuses, so it passes. what is "the plugin file" or "its
- * folder DIR". */
-static am_status check_owner_only(const char *file, const char *path, const char *what,
-                                  am_error *err)
+ * folder DIR"; path is the name the chmod advice gives. */
+static am_status check_mode(const char *file, const struct stat *st, const char *path,
+                            const char *what, am_error *err)
 {
-    struct stat st;
-    if (stat(path, &st) != 0)
-        return loader_fail(err, AM_ERR_PLUGIN, file, "refused: cannot check %s: %s", what,
-                           strerror(errno));
-    if (st.st_uid != 0 && st.st_uid != geteuid())
+    if (st->st_uid != 0 && st->st_uid != geteuid())
         return loader_fail(err, AM_ERR_PLUGIN, file,
                            "refused: %s is owned by uid %u, neither root nor you (uid %u); a "
                            "plugin runs as you, so only you or root may own it and its folders",
-                           what, (unsigned)st.st_uid, (unsigned)geteuid());
-    mode_t w = st.st_mode & (S_IWGRP | S_IWOTH);
-    if (w && !(S_ISDIR(st.st_mode) && (st.st_mode & S_ISVTX)))
+                           what, (unsigned)st->st_uid, (unsigned)geteuid());
+    mode_t w = st->st_mode & (S_IWGRP | S_IWOTH);
+    if (w && !(S_ISDIR(st->st_mode) && (st->st_mode & S_ISVTX)))
         return loader_fail(err, AM_ERR_PLUGIN, file,
                            "refused: %s is writable by %s (mode %04o), and whoever can change "
                            "it chooses the code amplan runs; make it writable by its owner "
@@ -190,15 +195,27 @@ static am_status check_owner_only(const char *file, const char *path, const char
                            w == (S_IWGRP | S_IWOTH) ? "its group and others"
                            : w == S_IWGRP           ? "its group"
                                                     : "others",
-                           (unsigned)(st.st_mode & 07777), path);
+                           (unsigned)(st->st_mode & 07777), path);
     return AM_OK;
 }
 
-/* Check path and the folders from its own up to root (a search-path folder),
- * or only its own folder when root is NULL (a path from the command line). */
-static am_status check_permissions(const char *path, const char *root, am_error *err)
+static am_status check_owner_only(const char *file, const char *path, const char *what,
+                                  am_error *err)
 {
-    am_status st = check_owner_only(path, path, "the plugin file", err);
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return loader_fail(err, AM_ERR_PLUGIN, file, "refused: cannot check %s: %s", what,
+                           strerror(errno));
+    return check_mode(file, &st, path, what, err);
+}
+
+/* Check the folders of path from its own up to root (a search-path folder),
+ * or only its own folder when root is NULL (a path from the command line),
+ * or every folder up to "/" when all is set (the real path of the file). */
+static am_status check_folders(const char *file, const char *path, const char *root, int all,
+                               am_error *err)
+{
+    am_status st = AM_OK;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     size_t stop = root ? strlen(root) : 0;
@@ -213,11 +230,82 @@ static am_status check_permissions(const char *path, const char *root, am_error 
         }
         char what[4200];
         snprintf(what, sizeof what, "its folder %s", dir);
-        st = check_owner_only(path, dir, what, err);
-        if (!root || strlen(dir) <= stop || !slash || slash == dir)
+        st = check_owner_only(file, dir, what, err);
+        if ((!all && (!root || strlen(dir) <= stop)) || !slash || slash == dir)
             break;
     }
     return st;
+}
+
+/* Every symbolic link on the path as written must be root's or this user's:
+ * in a sticky folder others may plant links of their own, pointing anywhere. */
+static am_status check_links(const char *path, am_error *err)
+{
+    char prefix[4096];
+    size_t n = strlen(path);
+    if (n >= sizeof prefix)
+        return loader_fail(err, AM_ERR_PLUGIN, path, "refused: the path is too long");
+    for (size_t i = 1; i <= n; i++) {
+        if (i < n && path[i] != '/')
+            continue;
+        memcpy(prefix, path, i);
+        prefix[i] = '\0';
+        struct stat st;
+        if (lstat(prefix, &st) != 0 || !S_ISLNK(st.st_mode))
+            continue; /* a missing part: open() below says so */
+        if (st.st_uid != 0 && st.st_uid != geteuid())
+            return loader_fail(err, AM_ERR_PLUGIN, path,
+                               "refused: the symbolic link %s is owned by uid %u, neither root "
+                               "nor you (uid %u); whoever owns a link chooses where it leads",
+                               prefix, (unsigned)st.st_uid, (unsigned)geteuid());
+    }
+    return AM_OK;
+}
+
+/* Open path once and check what was opened, not a name that can change
+ * between the check and the load: the links on the way, the open file
+ * (regular, owner, mode) and every folder of its real path. On success *fd
+ * is the caller's to close; dlopen of /proc/self/fd/N loads that same file. */
+static am_status open_checked(const am_loader *l, const char *path, const char *root, int *fd,
+                              am_error *err)
+{
+    am_status st = check_links(path, err);
+    if (st == AM_OK)
+        st = check_owner_only(path, path, "the plugin file", err);
+    if (st == AM_OK)
+        st = check_folders(path, path, root, 0, err);
+    if (st != AM_OK)
+        return st;
+    /* O_NONBLOCK: a FIFO planted under the name does not hang the open. */
+    int f = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (f < 0)
+        return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", strerror(errno));
+    struct stat fst;
+    char real[4096];
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", f);
+    ssize_t rn = -1;
+    if (fstat(f, &fst) != 0)
+        st = loader_fail(err, AM_ERR_PLUGIN, path, "refused: cannot check the plugin file: %s",
+                         strerror(errno));
+    else if (!S_ISREG(fst.st_mode))
+        st = loader_fail(err, AM_ERR_PLUGIN, path, "refused: the plugin file is not a regular file");
+    else if ((st = check_mode(path, &fst, path, "the plugin file", err)) == AM_OK &&
+             ((rn = readlink(proc, real, sizeof real - 1)) <= 0 || (size_t)rn >= sizeof real - 1))
+        st = loader_fail(err, AM_ERR_PLUGIN, path,
+                         "refused: cannot find the real path of the plugin file (%s)", proc);
+    if (st == AM_OK) {
+        real[rn] = '\0';
+        st = check_folders(path, real, NULL, 1, err);
+    }
+    if (st == AM_OK && l->before_load)
+        l->before_load(l->before_load_ctx, path);
+    if (st != AM_OK) {
+        close(f);
+        return st;
+    }
+    *fd = f;
+    return AM_OK;
 }
 
 static am_status library_open(am_loader *l, const char *path, const char *root, am_library **out,
@@ -230,10 +318,14 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
             return AM_OK;
         }
     /* Before dlopen: opening a file runs its constructors. */
-    am_status st = check_permissions(path, root, err);
+    int fd;
+    am_status st = open_checked(l, path, root, &fd, err);
     if (st != AM_OK)
         return st;
-    void *dl = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
+    void *dl = dlopen(proc, RTLD_NOW | RTLD_LOCAL);
+    close(fd);
     if (!dl)
         return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
     am_library *lib = calloc(1, sizeof *lib);

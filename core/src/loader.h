@@ -13,7 +13,12 @@
  * folder for an explicit path) must be owned by root or this user and
  * writable by no one but the owner (a sticky folder such as /tmp passes).
  * A refusal says "refused: ..." with the file or folder, its mode and the
- * chmod that fixes it.
+ * chmod that fixes it. The file is opened once and what was opened is
+ * checked and loaded (dlopen of /proc/self/fd/N), so swapping the name
+ * between check and load changes nothing: the open file must be a regular
+ * file, root's or this user's, writable by its owner only, and every folder
+ * of its real path (up to "/") must pass the folder check; a symbolic link on
+ * the way must be root's or this user's.
  */
 #ifndef AMPLAN_CORE_LOADER_H
 #define AMPLAN_CORE_LOADER_H
@@ -41,6 +46,11 @@ typedef struct am_plugin {
  * frees it with am_loader_free() after releasing every plugin. */
 am_status am_loader_new(const char *plugin_path, am_loader **out, am_error *err);
 void am_loader_free(am_loader *loader); /* NULL is a no-op */
+
+/* Tests only: fn(ctx, path) runs after a file's checks and before its load,
+ * to show that replacing the file then changes nothing. */
+typedef void (*am_loader_hook)(void *ctx, const char *path);
+void am_loader_set_hook(am_loader *loader, am_loader_hook fn, void *ctx);
 
 /* The folders searched, in order (borrowed, NULL-terminated). */
 const char *const *am_loader_dirs(const am_loader *loader);
