@@ -9,6 +9,7 @@
 
 #include <dirent.h>
 #include <dlfcn.h>
+#include <link.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -26,6 +27,7 @@
 struct am_library {
     am_loader *loader;
     void *dl;
+    int fd; /* the file dl was loaded from, or -1: see library_open */
     char *path;
     int refs;
     am_library *next;
@@ -167,6 +169,19 @@ static void library_release(am_library *lib)
             }
     }
     dlclose(lib->dl);
+    if (lib->fd >= 0) {
+        /* Close the descriptor only once nothing loaded carries its name:
+         * dlopen matches names before files, so a library that stays (one
+         * marked NODELETE) would otherwise be handed out again for the
+         * next file opened under the same number. */
+        char proc[64];
+        snprintf(proc, sizeof proc, "/proc/self/fd/%d", lib->fd);
+        void *still = dlopen(proc, RTLD_LAZY | RTLD_NOLOAD);
+        if (still)
+            dlclose(still);
+        else
+            close(lib->fd);
+    }
     free(lib->path);
     free(lib);
 }
@@ -325,19 +340,34 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
     char proc[64];
     snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
     void *dl = dlopen(proc, RTLD_NOW | RTLD_LOCAL);
-    close(fd);
-    if (!dl)
+    /* The descriptor stays open while the library carries its name (it was
+     * not already loaded under another), so that name means this file only. */
+    struct link_map *lm = NULL;
+    if (dl && dlinfo(dl, RTLD_DI_LINKMAP, &lm) == 0 && lm && lm->l_name &&
+        strcmp(lm->l_name, proc) == 0) {
+        /* kept */
+    } else {
+        close(fd);
+        fd = -1;
+    }
+    if (!dl) {
+        if (fd >= 0)
+            close(fd);
         return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
+    }
     am_library *lib = calloc(1, sizeof *lib);
     char *copy = strdup(path);
     if (!lib || !copy) {
         free(lib);
         free(copy);
         dlclose(dl);
+        if (fd >= 0)
+            close(fd); /* a library just loaded, unloaded again: its name goes with it */
         return loader_fail(err, AM_ERR_NOMEM, path, "out of memory");
     }
     lib->loader = l;
     lib->dl = dl;
+    lib->fd = fd;
     lib->path = copy;
     lib->refs = 1;
     lib->next = l->libs;
