@@ -14,6 +14,7 @@
 #include "checkpoint.h"
 #include "loader.h"
 #include "macros.h"
+#include "output_check.h"
 #include "plan_file.h"
 #include "report.h"
 #include "search.h"
@@ -208,6 +209,11 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     cfg.stop = stop;
     cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
 
+    char out_buf[1024]; /* every output checked before the search, not after */
+    am_status cst = am_outputs_check(
+        ses, o, o->out ? o->out : default_out(ses, ".plan.yaml", out_buf, sizeof out_buf), err);
+    if (cst != AM_OK)
+        return cst;
     if (o->compare) {
         am_status st = am_report_check_compare(ses, o->compare, err);
         if (st != AM_OK)
@@ -447,8 +453,14 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if (o->dynamic && !ses->robot_def->dynamic_replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic: robot '%s' offers no dynamic replay",
                        ses->robot_def->header.name);
+    char out_buf[1024];
+    am_status st = am_outputs_check(
+        ses, o, o->out ? o->out : default_out(ses, ".replay.plan.yaml", out_buf, sizeof out_buf),
+        err);
+    if (st != AM_OK)
+        return st;
     am_plan_in in;
-    am_status st = am_plan_read(o->replay, ses, &in, err);
+    st = am_plan_read(o->replay, ses, &in, err);
     if (st != AM_OK)
         return st;
     am_search_config cfg = {0};

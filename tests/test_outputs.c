@@ -1,0 +1,248 @@
+/* Outputs never clobber what they should not: a device or FIFO is written
+ * through, a symbolic link stays and its file is replaced, a replaced file
+ * keeps its mode; and every output path is checked before the search, so a
+ * path that cannot be written, or one of the run's inputs, fails at once with
+ * one line (exit 2) and no search. */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <stdlib.h>
+#include <cmocka.h>
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
+#include "atomic_file.h"
+#include "support/run.h"
+
+static const char CONTENT[] = "plan: written\n";
+
+static void body(FILE *f, void *ctx)
+{
+    (void)ctx;
+    fputs(CONTENT, f);
+}
+
+typedef struct scratch {
+    char dir[256];
+    char path[320];
+} scratch;
+
+static int setup(void **state)
+{
+    scratch *s = calloc(1, sizeof *s);
+    if (!s)
+        return -1;
+    snprintf(s->dir, sizeof s->dir, "%s/amplan-out-XXXXXX", P_tmpdir);
+    if (!mkdtemp(s->dir))
+        return -1;
+    snprintf(s->path, sizeof s->path, "%s/target", s->dir);
+    *state = s;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    scratch *s = *state;
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", s->dir);
+    if (system(cmd) != 0)
+        return -1;
+    free(s);
+    return 0;
+}
+
+/* A character device (a private /dev/null) stays one: written through. */
+static void test_device_written_through(void **state)
+{
+    scratch *s = *state;
+    if (mknod(s->path, S_IFCHR | 0666, makedev(1, 3)) != 0)
+        skip(); /* no CAP_MKNOD here */
+    am_error err = {0};
+    assert_int_equal(am_write_atomic(s->path, "plan file", body, NULL, &err), AM_OK);
+    struct stat st;
+    assert_int_equal(lstat(s->path, &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+}
+
+/* A FIFO with a reader gets the content; nobody reading is one line, not a
+ * hang. */
+static void test_fifo_written_through(void **state)
+{
+    scratch *s = *state;
+    assert_int_equal(mkfifo(s->path, 0600), 0);
+    am_error err = {0};
+    assert_int_equal(am_write_atomic(s->path, "plan file", body, NULL, &err), AM_ERR_IO);
+    char want[512];
+    snprintf(want, sizeof want, "%s: cannot write the plan file: no process reads this FIFO",
+             s->path);
+    assert_string_equal(err.msg, want);
+
+    int rd = open(s->path, O_RDONLY | O_NONBLOCK);
+    assert_true(rd >= 0);
+    assert_int_equal(am_write_atomic(s->path, "plan file", body, NULL, &err), AM_OK);
+    char buf[64] = {0};
+    assert_int_equal(read(rd, buf, sizeof buf - 1), (ssize_t)strlen(CONTENT));
+    assert_string_equal(buf, CONTENT);
+    close(rd);
+    struct stat st;
+    assert_int_equal(lstat(s->path, &st), 0);
+    assert_true(S_ISFIFO(st.st_mode));
+}
+
+/* The link stays a link; the file it names gets the content. */
+static void test_link_kept(void **state)
+{
+    scratch *s = *state;
+    char real[400];
+    snprintf(real, sizeof real, "%s/real", s->dir);
+    FILE *f = fopen(real, "w");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(symlink(real, s->path), 0);
+    am_error err = {0};
+    assert_int_equal(am_write_atomic(s->path, "plan file", body, NULL, &err), AM_OK);
+    struct stat st;
+    assert_int_equal(lstat(s->path, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    char *text = am_test_slurp(real);
+    assert_non_null(text);
+    assert_string_equal(text, CONTENT);
+    free(text);
+}
+
+static void test_mode_kept(void **state)
+{
+    scratch *s = *state;
+    FILE *f = fopen(s->path, "w");
+    assert_non_null(f);
+    fclose(f);
+    assert_int_equal(chmod(s->path, 0600), 0);
+    am_error err = {0};
+    assert_int_equal(am_write_atomic(s->path, "plan file", body, NULL, &err), AM_OK);
+    struct stat st;
+    assert_int_equal(stat(s->path, &st), 0);
+    assert_int_equal(st.st_mode & 07777, 0600);
+}
+
+static void test_folder_refused(void **state)
+{
+    scratch *s = *state;
+    am_error err = {0};
+    assert_int_equal(am_write_atomic(s->dir, "plan file", body, NULL, &err), AM_ERR_IO);
+    char want[512];
+    snprintf(want, sizeof want, "%s: cannot write the plan file: it is a folder", s->dir);
+    assert_string_equal(err.msg, want);
+}
+
+/* ---- checked before the search ------------------------------------------------ */
+
+/* amplan with --out (or another output option) out: exit 2 with want on
+ * stderr and nothing on stdout, the search never started. */
+static void refused_at(const char *task, const char *option, const char *out, const char *want)
+{
+    am_test_result *r = malloc(sizeof *r);
+    assert_non_null(r);
+    const char *args[] = {"-t", task, "--no-lcm", "--quiet", "--param",
+                          "ga.generations=2", option, out, NULL};
+    assert_int_equal(am_test_amplan_run(args, r), 2);
+    char line[2048];
+    snprintf(line, sizeof line, "amplan: %s\n", want);
+    assert_string_equal(r->err, line);
+    assert_string_equal(r->out, ""); /* no inventory line: no search */
+    free(r);
+}
+
+static void refused_at_once(const char *option, const char *out, const char *want)
+{
+    refused_at("tasks/ladder.yaml", option, out, want);
+}
+
+static void test_missing_folder(void **state)
+{
+    scratch *s = *state;
+    char out[400], want[600];
+    snprintf(out, sizeof out, "%s/no/such/folder/plan.yaml", s->dir);
+    snprintf(want, sizeof want, "%s: cannot write the plan file: No such file or directory", out);
+    refused_at_once("--out", out, want);
+    snprintf(out, sizeof out, "%s/no/c.ckpt", s->dir);
+    snprintf(want, sizeof want, "%s: cannot write the checkpoint: No such file or directory", out);
+    refused_at_once("--checkpoint", out, want);
+    snprintf(out, sizeof out, "%s/no/p.csv", s->dir);
+    snprintf(want, sizeof want, "%s: cannot write the progress CSV: No such file or directory",
+             out);
+    refused_at_once("--progress-csv", out, want);
+    snprintf(out, sizeof out, "%s/no/report", s->dir);
+    snprintf(want, sizeof want, "%s: cannot write the report folder: No such file or directory",
+             out);
+    refused_at_once("--report", out, want);
+}
+
+static void test_output_is_folder(void **state)
+{
+    scratch *s = *state;
+    char want[600];
+    snprintf(want, sizeof want, "%s: cannot write the plan file: it is a folder", s->dir);
+    refused_at_once("--out", s->dir, want);
+}
+
+static void test_name_too_long(void **state)
+{
+    scratch *s = *state;
+    /* 250 characters fit NAME_MAX (255), not with ".NAME.tmp.PID". */
+    char out[700], want[900];
+    int n = snprintf(out, sizeof out, "%s/", s->dir);
+    memset(out + n, 'a', 250);
+    out[n + 250] = '\0';
+    snprintf(want, sizeof want,
+             "%s: cannot write the plan file: the name is too long (with the temporary suffix "
+             "amplan writes first)",
+             out);
+    refused_at_once("--out", out, want);
+}
+
+/* --out naming the task file would overwrite the task (a copy here, so that
+ * a regression cannot clobber the tree's). */
+static void test_output_is_the_task(void **state)
+{
+    scratch *s = *state;
+    char *before = am_test_slurp("tasks/ladder.yaml");
+    assert_non_null(before);
+    FILE *f = fopen(s->path, "w");
+    assert_non_null(f);
+    fputs(before, f);
+    assert_int_equal(fclose(f), 0);
+    char want[900];
+    snprintf(want, sizeof want,
+             "%s: cannot write the plan file: it is the task file this run reads (%s); name "
+             "another file",
+             s->path, s->path);
+    refused_at(s->path, "--out", s->path, want);
+    char *after = am_test_slurp(s->path);
+    assert_non_null(after);
+    assert_string_equal(before, after);
+    free(before);
+    free(after);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup_teardown(test_device_written_through, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_fifo_written_through, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_link_kept, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_mode_kept, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_folder_refused, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_missing_folder, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_output_is_folder, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_name_too_long, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_output_is_the_task, setup, teardown),
+    };
+    return cmocka_run_group_tests_name("outputs", tests, NULL, NULL);
+}
