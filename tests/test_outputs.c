@@ -11,11 +11,13 @@
 #include <cmocka.h>
 
 #include <errno.h>
+#include <signal.h>
 #include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "atomic_file.h"
@@ -231,6 +233,87 @@ static void test_output_is_the_task(void **state)
     free(after);
 }
 
+/* ---- standard output closed or full ------------------------------------------------ */
+
+/* Run amplan with args, its stdout on out_fd, its stderr into err (size
+ * bytes); returns the exit status (128 + signal if killed by one). */
+static int run_with_stdout(const char *const *args, int out_fd, char *err, size_t size)
+{
+    char log[256];
+    am_test_tmp_path(log, sizeof log, "stderr.txt");
+    const char *argv[32];
+    size_t n = 0;
+    argv[n++] = am_test_amplan();
+    for (size_t i = 0; args[i] && n < 31; i++)
+        argv[n++] = args[i];
+    argv[n] = NULL;
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int e = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        if (e < 0 || dup2(out_fd, 1) < 0 || dup2(e, 2) < 0 || chdir(AM_SRC_DIR) != 0)
+            _exit(126);
+        signal(SIGPIPE, SIG_DFL); /* as a shell starts it */
+        execv(argv[0], (char *const *)argv);
+        _exit(127);
+    }
+    int status = am_test_wait((int)pid);
+    char *text = am_test_slurp(log);
+    assert_non_null(text);
+    snprintf(err, size, "%s", text);
+    free(text);
+    unlink(log);
+    return status;
+}
+
+/* `amplan ... | head -1`: the reader is gone before amplan writes; the plan
+ * file is still written and the status is the run's, with a warning. */
+static void test_closed_stdout(void **state)
+{
+    scratch *s = *state;
+    int p[2];
+    assert_int_equal(pipe(p), 0);
+    close(p[0]);
+    const char *args[] = {"-t", "tasks/ladder.yaml", "--no-lcm", "--quiet", "--param",
+                          "ga.generations=2", "--out", s->path, NULL};
+    char err[4096];
+    int status = run_with_stdout(args, p[1], err, sizeof err);
+    close(p[1]);
+    assert_int_equal(status, 1); /* two generations do not reach the goal */
+    assert_non_null(strstr(err, "amplan: warning: standard output was closed before the end; "
+                                "the output files are complete\n"));
+    char *plan = am_test_slurp(s->path);
+    assert_non_null(plan);
+    assert_non_null(strstr(plan, "format: amplan-plan/1\n"));
+    free(plan);
+}
+
+/* stdout on a full disk: not a silent exit 0. */
+static void test_full_stdout(void **state)
+{
+    scratch *s = *state;
+    int full = open("/dev/full", O_WRONLY);
+    if (full < 0)
+        skip();
+    const char *args[] = {"-t", "tasks/ladder.yaml", "--no-lcm", "--list-modules", NULL};
+    char err[4096];
+    assert_int_equal(run_with_stdout(args, full, err, sizeof err), 2);
+    assert_non_null(strstr(err, "amplan: standard output could not be written in full"));
+    (void)s;
+
+    /* --progress-csv losing rows is an error, also for a run with no plan. */
+    const char *args2[] = {"-t", "tasks/ladder.yaml", "--no-lcm", "--quiet", "--param",
+                           "ga.generations=2", "--out", s->path, "--progress-csv", "/dev/full",
+                           NULL};
+    int null = open("/dev/null", O_WRONLY);
+    assert_true(null >= 0);
+    assert_int_equal(run_with_stdout(args2, null, err, sizeof err), 2);
+    assert_string_equal(err, "amplan: /dev/full: cannot write the progress CSV in full: rows "
+                             "were lost\n");
+    close(null);
+    close(full);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -243,6 +326,8 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_output_is_folder, setup, teardown),
         cmocka_unit_test_setup_teardown(test_name_too_long, setup, teardown),
         cmocka_unit_test_setup_teardown(test_output_is_the_task, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_closed_stdout, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_full_stdout, setup, teardown),
     };
     return cmocka_run_group_tests_name("outputs", tests, NULL, NULL);
 }

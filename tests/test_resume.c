@@ -1,7 +1,7 @@
 /* Interruptions: --checkpoint/--resume give the plan file of an uninterrupted
  * run with the same seed (outside `run:`), also after SIGKILL; a resume that
- * does not match the run is refused with a clear message; SIGINT and SIGTERM
- * write the best plan so far and exit 130 and 143. Waiting for a run to get
+ * does not match the run is refused with a clear message; SIGINT, SIGTERM and
+ * SIGHUP write the best plan so far and exit 130, 143 and 129. Waiting for a run to get
  * going polls for its checkpoint file (bounded), it never sleeps a fixed
  * time. */
 #include <stdarg.h>
@@ -232,12 +232,20 @@ static void test_sigterm_writes_best_plan(void **state)
     stop_with(SIGTERM, 143);
 }
 
+/* SIGHUP (the terminal closed) like SIGTERM: the run is not lost. */
+static void test_sighup_writes_best_plan(void **state)
+{
+    (void)state;
+    stop_with(SIGHUP, 129);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resume_matches_uninterrupted),
         cmocka_unit_test(test_resume_after_sigkill),
         cmocka_unit_test(test_resume_refusals),
+        cmocka_unit_test(test_sighup_writes_best_plan),
         cmocka_unit_test(test_sigint_writes_best_plan),
         cmocka_unit_test(test_sigterm_writes_best_plan),
     };

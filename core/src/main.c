@@ -1,7 +1,10 @@
 /* The amplan command. */
+#include <errno.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "listing.h"
@@ -16,8 +19,8 @@ static volatile sig_atomic_t stop_requested;
 
 static void on_signal(int sig) { stop_requested = sig; }
 
-/* SIGINT and SIGTERM stop the search; a second one ends amplan at once
- * (SA_RESETHAND), which the atomic outputs make safe. */
+/* SIGINT, SIGTERM and SIGHUP (a closed terminal) stop the search; a second
+ * one ends amplan at once (SA_RESETHAND), which the atomic outputs make safe. */
 static void catch_signals(void)
 {
     struct sigaction sa;
@@ -27,6 +30,35 @@ static void catch_signals(void)
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+}
+
+static const char *signal_name(int sig)
+{
+    return sig == SIGINT ? "SIGINT" : sig == SIGHUP ? "SIGHUP" : "SIGTERM";
+}
+
+/* Standard output closed or short (`| head`, /dev/full): the plan file holds
+ * everything, so a reader that left is a warning; a failed write (a full
+ * disk) is an error if the run had none. SIGPIPE is ignored for this, so the
+ * plan file is written whatever happens to stdout. Returns the exit status. */
+static int check_stdout(int status)
+{
+    errno = 0;
+    int flushed = fflush(stdout) == 0;
+    int e = errno;
+    if (flushed && !ferror(stdout))
+        return status;
+    struct pollfd p = {STDOUT_FILENO, 0, 0};
+    if (e == EPIPE || (poll(&p, 1, 0) == 1 && (p.revents & POLLERR))) {
+        fprintf(stderr, "amplan: warning: standard output was closed before the end; the "
+                        "output files are complete\n");
+        return status;
+    }
+    fprintf(stderr, "amplan: standard output could not be written in full%s%s; the output "
+                    "files are complete\n",
+            e ? ": " : "", e ? strerror(e) : "");
+    return status == 0 ? 2 : status;
 }
 
 /* DESIGN.md's exit codes: 2 usage or input error, 3 plugin (or internal). */
@@ -50,20 +82,21 @@ static int fail(const am_error *err)
 
 int main(int argc, char **argv)
 {
+    signal(SIGPIPE, SIG_IGN); /* check_stdout says what became of stdout */
     am_options o;
     am_error err = {0};
     if (am_cli_parse(argc, argv, &o, &err) != AM_OK)
         return fail(&err);
     if (o.help) {
         am_cli_help(stdout);
-        return 0;
+        return check_stdout(0);
     }
     if (o.version) {
         printf("amplan %s (plugin ABI %d.%d)\n", AM_VERSION, AM_ABI_MAJOR, AM_ABI_MINOR);
         return 0;
     }
     if (o.list_plugins)
-        return exit_code(am_list_plugins(stdout));
+        return check_stdout(exit_code(am_list_plugins(stdout)));
 
     am_session s;
     am_status st = am_session_open(&s, &o, &err);
@@ -72,7 +105,7 @@ int main(int argc, char **argv)
         if (st == AM_OK)
             am_list_modules(&s, stdout);
         am_session_close(&s);
-        return st == AM_OK ? 0 : fail(&err);
+        return check_stdout(st == AM_OK ? 0 : fail(&err));
     }
     if (st == AM_OK)
         st = am_session_planner(&s, &o, &err);
@@ -86,16 +119,18 @@ int main(int argc, char **argv)
     }
     am_session_close(&s);
     fflush(stdout); /* the plan table first, then the verdict on stderr */
+    int status;
     /* Stopped by a signal with the best plan written: the shell's status
-     * for that signal, 130 for SIGINT and 143 for SIGTERM. */
+     * for that signal, 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP. */
     if (stop_requested && (st == AM_OK || st == AM_NO_PLAN)) {
-        fprintf(stderr, "amplan: stopped by %s; %s\n", stop_requested == SIGINT ? "SIGINT" : "SIGTERM",
+        fprintf(stderr, "amplan: stopped by %s; %s\n", signal_name(stop_requested),
                 st == AM_OK ? "the best plan so far reaches the goal" : err.msg);
-        return 128 + stop_requested;
-    }
-    if (st == AM_NO_PLAN) {
+        status = 128 + stop_requested;
+    } else if (st == AM_NO_PLAN) {
         fprintf(stderr, "amplan: %s\n", err.msg);
-        return exit_code(st);
+        status = exit_code(st);
+    } else {
+        status = st == AM_OK ? 0 : fail(&err);
     }
-    return st == AM_OK ? 0 : fail(&err);
+    return check_stdout(status);
 }

@@ -397,8 +397,12 @@ out:
     am_macro_lib_free(&lib);
     am_fitness_log_free(&log);
     close_broadcast(bc);
-    if (cfg.progress_csv && fclose(cfg.progress_csv) != 0 && st == AM_OK)
-        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV", o->progress_csv);
+    /* A row lost part way (a full disk) is an error even if the last flush
+     * worked, and even for a run without a plan. */
+    if (cfg.progress_csv && (ferror(cfg.progress_csv) | (fclose(cfg.progress_csv) != 0)) &&
+        (st == AM_OK || st == AM_NO_PLAN))
+        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV in full: rows were lost",
+                     o->progress_csv);
     return st;
 }
 
