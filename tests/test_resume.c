@@ -188,6 +188,12 @@ static void test_resume_refusals(void **state)
                              NULL};
     expect_refusal(missing, 2, "amplan: /nonexistent/x.ckpt: cannot read the checkpoint: No "
                                "such file or directory\n");
+    /* A folder says so (it said "Input/output error"); a device is not read. */
+    const char *dir[] = {GA_ARGS("10"), "--out", out, "--resume", "tasks", NULL};
+    expect_refusal(dir, 2, "amplan: tasks: cannot read the checkpoint: Is a directory\n");
+    const char *zero[] = {GA_ARGS("10"), "--out", out, "--resume", "/dev/zero", NULL};
+    expect_refusal(zero, 2, "amplan: /dev/zero: cannot read the checkpoint: it is a character "
+                            "device; amplan reads only files and pipes\n");
 
     const char *bfs[] = {"-t", "tasks/ladder.yaml", "--planner", "bfs", "--quiet", "--no-lcm",
                          "--out", out, "--checkpoint", ck, NULL};

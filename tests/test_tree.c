@@ -10,7 +10,11 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include "io_limits.h"
 #include "tree.h"
 
 #define FIXTURES AM_SRC_DIR "/tests/fixtures/tasks/"
@@ -178,25 +182,44 @@ static void test_null_scalars(void **state)
     am_doc_free(doc);
 }
 
+/* [[[...7...]]] DEPTH deep. */
+static char *nested(int depth)
+{
+    char *text = malloc(2 * (size_t)depth + 2);
+    assert_non_null(text);
+    for (int i = 0; i < depth; i++) {
+        text[i] = '[';
+        text[depth + 1 + i] = ']';
+    }
+    text[depth] = '7';
+    text[2 * depth + 1] = '\0';
+    return text;
+}
+
+/* Nesting up to the limit reads; one more is refused where it starts (libyaml
+ * alone takes quadratic time: 160,000 levels took 76 s). */
 static void test_deep_nesting(void **state)
 {
     (void)state;
-    enum { DEPTH = 3000 };
-    char *text = malloc(2 * DEPTH + 2);
-    assert_non_null(text);
-    for (int i = 0; i < DEPTH; i++) {
-        text[i] = '[';
-        text[DEPTH + 1 + i] = ']';
-    }
-    text[DEPTH] = '7';
-    text[2 * DEPTH + 1] = '\0';
+    char *text = nested(AM_YAML_MAX_DEPTH);
     am_doc *doc = parse_ok(text);
     const am_node *n = am_doc_root(doc);
-    for (int i = 0; i < DEPTH; i++)
+    for (int i = 0; i < AM_YAML_MAX_DEPTH; i++)
         n = T()->item(n, 0);
     assert_string_equal(T()->text(n), "7");
     am_doc_free(doc);
     free(text);
+
+    text = nested(160000);
+    char want[128];
+    snprintf(want, sizeof want,
+             "mem.yaml:1:%d: nested deeper than %d sequences and mappings, the most amplan reads",
+             AM_YAML_MAX_DEPTH + 1, AM_YAML_MAX_DEPTH);
+    parse_fails(text, strlen(text), AM_ERR_INPUT, want);
+    free(text);
+    const char *block = "a:\n  - b:\n      - c: 1\n";
+    doc = parse_ok(block); /* block style counts the same way, and this is shallow */
+    am_doc_free(doc);
 }
 
 /* ---- parse errors -------------------------------------------------------------- */
@@ -277,6 +300,61 @@ static void test_load_missing_file_and_directory(void **state)
     assert_int_equal(am_doc_load(AM_SRC_DIR "/tests/fixtures/tasks", &doc, &err), AM_ERR_IO);
     assert_string_equal(formatted(&err),
                         AM_SRC_DIR "/tests/fixtures/tasks: cannot read: Is a directory");
+}
+
+/* Bounded reads: a device, a file over the limit, a FIFO nobody writes. */
+static void test_load_bounded(void **state)
+{
+    (void)state;
+    am_doc *doc = NULL;
+    am_error err;
+    assert_int_equal(am_doc_load("/dev/zero", &doc, &err), AM_ERR_IO);
+    assert_string_equal(formatted(&err),
+                        "/dev/zero: cannot read: it is a character device; amplan reads only "
+                        "files and pipes");
+
+    char big[256];
+    snprintf(big, sizeof big, "%s/amplan_tree_%ld_big.yaml", P_tmpdir, (long)getpid());
+    FILE *f = fopen(big, "w");
+    assert_non_null(f);
+    assert_int_equal(ftruncate(fileno(f), (off_t)AM_INPUT_MAX_BYTES + 1), 0); /* sparse */
+    fclose(f);
+    assert_int_equal(am_doc_load(big, &doc, &err), AM_ERR_IO);
+    char want[512];
+    snprintf(want, sizeof want,
+             "%s: cannot read: it is larger than 16 MiB, the most amplan reads from one input",
+             big);
+    assert_string_equal(formatted(&err), want);
+    unlink(big);
+
+    /* A pipe without a size: cut off at the limit as it is read. */
+    int p[2];
+    assert_int_equal(pipe(p), 0);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        close(p[0]);
+        static char zeros[65536];
+        for (;;)
+            if (write(p[1], zeros, sizeof zeros) < 0)
+                _exit(0);
+    }
+    close(p[1]);
+    char path[64];
+    snprintf(path, sizeof path, "/proc/self/fd/%d", p[0]);
+    assert_int_equal(am_doc_load(path, &doc, &err), AM_ERR_IO);
+    assert_non_null(strstr(formatted(&err), ": cannot read: it is larger than 16 MiB"));
+    close(p[0]);
+    waitpid(pid, NULL, 0);
+
+    char fifo[256];
+    snprintf(fifo, sizeof fifo, "%s/amplan_tree_%ld_fifo", P_tmpdir, (long)getpid());
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    assert_int_equal(am_doc_load(fifo, &doc, &err), AM_ERR_INPUT); /* no hang */
+    snprintf(want, sizeof want, "%s: empty file", fifo);
+    assert_string_equal(formatted(&err), want);
+    unlink(fifo);
 }
 
 /* ---- numbers --------------------------------------------------------------------- */
@@ -623,6 +701,7 @@ int main(void)
         cmocka_unit_test(test_empty_and_multiple_documents),
         cmocka_unit_test(test_complex_key_refused),
         cmocka_unit_test(test_load_missing_file_and_directory),
+        cmocka_unit_test(test_load_bounded),
         cmocka_unit_test(test_number_and_units),
         cmocka_unit_test(test_number_errors),
         cmocka_unit_test(test_integer),

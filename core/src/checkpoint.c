@@ -9,47 +9,9 @@
 #include <string.h>
 
 #include "atomic_file.h"
+#include "io_limits.h"
 #include "plan_file.h"
 #include "tree.h"
-
-/* The whole of path, malloc'ed, into *data and *len; -1 with errno set. */
-static int read_whole(const char *path, char **data, size_t *len)
-{
-    *data = NULL;
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    size_t cap = 0;
-    for (;;) {
-        if (*len == cap) {
-            size_t ncap = cap ? 2 * cap : 65536;
-            char *grown = realloc(*data, ncap);
-            if (!grown) {
-                fclose(f);
-                free(*data);
-                *data = NULL;
-                errno = ENOMEM;
-                return -1;
-            }
-            *data = grown;
-            cap = ncap;
-        }
-        size_t got = fread(*data + *len, 1, cap - *len, f);
-        *len += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(*data);
-        *data = NULL;
-        errno = EIO;
-        return -1;
-    }
-    return 0;
-}
 
 /* SHA-256 of the files' bytes, in order, as hex into out (65 bytes). */
 static am_status hash_files(const char *const *paths, size_t n, char out[65], am_error *err)
@@ -57,11 +19,11 @@ static am_status hash_files(const char *const *paths, size_t n, char out[65], am
     GChecksum *sum = g_checksum_new(G_CHECKSUM_SHA256);
     am_status st = AM_OK;
     for (size_t i = 0; i < n && st == AM_OK; i++) {
-        char *data;
+        char *data, why[200];
         size_t len;
-        if (read_whole(paths[i], &data, &len) != 0) {
+        if (am_read_input(paths[i], &data, &len, why, sizeof why) != 0) {
             st = am_fail(err, AM_ERR_IO, "%s: cannot read it to identify the run: %s", paths[i],
-                         strerror(errno));
+                         why);
             break;
         }
         g_checksum_update(sum, (const guchar *)data, (gssize)len);
@@ -267,11 +229,10 @@ am_status am_checkpoint_read(const char *path, const char *identity, am_checkpoi
                              am_error *err)
 {
     memset(out, 0, sizeof *out);
-    char *data;
+    char *data, why[200];
     size_t len;
-    if (read_whole(path, &data, &len) != 0)
-        return am_fail(err, AM_ERR_IO, "%s: cannot read the checkpoint: %s", path,
-                       strerror(errno));
+    if (am_read_input(path, &data, &len, why, sizeof why) != 0)
+        return am_fail(err, AM_ERR_IO, "%s: cannot read the checkpoint: %s", path, why);
     am_status st = am_checkpoint_parse(path, data, len, identity, out, err);
     free(data);
     return st;

@@ -17,6 +17,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "io_limits.h"
+
 struct am_node {
     am_node_type type;
     int line, col;     /* 1-based */
@@ -232,6 +234,11 @@ static am_status on_event(builder *b, const yaml_event_t *ev)
                                       : ev->data.mapping_start.anchor);
         if (st != AM_OK)
             return st;
+        if (b->depth >= AM_YAML_MAX_DEPTH)
+            return fail_at(b->err, AM_ERR_INPUT, b->doc->file, mark_int(ev->start_mark.line),
+                           mark_int(ev->start_mark.column),
+                           "nested deeper than %d sequences and mappings, the most amplan reads",
+                           AM_YAML_MAX_DEPTH);
         n = new_node(b, seq ? AM_NODE_SEQ : AM_NODE_MAP, ev->start_mark);
         if (!n)
             return nomem(b->err);
@@ -317,31 +324,12 @@ am_status am_doc_load(const char *path, am_doc **out, am_error *err)
 {
     assert(path && out);
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return fail_at(err, AM_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    for (;;) {
-        char *more = grow(buf, &cap, len + 4096, 1);
-        if (!more) {
-            free(buf);
-            fclose(f);
-            return nomem(err);
-        }
-        buf = more;
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    int e = errno;
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return fail_at(err, AM_ERR_IO, path, 0, 0, "cannot read: %s", strerror(e));
-    }
+    char *buf, why[200];
+    size_t len;
+    int rc = am_read_input(path, &buf, &len, why, sizeof why);
+    if (rc)
+        return fail_at(err, AM_ERR_IO, path, 0, 0, "%s: %s", rc == 1 ? "cannot open" : "cannot read",
+                       why);
     am_status st = am_doc_parse(path, buf, len, out, err);
     free(buf);
     return st;
