@@ -11,7 +11,10 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include "session.h"
 #include "task.h"
 
 #define FIXTURES AM_SRC_DIR "/tests/fixtures/tasks/"
@@ -287,6 +290,36 @@ static void test_bad_table_complete(void **state)
     assert_int_equal(seen, n);
 }
 
+/* -t NAME falls through to tasks/NAME only when nothing is at NAME: a link
+ * loop (or an unreadable file, which root cannot make) is reported as it is,
+ * not silently swapped for the tree's task of that name. */
+static void test_task_lookup_falls_through_only_when_missing(void **state)
+{
+    (void)state;
+    char here[4096], dir[256];
+    assert_non_null(getcwd(here, sizeof here));
+    snprintf(dir, sizeof dir, "%s/amplan-lookup-XXXXXX", P_tmpdir);
+    assert_non_null(mkdtemp(dir));
+    assert_int_equal(chdir(dir), 0);
+
+    char buf[4096];
+    assert_int_equal(am_find_task_file("ladder.yaml", buf, sizeof buf), 1);
+    assert_string_equal(buf, AM_SRC_DIR "/tasks/ladder.yaml"); /* nothing here */
+
+    assert_int_equal(symlink("ladder.yaml", "ladder.yaml"), 0); /* a loop */
+    assert_int_equal(am_find_task_file("ladder.yaml", buf, sizeof buf), 1);
+    assert_string_equal(buf, "ladder.yaml");
+    am_task *task = NULL;
+    am_error err;
+    char msg[2048];
+    assert_int_equal(am_task_load(buf, &task, &err), AM_ERR_IO);
+    assert_string_equal(am_error_format(&err, msg, sizeof msg),
+                        "ladder.yaml: cannot open: Too many levels of symbolic links");
+    unlink("ladder.yaml");
+    assert_int_equal(chdir(here), 0);
+    rmdir(dir);
+}
+
 int main(void)
 {
     enum { N_BAD = sizeof(bad_cases) / sizeof(bad_cases[0]) };
@@ -296,6 +329,7 @@ int main(void)
         cmocka_unit_test(test_good_flow),
         cmocka_unit_test(test_robot_specific_fixtures_load),
         cmocka_unit_test(test_missing_file),
+        cmocka_unit_test(test_task_lookup_falls_through_only_when_missing),
         cmocka_unit_test(test_bad_table_complete),
     };
     enum { N_FIXED = sizeof(fixed) / sizeof(fixed[0]) };

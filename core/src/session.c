@@ -2,9 +2,11 @@
 #include "session.h"
 
 #include <stdarg.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "tree.h"
@@ -30,7 +32,11 @@ int am_find_task_file(const char *name, char *buf, size_t size)
         if (i > 0 && name[0] == '/')
             break;
         snprintf(buf, size, fmts[i], name);
-        if (access(buf, R_OK) == 0)
+        /* Only a name with nothing there falls through: a file that is
+         * there but cannot be read (its mode, a link loop) is the answer,
+         * and reading it then says why. */
+        struct stat st;
+        if (lstat(buf, &st) == 0 || (errno != ENOENT && errno != ENOTDIR))
             return 1;
     }
     return 0;

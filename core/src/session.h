@@ -86,7 +86,9 @@ am_robot_view am_session_robot_view(const am_session *s);
 am_status am_session_robot_create(am_session *s, void **robot, am_error *err);
 
 /* Resolve a task argument: as given, then tasks/NAME here, then the source
- * tree's tasks/NAME. Writes the path found into buf; returns 0 if none. */
+ * tree's tasks/NAME; only a name with nothing there (not an unreadable file,
+ * not a link loop) moves on to the next. Writes the path found into buf;
+ * returns 0 if none. */
 int am_find_task_file(const char *name, char *buf, size_t size);
 
 /* The host log callback: "amplan: PLUGIN: message" on stderr. */
