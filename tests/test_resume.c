@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -238,6 +239,59 @@ static void test_sigterm_writes_best_plan(void **state)
     stop_with(SIGTERM, 143);
 }
 
+/* The line of text starting with key, malloc'ed. */
+static char *line_of(const char *text, const char *key)
+{
+    const char *at = strstr(text, key);
+    assert_non_null(at);
+    size_t n = strcspn(at, "\n");
+    char *line = malloc(n + 1);
+    assert_non_null(line);
+    memcpy(line, at, n);
+    line[n] = '\0';
+    return line;
+}
+
+/* A task from a pipe (-t <(cat ...)): the checkpoint identifies the bytes
+ * that were parsed, not a second read of the pipe (which gives nothing). */
+static void test_identity_of_piped_task(void **state)
+{
+    (void)state;
+    char fifo[256], ck[256], ck2[256], out[256];
+    am_test_tmp_path(fifo, sizeof fifo, "task.fifo");
+    am_test_tmp_path(ck, sizeof ck, "pipe.ckpt");
+    am_test_tmp_path(ck2, sizeof ck2, "file.ckpt");
+    am_test_tmp_path(out, sizeof out, "pipe.plan.yaml");
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    char *task = am_test_slurp(AM_SRC_DIR "/tasks/ladder.yaml");
+    assert_non_null(task);
+    pid_t writer = fork();
+    assert_true(writer >= 0);
+    if (writer == 0) {
+        FILE *f = fopen(fifo, "w"); /* waits for amplan to open it */
+        _exit(f && fputs(task, f) >= 0 && fclose(f) == 0 ? 0 : 1);
+    }
+    const char *a[] = {"-t", fifo, "--param", "ga.population=10", "--param",
+                       "ga.generations=2", "--seed", "3", "--quiet", "--no-lcm", "--out", out,
+                       "--checkpoint", ck, "--checkpoint-every", "1", NULL};
+    int st = am_test_amplan_run(a, &r);
+    assert_true(st == 0 || st == 1);
+    assert_int_equal(am_test_wait(writer), 0);
+    const char *b[] = {"-t", "tasks/ladder.yaml", "--param", "ga.population=10", "--param",
+                       "ga.generations=2", "--seed", "3", "--quiet", "--no-lcm", "--out", out,
+                       "--checkpoint", ck2, "--checkpoint-every", "1", NULL};
+    st = am_test_amplan_run(b, &r);
+    assert_true(st == 0 || st == 1);
+    char *x = am_test_slurp(ck), *y = am_test_slurp(ck2);
+    assert_non_null(x);
+    assert_non_null(y);
+    char *lx = line_of(x, "task_sha256: "), *ly = line_of(y, "task_sha256: ");
+    assert_string_equal(lx, ly);
+    free(lx), free(ly), free(x), free(y), free(task);
+    unlink(fifo), unlink(ck), unlink(ck2), unlink(out);
+}
+
 /* SIGHUP (the terminal closed) like SIGTERM: the run is not lost. */
 static void test_sighup_writes_best_plan(void **state)
 {
@@ -252,6 +306,7 @@ int main(void)
         cmocka_unit_test(test_resume_after_sigkill),
         cmocka_unit_test(test_resume_refusals),
         cmocka_unit_test(test_sighup_writes_best_plan),
+        cmocka_unit_test(test_identity_of_piped_task),
         cmocka_unit_test(test_sigint_writes_best_plan),
         cmocka_unit_test(test_sigterm_writes_best_plan),
     };

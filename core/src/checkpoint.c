@@ -40,8 +40,10 @@ am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
 {
     *out = NULL;
     char task_hash[65], lib_hash[65];
-    am_status st = hash_files(&ses->task->path, 1, task_hash, err);
-    if (st == AM_OK && n_libraries)
+    /* The task as parsed: a pipe (-t <(...)) cannot be read twice. */
+    snprintf(task_hash, sizeof task_hash, "%s", am_doc_sha256(ses->task->doc));
+    am_status st = AM_OK;
+    if (n_libraries)
         st = hash_files(libraries, n_libraries, lib_hash, err);
     if (st != AM_OK)
         return st;

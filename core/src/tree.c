@@ -6,6 +6,7 @@
  * "~"; with events we see both, and we check duplicate keys as they come. */
 #include "tree.h"
 
+#include <glib.h>
 #include <yaml.h>
 
 #include <assert.h>
@@ -36,6 +37,7 @@ struct am_doc {
     am_units units;
     am_node **all; /* every node, so freeing needs no recursion */
     size_t n_all, cap_all;
+    char sha256[65]; /* of the bytes parsed */
 };
 
 /* ---- errors ---------------------------------------------------------------- */
@@ -287,6 +289,16 @@ am_status am_doc_parse(const char *name, const char *text, size_t len, am_doc **
         return nomem(err);
     }
     am_units_default(&doc->units);
+    /* What was parsed, not what a second read of the path would give (a
+     * pipe gives nothing the second time). */
+    gchar *sum = g_compute_checksum_for_data(G_CHECKSUM_SHA256,
+                                             (const guchar *)(text ? text : ""), len);
+    if (!sum) {
+        am_doc_free(doc);
+        return nomem(err);
+    }
+    snprintf(doc->sha256, sizeof doc->sha256, "%s", sum);
+    g_free(sum);
 
     yaml_parser_t p;
     if (!yaml_parser_initialize(&p)) {
@@ -352,6 +364,8 @@ void am_doc_free(am_doc *doc)
 }
 
 const am_node *am_doc_root(const am_doc *doc) { return doc ? doc->root : NULL; }
+
+const char *am_doc_sha256(const am_doc *doc) { return doc->sha256; }
 
 void am_doc_set_units(am_doc *doc, const am_units *u)
 {

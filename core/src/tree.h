@@ -45,6 +45,8 @@ am_status am_doc_parse(const char *name, const char *text, size_t len, am_doc **
 void am_doc_free(am_doc *doc); /* NULL is a no-op */
 
 const am_node *am_doc_root(const am_doc *doc);
+/* The SHA-256 (64 hex digits) of the bytes the document was parsed from. */
+const char *am_doc_sha256(const am_doc *doc);
 /* The units am_tree's number() converts with; set by the task loader. */
 void am_doc_set_units(am_doc *doc, const am_units *u);
 
