@@ -269,7 +269,8 @@ FUZZ_CFLAGS = -std=c17 -O1 -g $(WARN) $(FUZZ_SAN) -Icore/include -Icore/src $(DE
               $(YAML_CFLAGS) $(LCM_INC)
 FUZZ_HARNESSES := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(FUZZ_HARNESSES:%=$(FUZZ_DIR)/%)
-FUZZ_LIB_SRCS := $(CORE_SRCS) robots/libra/libra_task.c
+FUZZ_LIB_SRCS := $(CORE_SRCS) robots/libra/libra_task.c \
+                 $(wildcard plugins/planner_ga/*.c)
 FUZZ_LIB_OBJS := $(FUZZ_LIB_SRCS:%.c=$(FUZZ_DIR)/%.o)
 
 $(FUZZ_DIR)/%.o: %.c Makefile | $(LCM_GEN_H)

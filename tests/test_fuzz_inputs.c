@@ -82,6 +82,18 @@ static void test_checkpoint_inputs(void **state)
 {
     (void)state;
     run_harness("fuzz_checkpoint", fuzz_checkpoint_input);
+    /* The GA seed is a blob this build's planner ga restores, so the fuzzer
+     * starts inside the blob reader, not at its first refusal. A change to
+     * the blob (or to am_eval) needs the seed remade: see tests/fuzz/README.md. */
+    FILE *f = fopen(AM_SRC_DIR "/tests/fuzz/corpus/fuzz_checkpoint/ga_blob_4x8.bin", "rb");
+    assert_non_null(f);
+    static uint8_t buf[1 << 16];
+    size_t len = fread(buf, 1, sizeof buf, f);
+    fclose(f);
+    am_error err = {0};
+    assert_true(len > 1 && (buf[0] & 1));
+    if (ga_restore_blob(buf + 1, len - 1, 4, 8, 75, &err) != AM_OK)
+        fail_msg("the GA seed does not restore: %s", err.msg);
 }
 
 static void test_plan_inputs(void **state)

@@ -164,7 +164,7 @@ static void test_resume_refusals(void **state)
 
     const char *other[] = {GA_ARGS("10"), "--out", out, "--resume", "tasks/ladder.yaml", NULL};
     expect_refusal(other, 2, "amplan: tasks/ladder.yaml:1:1: not an amplan checkpoint "
-                             "(expected 'amplan-checkpoint/1' on its first line)\n");
+                             "(expected 'amplan-checkpoint/2' on its first line)\n");
 
     char *text = am_test_slurp(ck);
     assert_non_null(text);
@@ -174,14 +174,16 @@ static void test_resume_refusals(void **state)
     const char *blob = strstr(text, "\nblob: ");
     assert_non_null(blob);
     size_t full = (size_t)strtoul(blob + 7, NULL, 10);
-    size_t head = (size_t)(strchr(blob + 1, '\n') + 1 - text);
+    const char *sum = strstr(blob, "\nsha256: "); /* the blob follows the checksum */
+    assert_non_null(sum);
+    size_t head = (size_t)(strchr(sum + 1, '\n') + 1 - text);
     assert_true(len >= head);
     fwrite(text, 1, head + 10, f);
     fclose(f);
     free(text);
     const char *trunc[] = {GA_ARGS("10"), "--out", out, "--resume", cut, NULL};
     snprintf(want, sizeof want,
-             ":16:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
+             ":17:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
              full);
     expect_refusal(trunc, 2, want);
 

@@ -25,5 +25,7 @@ TEST_LIBS_test_planner_ga := -lm
 # test_lcm includes the lcm-gen headers, which the Makefile generates.
 $(BUILD)/tests/test_lcm.o: | $(LCM_GEN_H)
 
-# --- fuzz harnesses on the committed inputs (the LIBRA task reader) ---
-TEST_DEPS_test_fuzz_inputs := $(BUILD)/robots/libra/liblibra.a
+# --- fuzz harnesses on the committed inputs (the LIBRA task reader, the GA's
+# checkpoint blob reader) ---
+TEST_DEPS_test_fuzz_inputs := $(BUILD)/robots/libra/liblibra.a \
+    $(BUILD)/plugins/planner_ga/libplanner_ga.a

@@ -105,24 +105,88 @@ typedef struct checkpoint_body {
     size_t size;
 } checkpoint_body;
 
-static void write_checkpoint_body(FILE *f, void *vctx)
+/* The header lines, from the format to "blob: N", malloc'ed into *out. */
+static int header_text(const checkpoint_body *b, char **out, size_t *len)
 {
-    const checkpoint_body *b = vctx;
+    FILE *f = open_memstream(out, len);
+    if (!f)
+        return -1;
     am_checkpoint_counters copy = *b->counters;
     fprintf(f, "%s\n%s", AM_CHECKPOINT_FORMAT, b->identity);
     for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
         fprintf(f, "%s: %llu\n", counter_keys[i], (unsigned long long)*counter_field(&copy, i));
     fprintf(f, "blob: %zu\n", b->size);
-    if (b->size)
-        fwrite(b->blob, 1, b->size, f);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+/* SHA-256 (hex) of the header bytes and the blob, into out. */
+static void checksum(const void *head, size_t head_len, const void *blob, size_t size,
+                     char out[65])
+{
+    GChecksum *sum = g_checksum_new(G_CHECKSUM_SHA256);
+    g_checksum_update(sum, head, (gssize)head_len);
+    if (size)
+        g_checksum_update(sum, blob, (gssize)size);
+    snprintf(out, 65, "%s", g_checksum_get_string(sum));
+    g_checksum_free(sum);
+}
+
+am_status am_checkpoint_text(const char *identity, const am_checkpoint_counters *c,
+                             const void *blob, size_t size, char **out, size_t *len,
+                             am_error *err)
+{
+    checkpoint_body b = {identity, c, blob, size};
+    char *head = NULL, sum[65];
+    size_t head_len = 0;
+    *out = NULL;
+    *len = 0;
+    if (header_text(&b, &head, &head_len) != 0) {
+        free(head);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    checksum(head, head_len, blob, size, sum);
+    size_t n = head_len + 8 + 64 + 1 + size;
+    char *text = malloc(n);
+    if (!text) {
+        free(head);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    memcpy(text, head, head_len);
+    memcpy(text + head_len, "sha256: ", 8);
+    memcpy(text + head_len + 8, sum, 64);
+    text[head_len + 72] = '\n';
+    if (size)
+        memcpy(text + head_len + 73, blob, size);
+    free(head);
+    *out = text;
+    *len = n;
+    return AM_OK;
+}
+
+typedef struct text_body {
+    const char *text;
+    size_t len;
+} text_body;
+
+static void write_text_body(FILE *f, void *vctx)
+{
+    const text_body *b = vctx;
+    fwrite(b->text, 1, b->len, f);
 }
 
 am_status am_checkpoint_write(const char *path, const char *identity,
                               const am_checkpoint_counters *c, const void *blob, size_t size,
                               am_error *err)
 {
-    checkpoint_body b = {identity, c, blob, size};
-    return am_write_atomic(path, "checkpoint", write_checkpoint_body, &b, err);
+    text_body b;
+    char *text;
+    am_status st = am_checkpoint_text(identity, c, blob, size, &text, &b.len, err);
+    if (st != AM_OK)
+        return st;
+    b.text = text;
+    st = am_write_atomic(path, "checkpoint", write_text_body, &b, err);
+    free(text);
+    return st;
 }
 
 /* ---- reading ------------------------------------------------------------- */
@@ -191,6 +255,11 @@ am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
     if (!next_line(&r, &s, &n) || n != strlen(AM_CHECKPOINT_FORMAT) ||
         memcmp(s, AM_CHECKPOINT_FORMAT, n) != 0) {
         r.line = 1;
+        if (n == strlen(AM_CHECKPOINT_FORMAT_1) && memcmp(s, AM_CHECKPOINT_FORMAT_1, n) == 0)
+            return at_line(&r, err,
+                           "the checkpoint is in the older format %s, without a checksum; "
+                           "start the run again",
+                           AM_CHECKPOINT_FORMAT_1);
         return at_line(&r, err, "not an amplan checkpoint (expected '%s' on its first line)",
                        AM_CHECKPOINT_FORMAT);
     }
@@ -212,13 +281,37 @@ am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
         if (!next_line(&r, &s, &n) ||
             !read_number(s, n, counter_keys[i], counter_field(&out->counters, i)))
             return at_line(&r, err, "expected '%s: N' (a whole number)", counter_keys[i]);
+    const am_checkpoint_counters *k = &out->counters;
+    /* What a run can have written: the goal is found in a generation the
+     * run has had (the first at the least), after evaluations it has made. */
+    if (k->goal_generation > (k->generations > 0 ? k->generations : 1) ||
+        k->goal_evaluations > k->evaluations)
+        return at_line(&r, err,
+                       "the checkpoint's counters do not fit together (goal_generation %llu of "
+                       "%llu generations, goal_evaluations %llu of %llu evaluations)",
+                       (unsigned long long)k->goal_generation,
+                       (unsigned long long)k->generations,
+                       (unsigned long long)k->goal_evaluations,
+                       (unsigned long long)k->evaluations);
     uint64_t size;
     if (!next_line(&r, &s, &n) || !read_number(s, n, "blob", &size))
         return at_line(&r, err, "expected 'blob: N' (its size in bytes)");
+    size_t head_len = (size_t)(r.p - text);
+    if (!next_line(&r, &s, &n) || n != 8 + 64 || memcmp(s, "sha256: ", 8) != 0)
+        return at_line(&r, err, "expected 'sha256: ' and 64 hex digits (the checksum)");
+    char want_sum[65];
+    memcpy(want_sum, s + 8, 64);
+    want_sum[64] = '\0';
     size_t left = (size_t)(r.end - r.p);
     if (size != left)
         return at_line(&r, err, "the checkpoint is %s: the blob should have %llu bytes, %zu follow",
                        size > left ? "truncated" : "malformed", (unsigned long long)size, left);
+    char sum[65];
+    checksum(text, head_len, r.p, left, sum);
+    if (strcmp(sum, want_sum) != 0)
+        return at_line(&r, err,
+                       "the checkpoint is damaged: its content does not match its SHA-256 "
+                       "checksum");
     out->blob = malloc(left ? left : 1);
     if (!out->blob)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");

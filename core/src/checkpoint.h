@@ -3,9 +3,9 @@
  * run, so that a resumed run ends with the plan file an uninterrupted run
  * with the same seed writes (outside `run:`).
  *
- * The file (format amplan-checkpoint/1) is text lines, then the blob:
+ * The file (format amplan-checkpoint/2) is text lines, then the blob:
  *
- *   amplan-checkpoint/1
+ *   amplan-checkpoint/2
  *   task_sha256: ...      \
  *   seed: 1                |  the identity: the task file's bytes, the
  *   robot: {name: ...}     |  seed, every plugin with its parameters (as
@@ -19,8 +19,12 @@
  *   goal_generation: 0
  *   goal_evaluations: 0
  *   blob: N
+ *   sha256: H                of every byte above this line and of the blob
  *   <N bytes, the planner's own format>
  *
+ * A reader refuses a checksum that does not match (any flipped bit) and
+ * counters no run writes (a goal after the last generation, or after more
+ * evaluations than were made).
  * It is written atomically (atomic_file.h), so a kill leaves the previous
  * checkpoint or the new one. The evaluator's prefix cache is not saved:
  * results are identical with or without it.
@@ -33,7 +37,8 @@
 
 #include "session.h"
 
-#define AM_CHECKPOINT_FORMAT "amplan-checkpoint/1"
+#define AM_CHECKPOINT_FORMAT "amplan-checkpoint/2"
+#define AM_CHECKPOINT_FORMAT_1 "amplan-checkpoint/1" /* older: refused, named */
 
 typedef struct am_checkpoint_counters {
     uint64_t generation; /* the planner's, when it saved */
@@ -46,6 +51,12 @@ typedef struct am_checkpoint_counters {
 am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
                                  const char *const *libraries, size_t n_libraries, char **out,
                                  am_error *err);
+
+/* The whole checkpoint file for these parts, malloc'ed into *out (*len
+ * bytes, the caller's to free). AM_ERR_NOMEM only. */
+am_status am_checkpoint_text(const char *identity, const am_checkpoint_counters *c,
+                             const void *blob, size_t size, char **out, size_t *len,
+                             am_error *err);
 
 /* Write a checkpoint to path atomically. AM_ERR_IO with the path on failure. */
 am_status am_checkpoint_write(const char *path, const char *identity,
@@ -61,7 +72,8 @@ typedef struct am_checkpoint {
 
 /* Read path and check it against this run's identity. Fails (AM_ERR_INPUT,
  * "file:line:1: ...") on another format, a line of the identity that
- * differs (naming both), a malformed counter or a truncated blob;
+ * differs (naming both), a malformed or impossible counter, a truncated blob
+ * or a checksum that does not match;
  * AM_ERR_IO if the file cannot be read. */
 am_status am_checkpoint_read(const char *path, const char *identity, am_checkpoint *out,
                              am_error *err);

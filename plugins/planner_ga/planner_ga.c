@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "ga_blob.h"
+#include "ga_restore.h"
 #include "ga_fail.h"
 #include "ga_ops.h"
 #include "ga_rng.h"
@@ -592,6 +593,20 @@ static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void 
                        "planner ga: the checkpoint's population is damaged (a length, module "
                        "or count out of range, or bytes missing or left over)");
     return AM_OK;
+}
+
+am_status ga_restore_blob(const void *blob, size_t size, size_t pop_n, size_t max_len,
+                          size_t n_modules, am_error *err)
+{
+    ga_work w;
+    am_status st = ga_work_alloc(&w, pop_n, max_len, n_modules, 1, err);
+    if (st != AM_OK)
+        return st;
+    ga_rng rng;
+    ga_counters k;
+    st = ga_restore(&w, &rng, &k, blob, size, err);
+    ga_work_free(&w);
+    return st;
 }
 
 /* The search API has the ABI 1.2 checkpoint functions. */
