@@ -132,6 +132,10 @@ static void test_libra_task_errors(void **state)
     assert_int_equal(RUN_BARE("-t", TASKS "bad_start_unknown_peg.yaml"), 2);
     assert_string_equal(r.err, "amplan: " TASKS "bad_start_unknown_peg.yaml:12:19: start leg 2 is "
                                "on peg 7, which the world does not have\n");
+    assert_int_equal(RUN_BARE("-t", TASKS "bad_huge_coordinate.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "bad_huge_coordinate.yaml:9:20: coordinate 1e6 "
+                               "(1e+06 m) is out of range: LIBRA's world lies within 1000 m of "
+                               "the origin\n");
 }
 
 static void test_robot_mismatch_and_missing(void **state)

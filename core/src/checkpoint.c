@@ -250,8 +250,8 @@ am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
 {
     memset(out, 0, sizeof *out);
     reader r = {name, text, text + len, 0, err};
-    const char *s;
-    size_t n;
+    const char *s = "";
+    size_t n = 0;
     if (!next_line(&r, &s, &n) || n != strlen(AM_CHECKPOINT_FORMAT) ||
         memcmp(s, AM_CHECKPOINT_FORMAT, n) != 0) {
         r.line = 1;

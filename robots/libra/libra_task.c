@@ -12,8 +12,20 @@ static am_status read_point(const am_tree *t, const am_node *parent, const am_no
         return t->fail(parent, err, "missing '%s' (a point [x, y])", what);
     if (t->type(n) != AM_NODE_SEQ || t->length(n) != 2)
         return t->fail(n, err, "'%s' must be a point [x, y]", what);
-    am_status st = t->number(t->item(n, 0), AM_Q_LENGTH, &out[0], err);
-    return st != AM_OK ? st : t->number(t->item(n, 1), AM_Q_LENGTH, &out[1], err);
+    for (size_t i = 0; i < 2; i++) {
+        const am_node *c = t->item(n, i);
+        am_status st = t->number(c, AM_Q_LENGTH, &out[i], err);
+        if (st != AM_OK)
+            return st;
+        /* Farther out, the geometry's squares and Box2D's floats lose the
+         * millimetres a grasp needs (1e6 m gave a circle centre not finite). */
+        if (!(fabs(out[i]) <= LIBRA_MAX_COORD_M))
+            return t->fail(c, err,
+                           "coordinate %s (%.6g m) is out of range: LIBRA's world lies within "
+                           "%g m of the origin",
+                           t->text(c), out[i], LIBRA_MAX_COORD_M);
+    }
+    return AM_OK;
 }
 
 static am_status read_positive(const am_tree *t, const am_node *parent, const char *key,

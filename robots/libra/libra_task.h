@@ -10,6 +10,7 @@
 #include "libra_model.h"
 
 #define LIBRA_MAX_PEGS 90 /* peg ids are 01..90 (module ids NXX) */
+#define LIBRA_MAX_COORD_M 1000.0 /* |x|, |y| of every point a task gives, in m */
 #define LIBRA_MAX_STAGES 32
 
 typedef struct libra_peg {
