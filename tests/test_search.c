@@ -260,6 +260,35 @@ static void test_macro_find_cycle(void **state)
     assert_int_equal(am_macro_find(once, 6, 4, starts, lengths), 0);
 }
 
+/* Counting a macro's modules (out NULL, cap 0), as the plan table does
+ * before it allocates: no memcpy to NULL (UBSan stopped every run whose best
+ * plan held a macro). */
+static void test_macro_slot_count(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tasks/ladder.yaml");
+    uint32_t mods[3] = {0, 1, 0};
+    am_macro mac = {"M1", "three steps", 3, mods};
+    am_search_config cfg = {0};
+    cfg.jobs = 1;
+    cfg.seed = 1;
+    cfg.n_macros = 1;
+    cfg.macros = &mac;
+    am_search *s = NULL;
+    am_error err = {0};
+    assert_int_equal(am_search_new(&f.s, &cfg, &s, NULL, &err), AM_OK);
+    uint32_t slot = (uint32_t)am_search_n_primitive(s);
+    assert_non_null(am_search_slot_macro(s, slot));
+    assert_int_equal(am_search_slot_expand(s, slot, NULL, 0), 3);
+    uint32_t out[2];
+    assert_int_equal(am_search_slot_expand(s, slot, out, 2), 3);
+    assert_int_equal(out[0], 0);
+    assert_int_equal(out[1], 1);
+    am_search_free(s);
+    am_session_close(&f.s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -269,6 +298,7 @@ int main(void)
         cmocka_unit_test(test_evaluate_refuses_unknown_slot),
         cmocka_unit_test(test_admitted_are_kept_and_removed_fail),
         cmocka_unit_test(test_macro_find_cycle),
+        cmocka_unit_test(test_macro_slot_count),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -421,7 +421,9 @@ size_t am_search_slot_expand(const am_search *s, uint32_t slot, uint32_t *out, s
         return 1;
     }
     const am_macro *m = s->slot_macro[slot - s->n_primitive];
-    memcpy(out, m->module, (m->n < cap ? m->n : cap) * sizeof *out);
+    size_t k = m->n < cap ? m->n : cap;
+    if (k) /* out may be NULL when only counting */
+        memcpy(out, m->module, k * sizeof *out);
     return m->n;
 }
 
