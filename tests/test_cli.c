@@ -238,6 +238,43 @@ static void test_no_planner(void **state)
     assert_non_null(strstr(r.err, "no planner plugin named 'nosuch'"));
 }
 
+/* The ladder task with its robot line replaced by robot_line, in path. */
+static void ladder_with_robot(const char *path, const char *robot_line)
+{
+    char *text = am_test_slurp("tasks/ladder.yaml");
+    assert_non_null(text);
+    char *at = strstr(text, "\nrobot: libra\n");
+    assert_non_null(at);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fwrite(text, 1, (size_t)(at + 1 - text), f);
+    fwrite(robot_line, 1, strlen(robot_line), f);
+    fputs(at + strlen("\nrobot: libra"), f);
+    assert_int_equal(fclose(f), 0);
+    free(text);
+}
+
+/* YAML escapes cannot forge a line or send a terminal escape through a
+ * message, and a NUL cannot cut a name short unseen. */
+static void test_control_characters(void **state)
+{
+    (void)state;
+    char path[256], want[1024];
+    am_test_tmp_path(path, sizeof path, "control.yaml");
+    ladder_with_robot(path, "robot: \"x\\namplan: forged\\e[2J\"");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm"), 3);
+    assert_non_null(strstr(r.err, "amplan: no robot plugin named 'x\\namplan: forged\\x1b[2J' ("));
+    assert_null(strchr(r.err, '\033'));
+    assert_ptr_equal(strchr(r.err, '\n'), r.err + strlen(r.err) - 1); /* one line */
+
+    ladder_with_robot(path, "robot: \"libra\\0/evil\"");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
+    snprintf(want, sizeof want, "amplan: %s:7:8: a NUL character (\\0) is not allowed in a value\n",
+             path);
+    assert_string_equal(r.err, want);
+    remove(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -253,6 +290,7 @@ int main(void)
         cmocka_unit_test(test_list_modules),
         cmocka_unit_test(test_list_plugins),
         cmocka_unit_test(test_no_planner),
+        cmocka_unit_test(test_control_characters),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

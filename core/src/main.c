@@ -123,11 +123,14 @@ int main(int argc, char **argv)
     /* Stopped by a signal with the best plan written: the shell's status
      * for that signal, 130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP. */
     if (stop_requested && (st == AM_OK || st == AM_NO_PLAN)) {
+        char line[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 64];
         fprintf(stderr, "amplan: stopped by %s; %s\n", signal_name(stop_requested),
-                st == AM_OK ? "the best plan so far reaches the goal" : err.msg);
+                st == AM_OK ? "the best plan so far reaches the goal"
+                            : am_error_format(&err, line, sizeof line));
         status = 128 + stop_requested;
     } else if (st == AM_NO_PLAN) {
-        fprintf(stderr, "amplan: %s\n", err.msg);
+        char line[AM_ERROR_FILE_MAX + AM_ERROR_MSG_MAX + 64];
+        fprintf(stderr, "amplan: %s\n", am_error_format(&err, line, sizeof line));
         status = exit_code(st);
     } else {
         status = st == AM_OK ? 0 : fail(&err);

@@ -21,6 +21,7 @@ void am_host_log(void *vctx, am_log_level level, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    am_escape_controls(line, sizeof line);
     fprintf(stderr, "amplan: %s: %s%s\n", ctx->plugin, level == AM_LOG_WARN ? "warning: " : "",
             line);
 }

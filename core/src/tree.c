@@ -90,7 +90,47 @@ const char *am_error_format(const am_error *err, char *buf, size_t size)
         snprintf(buf, size, "%s: %s", err->file, err->msg);
     else
         snprintf(buf, size, "%s", err->msg);
+    am_escape_controls(buf, size);
     return buf;
+}
+
+void am_escape_controls(char *s, size_t size)
+{
+    size_t n = strlen(s), extra = 0;
+    for (size_t i = 0; i < n; i++)
+        if ((unsigned char)s[i] < 0x20 || s[i] == 0x7f)
+            extra += 3;
+    if (!extra)
+        return;
+    char *copy = strdup(s);
+    if (!copy) { /* no memory for the escapes: at least no raw control character */
+        for (size_t i = 0; i < n; i++)
+            if ((unsigned char)s[i] < 0x20 || s[i] == 0x7f)
+                s[i] = '?';
+        return;
+    }
+    size_t o = 0;
+    for (size_t i = 0; i < n && o + 1 < size; i++) {
+        unsigned char c = (unsigned char)copy[i];
+        char esc[8];
+        if (c == '\n')
+            snprintf(esc, sizeof esc, "\\n");
+        else if (c == '\t')
+            snprintf(esc, sizeof esc, "\\t");
+        else if (c == '\r')
+            snprintf(esc, sizeof esc, "\\r");
+        else if (c < 0x20 || c == 0x7f)
+            snprintf(esc, sizeof esc, "\\x%02x", c);
+        else
+            esc[0] = (char)c, esc[1] = '\0';
+        size_t k = strlen(esc);
+        if (o + k + 1 > size)
+            break; /* cut, never half an escape */
+        memcpy(s + o, esc, k);
+        o += k;
+    }
+    s[o] = '\0';
+    free(copy);
 }
 
 static am_status nomem(am_error *err) { return am_fail(err, AM_ERR_NOMEM, "out of memory"); }
@@ -224,6 +264,12 @@ static am_status on_event(builder *b, const yaml_event_t *ev)
         if ((st = refuse_anchor(b, ev, ev->data.scalar.anchor)) != AM_OK)
             return st;
         n = new_node(b, plain_null(ev) ? AM_NODE_NULL : AM_NODE_SCALAR, ev->start_mark);
+        /* A NUL would cut the text short unseen ("libra\0/evil" read as
+         * "libra"): no amplan value holds one. */
+        if (memchr(ev->data.scalar.value, 0, ev->data.scalar.length))
+            return fail_at(b->err, AM_ERR_INPUT, b->doc->file, mark_int(ev->start_mark.line),
+                           mark_int(ev->start_mark.column),
+                           "a NUL character (\\0) is not allowed in a value");
         if (!n || !(n->text = malloc(ev->data.scalar.length + 1)))
             return nomem(b->err);
         memcpy(n->text, ev->data.scalar.value, ev->data.scalar.length);

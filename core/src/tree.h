@@ -56,8 +56,13 @@ const am_tree *am_tree_reader(void);
 /* Fill err with a position-less message and return AM_ERR_INPUT (or code). */
 am_status am_fail(am_error *err, am_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-/* Render err as "file:line:col: message" into buf. */
+/* Render err as "file:line:col: message" into buf, with control characters
+ * escaped (am_escape_controls): a message is one line, whatever it quotes. */
 const char *am_error_format(const am_error *err, char *buf, size_t size);
+/* Rewrite control characters and DEL in s (a buffer of size bytes) as \n,
+ * \t, \r or \xNN, so text from a file cannot forge lines or send terminal
+ * escapes; cut to fit, never inside an escape. */
+void am_escape_controls(char *s, size_t size);
 
 /* The closest of the NULL-terminated candidates to word (Levenshtein distance
  * at most max(2, len/3)), or NULL. */
