@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/resource.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -236,8 +237,11 @@ static void test_output_is_the_task(void **state)
 /* ---- standard output closed or full ------------------------------------------------ */
 
 /* Run amplan with args, its stdout on out_fd, its stderr into err (size
- * bytes); returns the exit status (128 + signal if killed by one). */
-static int run_with_stdout(const char *const *args, int out_fd, char *err, size_t size)
+ * bytes), files it writes limited to fsize bytes (0: no limit; past it a
+ * write fails with EFBIG, as on a full disk); returns the exit status (128 +
+ * signal if killed by one). */
+static int run_limited(const char *const *args, int out_fd, char *err, size_t size,
+                       rlim_t fsize)
 {
     char log[256];
     am_test_tmp_path(log, sizeof log, "stderr.txt");
@@ -254,6 +258,9 @@ static int run_with_stdout(const char *const *args, int out_fd, char *err, size_
         if (e < 0 || dup2(out_fd, 1) < 0 || dup2(e, 2) < 0 || chdir(AM_SRC_DIR) != 0)
             _exit(126);
         signal(SIGPIPE, SIG_DFL); /* as a shell starts it */
+        struct rlimit lim = {fsize, fsize};
+        if (fsize && (signal(SIGXFSZ, SIG_IGN) == SIG_ERR || setrlimit(RLIMIT_FSIZE, &lim) != 0))
+            _exit(125);
         execv(argv[0], (char *const *)argv);
         _exit(127);
     }
@@ -264,6 +271,11 @@ static int run_with_stdout(const char *const *args, int out_fd, char *err, size_
     free(text);
     unlink(log);
     return status;
+}
+
+static int run_with_stdout(const char *const *args, int out_fd, char *err, size_t size)
+{
+    return run_limited(args, out_fd, err, size, 0);
 }
 
 /* `amplan ... | head -1`: the reader is gone before amplan writes; the plan
@@ -314,6 +326,65 @@ static void test_full_stdout(void **state)
     close(full);
 }
 
+/* ---- the report as a unit ---------------------------------------------------------- */
+
+static void put(const char *dir, const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "w");
+    assert_non_null(f);
+    fputs(text, f);
+    assert_int_equal(fclose(f), 0);
+}
+
+static void assert_holds(const char *dir, const char *name, const char *text)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    char *got = am_test_slurp(path);
+    assert_non_null(got);
+    assert_string_equal(got, text);
+    free(got);
+}
+
+/* The page (about 50 KB) does not fit where the plan file and the pictures
+ * (under 20 KB each) do: the earlier report stays whole, not new pictures
+ * beside an old page, and the message says the plan file was written. */
+static void test_report_fails_as_a_unit(void **state)
+{
+    scratch *s = *state;
+    char report[300], plan[300], want[1400];
+    snprintf(report, sizeof report, "%s/report", s->dir);
+    snprintf(plan, sizeof plan, "%s/plan.yaml", s->dir);
+    assert_int_equal(mkdir(report, 0755), 0);
+    put(report, "index.html", "old page\n");
+    put(report, "plan.svg", "old strobe\n");
+    put(report, "torque.svg", "old torque\n");
+    const char *args[] = {"-t", "tasks/ladder.yaml", "--no-lcm", "--quiet", "--param",
+                          "ga.generations=2", "--out", plan, "--report", report, NULL};
+    int null = open("/dev/null", O_WRONLY);
+    assert_true(null >= 0);
+    char err[4096];
+    assert_int_equal(run_limited(args, null, err, sizeof err, 20000), 2);
+    close(null);
+    snprintf(want, sizeof want,
+             "amplan: %s/index.html: cannot write the report: File too large; the plan file %s "
+             "was written, and %s keeps its earlier report\n",
+             report, plan, report);
+    assert_string_equal(err, want);
+    assert_holds(report, "index.html", "old page\n");
+    assert_holds(report, "plan.svg", "old strobe\n");
+    assert_holds(report, "torque.svg", "old torque\n");
+    char fitness[450];
+    snprintf(fitness, sizeof fitness, "%s/fitness.svg", report);
+    assert_int_equal(access(fitness, F_OK), -1);
+    char *p = am_test_slurp(plan);
+    assert_non_null(p);
+    assert_non_null(strstr(p, "format: amplan-plan/1\n"));
+    free(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -328,6 +399,7 @@ int main(void)
         cmocka_unit_test_setup_teardown(test_output_is_the_task, setup, teardown),
         cmocka_unit_test_setup_teardown(test_closed_stdout, setup, teardown),
         cmocka_unit_test_setup_teardown(test_full_stdout, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_report_fails_as_a_unit, setup, teardown),
     };
     return cmocka_run_group_tests_name("outputs", tests, NULL, NULL);
 }

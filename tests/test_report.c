@@ -213,12 +213,13 @@ static void test_usage_errors(void **state)
                      2);
     assert_non_null(strstr(r.err, "tests/fixtures/plans/other_robot.plan.yaml:"));
     assert_int_equal(access(out, F_OK), -1);
-    /* A folder that cannot be made. */
+    /* A folder that cannot be made: refused before the replay (output_check.c). */
     assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--replay",
                          "tests/fixtures/plans/ladder_bfs.plan.yaml", "--no-lcm", "--out", out,
                          "--report", "/proc/no/such/report"),
                      2);
-    assert_non_null(strstr(r.err, "/proc/no/such/report: cannot make the report folder"));
+    assert_string_equal(r.err, "amplan: /proc/no/such/report: cannot write the report folder: No "
+                               "such file or directory\n");
 }
 
 /* ---- the page in headless Chromium ------------------------------------------------ */

@@ -676,33 +676,71 @@ am_status am_report_check_compare(const am_session *ses, const char *path, am_er
     return st;
 }
 
-static am_status write_file(const char *dir, const char *name, void (*body)(FILE *, void *),
-                            report *r, am_error *err)
+/* The report's files, the page last: what a reader opens comes after what
+ * it shows. */
+static const char *const report_files[] = {"plan.svg", "torque.svg", "fitness.svg", "index.html"};
+#define N_REPORT_FILES (sizeof report_files / sizeof *report_files)
+
+/* dir/name, malloc'ed (NULL when out of memory). */
+static char *join(const char *dir, const char *name)
 {
     size_t n = strlen(dir) + strlen(name) + 2;
     char *path = malloc(n);
-    if (!path)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    snprintf(path, n, "%s/%s", dir, name);
-    am_status st = am_write_atomic(path, "report", body, r, err);
+    if (path)
+        snprintf(path, n, "%s/%s", dir, name);
+    return path;
+}
+
+/* Write stage/name; a failure names dir/name, the file the user asked for. */
+static am_status write_file(const char *stage, const char *dir, const char *name,
+                            void (*body)(FILE *, void *), report *r, am_error *err)
+{
+    char *path = join(stage, name), *final = join(dir, name);
+    am_status st = path && final ? am_write_atomic(path, "report", body, r, err)
+                                 : am_fail(err, AM_ERR_NOMEM, "out of memory");
+    if (st == AM_ERR_IO) {
+        const char *why = strstr(err->msg, ": cannot write the report: ");
+        char copy[AM_ERROR_MSG_MAX];
+        snprintf(copy, sizeof copy, "%s", why ? why + strlen(": cannot write the report: ") : "");
+        st = am_fail(err, AM_ERR_IO, "%s: cannot write the report: %s", final, copy);
+    }
     free(path);
+    free(final);
     return st;
 }
 
-/* Write dir/name if this report has it, else remove one an earlier run
- * left there: it would not be this plan's. */
-static am_status write_or_remove(const char *dir, const char *name, int has,
-                                 void (*body)(FILE *, void *), report *r, am_error *err)
+/* Remove the staging folder and whatever is left in it. */
+static void remove_stage(const char *stage)
 {
-    if (has)
-        return write_file(dir, name, body, r, err);
-    size_t n = strlen(dir) + strlen(name) + 2;
-    char *old = malloc(n);
-    if (!old)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    snprintf(old, n, "%s/%s", dir, name);
-    unlink(old);
-    free(old);
+    for (size_t i = 0; i < N_REPORT_FILES; i++) {
+        char *p = join(stage, report_files[i]);
+        if (p)
+            unlink(p);
+        free(p);
+    }
+    rmdir(stage);
+}
+
+/* Move the staged files into dir, the page last; a file this report does
+ * not have is removed from dir (an earlier run's would not be this plan's). */
+static am_status publish(const char *stage, const char *dir, const int has[], am_error *err)
+{
+    for (size_t i = 0; i < N_REPORT_FILES; i++) {
+        char *from = join(stage, report_files[i]), *to = join(dir, report_files[i]);
+        int rc = 0, e = 0;
+        if (!from || !to)
+            rc = -1, e = ENOMEM;
+        else if (has[i] ? rename(from, to) != 0 : unlink(to) != 0 && errno != ENOENT)
+            rc = -1, e = errno;
+        free(from);
+        if (rc) {
+            am_status st = am_fail(err, AM_ERR_IO, "%s: cannot write the report: %s",
+                                   to ? to : dir, strerror(e));
+            free(to);
+            return st;
+        }
+        free(to);
+    }
     return AM_OK;
 }
 
@@ -714,6 +752,7 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
     report r = {0};
     r.in = in;
     am_status st = AM_OK;
+    char *stage = NULL;
     r.drawn = am_scene_can_draw(in->ses->robot_def);
     if (r.drawn &&
         (st = am_scene_capture(in->ses, in->trace, SCENE_W, SCENE_H, &r.scene, err)) != AM_OK)
@@ -731,14 +770,38 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
         r.has_compare = 1;
     }
     pick_strobe(&r);
-    if ((st = write_or_remove(dir, "plan.svg", r.drawn, strobe_svg, &r, err)) != AM_OK ||
-        (st = write_file(dir, "torque.svg", torque_svg, &r, err)) != AM_OK ||
-        (st = write_or_remove(dir, "fitness.svg", in->log && in->log->n, fitness_svg, &r, err)) !=
-            AM_OK)
+    /* Staged in a hidden folder inside dir, then moved in: a failure while
+     * writing (a full disk) leaves dir's earlier report as it was, not new
+     * pictures beside an old page. */
+    size_t n = strlen(dir) + 48;
+    stage = malloc(n);
+    if (!stage) {
+        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
         goto out;
-    r.in_page = 1;
-    st = write_file(dir, "index.html", page, &r, err);
+    }
+    snprintf(stage, n, "%s/.report.tmp.%ld", dir, (long)getpid());
+    remove_stage(stage); /* one a killed run of the same pid left */
+    if (mkdir(stage, 0777) != 0) {
+        st = am_fail(err, AM_ERR_IO, "%s: cannot write the report: %s", stage, strerror(errno));
+        free(stage);
+        stage = NULL;
+        goto out;
+    }
+    int has[N_REPORT_FILES] = {r.drawn, 1, in->log && in->log->n, 1};
+    void (*const bodies[N_REPORT_FILES])(FILE *, void *) = {strobe_svg, torque_svg,
+                                                            fitness_svg, page};
+    for (size_t i = 0; i < N_REPORT_FILES && st == AM_OK; i++) {
+        r.in_page = bodies[i] == page;
+        if (has[i])
+            st = write_file(stage, dir, report_files[i], bodies[i], &r, err);
+    }
+    if (st == AM_OK)
+        st = publish(stage, dir, has, err);
 out:
+    if (stage) {
+        remove_stage(stage);
+        free(stage);
+    }
     if (r.has_compare)
         am_trace_free(&r.compare);
     am_scene_free(&r.scene);

@@ -195,6 +195,12 @@ static am_status report(const am_options *o, am_session *ses, am_search *s, cons
     am_status st = am_report_write(o->report, &in, err);
     if (st == AM_OK)
         fprintf(f, "report: %s/index.html\n", o->report);
+    else if (st == AM_ERR_IO) { /* say what did succeed */
+        char why[AM_ERROR_MSG_MAX];
+        snprintf(why, sizeof why, "%s", err->msg);
+        am_fail(err, st, "%s; the plan file %s was written, and %s keeps its earlier report",
+                why, path, o->report);
+    }
     return st;
 }
 
