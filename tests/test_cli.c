@@ -207,6 +207,24 @@ static void test_params_from_task_file(void **state)
                                "'fixfit' must be in [0, 1000] 1/m, got -1\n");
 }
 
+/* Integer ranges print whole (not %g's 4.29497e+09); hexadecimal is no
+ * decimal number. */
+static void test_param_numbers(void **state)
+{
+    (void)state;
+    assert_int_equal(RUN_BARE("-t", "tasks/ladder.yaml", "--planner", "bfs", "--no-lcm",
+                              "--param", "bfs.max_states=4294967295"),
+                     2);
+    assert_string_equal(r.err, "amplan: --param bfs.max_states=4294967295: parameter "
+                               "'max_states' of planner 'bfs' must be in [1, 4294967294], got "
+                               "4294967295\n");
+    assert_int_equal(RUN_BARE("-t", "tasks/ladder.yaml", "--no-lcm", "--param",
+                              "ga.population=0x20"),
+                     2);
+    assert_string_equal(r.err, "amplan: --param ga.population=0x20: parameter 'population' of "
+                               "planner 'ga' must be an integer in [2, 100000], got '0x20'\n");
+}
+
 static void test_list_modules(void **state)
 {
     (void)state;
@@ -291,6 +309,7 @@ int main(void)
         cmocka_unit_test(test_list_plugins),
         cmocka_unit_test(test_no_planner),
         cmocka_unit_test(test_control_characters),
+        cmocka_unit_test(test_param_numbers),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

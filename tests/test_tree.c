@@ -417,6 +417,12 @@ static void test_number_errors(void **state)
     expect_number_error("v: [1]\n", "mem.yaml:1:4: expected a number, got a sequence");
     expect_number_error("v: {a: 1}\n", "mem.yaml:1:4: expected a number, got a mapping");
     expect_number_error("w: 1\n", "expected a number, got nothing");
+    /* "Finite decimal": strtod's hexadecimal is not one. */
+    expect_number_error("v: -0x1.4p3\n", "mem.yaml:1:4: expected a number, got '-0x1.4p3'");
+    expect_number_error("v: 0x20\n", "mem.yaml:1:4: expected a number, got '0x20'");
+    expect_number_error("v: 1e\n", "mem.yaml:1:4: expected a number, got '1e'");
+    assert_true(am_is_decimal("+.5") && am_is_decimal("-12.") && am_is_decimal("2E-3"));
+    assert_false(am_is_decimal(".") || am_is_decimal("") || am_is_decimal("infinity"));
 }
 
 static void expect_integer(const char *text, long min, long max, am_status st, long want,

@@ -31,12 +31,16 @@ static void print_plugin(void *vf, const char *path, am_plugin *p, const am_erro
     for (uint32_t i = 0; i < h->n_params; i++) {
         const am_param_spec *s = &h->params[i];
         const char *unit = s->unit && *s->unit ? s->unit : "";
-        if (s->type == AM_PARAM_STRING)
+        if (s->type == AM_PARAM_STRING) {
             fprintf(f, "         --param %s.%s (string, default \"%s\")", h->name, s->name,
                     s->def_str);
-        else
-            fprintf(f, "         --param %s.%s (%s, default %g%s%s, range [%g, %g])", h->name,
-                    s->name, param_type(s->type), s->def, *unit ? " " : "", unit, s->min, s->max);
+        } else {
+            char def[32], lo[32], hi[32];
+            fprintf(f, "         --param %s.%s (%s, default %s%s%s, range [%s, %s])", h->name,
+                    s->name, param_type(s->type), am_param_number(s, s->def, def, sizeof def),
+                    *unit ? " " : "", unit, am_param_number(s, s->min, lo, sizeof lo),
+                    am_param_number(s, s->max, hi, sizeof hi));
+        }
         fprintf(f, "%s%s\n", s->help ? ": " : "", s->help ? s->help : "");
     }
 }

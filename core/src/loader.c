@@ -855,6 +855,15 @@ void am_loader_scan(am_loader *l, am_loader_visit_fn fn, void *ctx)
 
 /* ---- parameters -------------------------------------------------------------------- */
 
+const char *am_param_number(const am_param_spec *s, double v, char *buf, size_t size)
+{
+    if (s->type != AM_PARAM_REAL && is_integral(v) && fabs(v) < 1e18)
+        snprintf(buf, size, "%.0f", v);
+    else
+        snprintf(buf, size, "%g", v);
+    return buf;
+}
+
 static const char *type_name(am_param_type t)
 {
     switch (t) {
@@ -905,22 +914,24 @@ am_status am_plugin_set_param(am_plugin *p, const char *name, const char *text,
         else if (!strcmp(text, "false") || !strcmp(text, "no") || !strcmp(text, "0"))
             v = 0, ok = 1;
     } else {
-        char *end;
+        char *end = NULL;
         errno = 0;
-        v = strtod(text, &end);
-        ok = *text && *end == '\0' && errno == 0 && isfinite(v) &&
+        v = am_is_decimal(text) ? strtod(text, &end) : NAN;
+        ok = isfinite(v) && end && *end == '\0' && errno == 0 &&
              (s->type == AM_PARAM_REAL || is_integral(v));
     }
+    char lo[32], hi[32];
+    am_param_number(s, s->min, lo, sizeof lo);
+    am_param_number(s, s->max, hi, sizeof hi);
     if (!ok)
         return loader_fail(err, AM_ERR_INPUT, NULL,
-                           "%s: parameter '%s' of %s '%s' must be %s in [%g, %g]%s%s, got '%s'",
+                           "%s: parameter '%s' of %s '%s' must be %s in [%s, %s]%s%s, got '%s'",
                            where, s->name, am_kind_name(h->kind), h->name, type_name(s->type),
-                           s->min, s->max, sp, unit, text);
+                           lo, hi, sp, unit, text);
     if (!(v >= s->min && v <= s->max))
         return loader_fail(err, AM_ERR_INPUT, NULL,
-                           "%s: parameter '%s' of %s '%s' must be in [%g, %g]%s%s, got %s", where,
-                           s->name, am_kind_name(h->kind), h->name, s->min, s->max, sp, unit,
-                           text);
+                           "%s: parameter '%s' of %s '%s' must be in [%s, %s]%s%s, got %s", where,
+                           s->name, am_kind_name(h->kind), h->name, lo, hi, sp, unit, text);
     p->values[i].num = v;
     return AM_OK;
 }

@@ -94,6 +94,9 @@ size_t am_kind_min_size(am_kind kind);
  * types and values outside the range, naming the range and unit. */
 am_status am_plugin_set_param(am_plugin *p, const char *name, const char *text,
                               const char *where, am_error *err);
+/* v (a default or a bound of s) as text into buf: whole for an integer or a
+ * boolean ("4294967295", not %g's "4.29497e+09"), %g for a real. */
+const char *am_param_number(const am_param_spec *s, double v, char *buf, size_t size);
 /* The values as the plugin's create() takes them (borrowed from p). */
 am_params am_plugin_params(const am_plugin *p);
 /* Index of the parameter called name, or -1. */

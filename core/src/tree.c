@@ -533,6 +533,30 @@ static const char *describe(const am_node *n)
     return "a scalar";
 }
 
+int am_is_decimal(const char *s)
+{
+    size_t i = 0, digits = 0;
+    if (s[i] == '+' || s[i] == '-')
+        i++;
+    for (; isdigit((unsigned char)s[i]); i++)
+        digits++;
+    if (s[i] == '.')
+        for (i++; isdigit((unsigned char)s[i]); i++)
+            digits++;
+    if (!digits)
+        return 0;
+    if (s[i] == 'e' || s[i] == 'E') {
+        i++;
+        if (s[i] == '+' || s[i] == '-')
+            i++;
+        if (!isdigit((unsigned char)s[i]))
+            return 0;
+        while (isdigit((unsigned char)s[i]))
+            i++;
+    }
+    return s[i] == '\0';
+}
+
 static am_status r_number(const am_node *n, am_quantity q, double *out, am_error *err)
 {
     assert(out && (unsigned)q <= AM_Q_TIME);
@@ -541,7 +565,7 @@ static am_status r_number(const am_node *n, am_quantity q, double *out, am_error
     const char *s = n->text;
     char *end = NULL;
     double v = 0.0;
-    if (*s && !isspace((unsigned char)*s))
+    if (am_is_decimal(s)) /* not strtod's hexadecimal, inf or nan */
         v = strtod(s, &end);
     if (!end || end == s || *end || !isfinite(v))
         return r_fail(n, err, "expected a number, got '%s'", s);

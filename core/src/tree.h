@@ -63,6 +63,9 @@ const char *am_error_format(const am_error *err, char *buf, size_t size);
  * \t, \r or \xNN, so text from a file cannot forge lines or send terminal
  * escapes; cut to fit, never inside an escape. */
 void am_escape_controls(char *s, size_t size);
+/* Whether s is a whole decimal number as the README promises ("-1.5",
+ * "+.5", "2e-3"): no hexadecimal ("0x20", "-0x1.4p3"), inf, nan or spaces. */
+int am_is_decimal(const char *s);
 
 /* The closest of the NULL-terminated candidates to word (Levenshtein distance
  * at most max(2, len/3)), or NULL. */
