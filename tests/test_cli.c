@@ -63,6 +63,8 @@ static void test_usage_errors(void **state)
     assert_string_equal(r.err, "amplan: --jobs must be an integer between 1 and 256, got '0'\n");
     assert_int_equal(RUN_BARE("--time-limit", "-3"), 2);
     assert_string_equal(r.err, "amplan: --time-limit must be a number of seconds > 0, got '-3'\n");
+    assert_int_equal(RUN_BARE("--time-limit", "0x5"), 2);
+    assert_string_equal(r.err, "amplan: --time-limit must be a number of seconds > 0, got '0x5'\n");
     assert_int_equal(RUN_BARE("-t"), 2);
     assert_string_equal(r.err, "amplan: option '-t' needs a value (see --help)\n");
     assert_int_equal(RUN_BARE("-r", "toy", "stray"), 2);

@@ -171,7 +171,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             char *end;
             errno = 0;
             double t = strtod(optarg, &end);
-            if (!*optarg || *end || errno || !isfinite(t) || t <= 0)
+            if (!am_is_decimal(optarg) || *end || errno || !isfinite(t) || t <= 0)
                 return am_fail(err, AM_ERR_INPUT,
                                "--time-limit must be a number of seconds > 0, got '%s'", optarg);
             o->time_limit = t;
@@ -198,7 +198,7 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             char *end;
             errno = 0;
             double hz = strtod(optarg, &end);
-            if (!*optarg || *end || errno || !isfinite(hz) || hz < 0)
+            if (!am_is_decimal(optarg) || *end || errno || !isfinite(hz) || hz < 0)
                 return am_fail(err, AM_ERR_INPUT,
                                "--lcm-rate must be a number of messages per second >= 0, got '%s'",
                                optarg);
