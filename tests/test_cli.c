@@ -209,6 +209,44 @@ static void test_params_from_task_file(void **state)
                                "'fixfit' must be in [0, 1000] 1/m, got -1\n");
 }
 
+/* The ladder task with text appended, in path. */
+static void ladder_plus(const char *path, const char *more)
+{
+    char *text = am_test_slurp("tasks/ladder.yaml");
+    assert_non_null(text);
+    char *fit = strstr(text, "fitness: {name: weighted}\n");
+    assert_non_null(fit);
+    *fit = '\0';
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs(text, f);
+    fputs(more, f);
+    assert_int_equal(fclose(f), 0);
+    free(text);
+}
+
+/* A `sim:` naming another simulation than the robot's, and a `seed:` where
+ * only the planner takes one, were ignored without a word. */
+static void test_stray_sim_name_and_seed(void **state)
+{
+    (void)state;
+    char path[256], want[1024];
+    am_test_tmp_path(path, sizeof path, "stray.yaml");
+    ladder_plus(path, "fitness: {name: weighted}\nsim: {name: bullet}\n");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
+    snprintf(want, sizeof want,
+             "amplan: %s:41:13: robot 'libra' runs on sim 'box2d'; 'sim.name' names 'bullet' "
+             "(leave it out or write 'box2d')\n",
+             path);
+    assert_string_equal(r.err, want);
+    ladder_plus(path, "fitness: {name: weighted, seed: 3}\n");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--param", "ga.generations=1"), 2);
+    snprintf(want, sizeof want, "amplan: %s:40:27: fitness 'weighted' has no parameter 'seed'\n",
+             path);
+    assert_string_equal(r.err, want);
+    remove(path);
+}
+
 /* Integer ranges print whole (not %g's 4.29497e+09); hexadecimal is no
  * decimal number. */
 static void test_param_numbers(void **state)
@@ -312,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_no_planner),
         cmocka_unit_test(test_control_characters),
         cmocka_unit_test(test_param_numbers),
+        cmocka_unit_test(test_stray_sim_name_and_seed),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

@@ -43,14 +43,17 @@ int am_find_task_file(const char *name, char *buf, size_t size)
     return 0;
 }
 
-/* Set every key of section (but `name`) as a parameter of p, at its node. */
+/* Set every key of section (but `name`, and the planner's `seed`, which the
+ * task reader takes) as a parameter of p, at its node: a stray key is an
+ * unknown parameter, never ignored. */
 static am_status params_from_task(am_plugin *p, const am_node *section, am_error *err)
 {
     const am_tree *t = am_tree_reader();
+    int planner = p->header->kind == AM_KIND_PLANNER;
     for (size_t i = 0; i < t->length(section); i++) {
         const am_node *k = t->key(section, i), *v = t->item(section, i);
         const char *key = t->text(k);
-        if (!key || strcmp(key, "name") == 0 || strcmp(key, "seed") == 0)
+        if (!key || strcmp(key, "name") == 0 || (planner && strcmp(key, "seed") == 0))
             continue;
         if (t->type(v) != AM_NODE_SCALAR)
             return t->fail(v, err, "parameter '%s' must be a scalar", key);
@@ -285,6 +288,16 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
         st = am_loader_find(s->loader, AM_KIND_SIM, s->robot_def->sim, &s->sim_plugin, err);
         if (st != AM_OK)
             return st;
+        /* The robot chooses its simulation; a `sim: {name: ...}` naming
+         * another is a mistake, not a choice to ignore. */
+        const am_tree *t = am_tree_reader();
+        const am_node *name = s->task->sim_node ? t->get(s->task->sim_node, "name") : NULL;
+        if (name && (!t->text(name) || strcmp(t->text(name), s->robot_def->sim) != 0))
+            return t->fail(name, err,
+                           "robot '%s' runs on sim '%s'; 'sim.name' names '%s' (leave it out "
+                           "or write '%s')",
+                           s->robot_def->header.name, s->robot_def->sim,
+                           t->text(name) ? t->text(name) : "", s->robot_def->sim);
         if ((st = params_from_task(s->sim_plugin, s->task->sim_node, err)) != AM_OK ||
             (st = params_from_cli(s->sim_plugin, o, err)) != AM_OK)
             return st;
