@@ -209,18 +209,18 @@ static void test_params_from_task_file(void **state)
                                "'fixfit' must be in [0, 1000] 1/m, got -1\n");
 }
 
-/* The ladder task with text appended, in path. */
-static void ladder_plus(const char *path, const char *more)
+/* The ladder task with its first `find` replaced by `with`, in path. */
+static void ladder_edit(const char *path, const char *find, const char *with)
 {
     char *text = am_test_slurp("tasks/ladder.yaml");
     assert_non_null(text);
-    char *fit = strstr(text, "fitness: {name: weighted}\n");
-    assert_non_null(fit);
-    *fit = '\0';
+    char *at = strstr(text, find);
+    assert_non_null(at);
     FILE *f = fopen(path, "wb");
     assert_non_null(f);
-    fputs(text, f);
-    fputs(more, f);
+    fwrite(text, 1, (size_t)(at - text), f);
+    fputs(with, f);
+    fputs(at + strlen(find), f);
     assert_int_equal(fclose(f), 0);
     free(text);
 }
@@ -232,14 +232,15 @@ static void test_stray_sim_name_and_seed(void **state)
     (void)state;
     char path[256], want[1024];
     am_test_tmp_path(path, sizeof path, "stray.yaml");
-    ladder_plus(path, "fitness: {name: weighted}\nsim: {name: bullet}\n");
+    ladder_edit(path, "fitness: {name: weighted}\n",
+                "fitness: {name: weighted}\nsim: {name: bullet}\n");
     assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
     snprintf(want, sizeof want,
              "amplan: %s:41:13: robot 'libra' runs on sim 'box2d'; 'sim.name' names 'bullet' "
              "(leave it out or write 'box2d')\n",
              path);
     assert_string_equal(r.err, want);
-    ladder_plus(path, "fitness: {name: weighted, seed: 3}\n");
+    ladder_edit(path, "fitness: {name: weighted}\n", "fitness: {name: weighted, seed: 3}\n");
     assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--param", "ga.generations=1"), 2);
     snprintf(want, sizeof want, "amplan: %s:40:27: fitness 'weighted' has no parameter 'seed'\n",
              path);
@@ -296,22 +297,6 @@ static void test_no_planner(void **state)
     assert_non_null(strstr(r.err, "no planner plugin named 'nosuch'"));
 }
 
-/* The ladder task with its robot line replaced by robot_line, in path. */
-static void ladder_with_robot(const char *path, const char *robot_line)
-{
-    char *text = am_test_slurp("tasks/ladder.yaml");
-    assert_non_null(text);
-    char *at = strstr(text, "\nrobot: libra\n");
-    assert_non_null(at);
-    FILE *f = fopen(path, "wb");
-    assert_non_null(f);
-    fwrite(text, 1, (size_t)(at + 1 - text), f);
-    fwrite(robot_line, 1, strlen(robot_line), f);
-    fputs(at + strlen("\nrobot: libra"), f);
-    assert_int_equal(fclose(f), 0);
-    free(text);
-}
-
 /* YAML escapes cannot forge a line or send a terminal escape through a
  * message, and a NUL cannot cut a name short unseen. */
 static void test_control_characters(void **state)
@@ -319,13 +304,13 @@ static void test_control_characters(void **state)
     (void)state;
     char path[256], want[1024];
     am_test_tmp_path(path, sizeof path, "control.yaml");
-    ladder_with_robot(path, "robot: \"x\\namplan: forged\\e[2J\"");
+    ladder_edit(path, "robot: libra", "robot: \"x\\namplan: forged\\e[2J\"");
     assert_int_equal(RUN_BARE("-t", path, "--no-lcm"), 3);
     assert_non_null(strstr(r.err, "amplan: no robot plugin named 'x\\namplan: forged\\x1b[2J' ("));
     assert_null(strchr(r.err, '\033'));
     assert_ptr_equal(strchr(r.err, '\n'), r.err + strlen(r.err) - 1); /* one line */
 
-    ladder_with_robot(path, "robot: \"libra\\0/evil\"");
+    ladder_edit(path, "robot: libra", "robot: \"libra\\0/evil\"");
     assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
     snprintf(want, sizeof want, "amplan: %s:7:8: a NUL character (\\0) is not allowed in a value\n",
              path);
