@@ -557,7 +557,8 @@ static void test_other_kinds(void **state)
         if (f->kind == AM_KIND_ROBOT)
             continue;
         am_plugin *p = NULL;
-        assert_int_equal(am_loader_open(l, f->path, f->kind, &p, &err), AM_OK);
+        if (am_loader_open(l, f->path, f->kind, &p, &err) != AM_OK)
+            fail_msg("%s: %s", f->path, err.msg);
         switch (f->kind) {
         case AM_KIND_SIM:
             check_sim(p);

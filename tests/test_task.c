@@ -265,7 +265,8 @@ static void test_bad_table_complete(void **state)
     (void)state;
     static const char *const robot_specific[] = {"bad_duplicate_peg.yaml",
                                                  "bad_start_unknown_peg.yaml",
-                                                 "bad_model_units.yaml", NULL};
+                                                 "bad_model_units.yaml",
+                                                 "bad_huge_coordinate.yaml", NULL};
     size_t n = sizeof(bad_cases) / sizeof(bad_cases[0]);
     DIR *dir = opendir(FIXTURES);
     assert_non_null(dir);

@@ -27,7 +27,7 @@
 struct am_library {
     am_loader *loader;
     void *dl;
-    int fd; /* the file dl was loaded from, or -1: see library_open */
+    int fd; /* the file dl was loaded from (its name), or -1: see release_fd */
     char *path;
     int refs;
     am_library *next;
@@ -156,6 +156,44 @@ const char *const *am_loader_dirs(const am_loader *l)
 
 /* ---- libraries --------------------------------------------------------- */
 
+/* A library loaded from /proc/self/fd/N answers to that name for as long as
+ * it stays loaded, and dlopen matches names before files: were N closed and
+ * reused for another file, dlopen would hand out the old library for it. So
+ * the descriptor is closed only once nothing loaded answers to its name (a
+ * library marked NODELETE keeps it for the process's life). */
+static void release_fd(int fd)
+{
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
+    void *still = dlopen(proc, RTLD_LAZY | RTLD_NOLOAD);
+    if (still)
+        dlclose(still);
+    else
+        close(fd);
+}
+
+/* Find a loaded object whose file is (dev, ino), by its name. */
+typedef struct loaded_match {
+    dev_t dev;
+    ino_t ino;
+    char name[4096];
+    int found;
+} loaded_match;
+
+static int match_loaded(struct dl_phdr_info *info, size_t size, void *vctx)
+{
+    (void)size;
+    loaded_match *m = vctx;
+    struct stat st;
+    if (info->dlpi_name && info->dlpi_name[0] == '/' && stat(info->dlpi_name, &st) == 0 &&
+        st.st_dev == m->dev && st.st_ino == m->ino) {
+        snprintf(m->name, sizeof m->name, "%s", info->dlpi_name);
+        m->found = 1;
+        return 1;
+    }
+    return 0;
+}
+
 static void library_release(am_library *lib)
 {
     if (!lib || --lib->refs > 0)
@@ -169,19 +207,8 @@ static void library_release(am_library *lib)
             }
     }
     dlclose(lib->dl);
-    if (lib->fd >= 0) {
-        /* Close the descriptor only once nothing loaded carries its name:
-         * dlopen matches names before files, so a library that stays (one
-         * marked NODELETE) would otherwise be handed out again for the
-         * next file opened under the same number. */
-        char proc[64];
-        snprintf(proc, sizeof proc, "/proc/self/fd/%d", lib->fd);
-        void *still = dlopen(proc, RTLD_LAZY | RTLD_NOLOAD);
-        if (still)
-            dlclose(still);
-        else
-            close(lib->fd);
-    }
+    if (lib->fd >= 0)
+        release_fd(lib->fd);
     free(lib->path);
     free(lib);
 }
@@ -337,23 +364,27 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
     am_status st = open_checked(l, path, root, &fd, err);
     if (st != AM_OK)
         return st;
-    char proc[64];
-    snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
-    void *dl = dlopen(proc, RTLD_NOW | RTLD_LOCAL);
-    /* The descriptor stays open while the library carries its name (it was
-     * not already loaded under another), so that name means this file only. */
-    struct link_map *lm = NULL;
-    if (dl && dlinfo(dl, RTLD_DI_LINKMAP, &lm) == 0 && lm && lm->l_name &&
-        strcmp(lm->l_name, proc) == 0) {
-        /* kept */
-    } else {
-        close(fd);
-        fd = -1;
+    /* The same file already loaded (by another loader, or kept by the
+     * runtime): take it by the name it has, which adds no new name. */
+    struct stat fst;
+    loaded_match m = {0, 0, "", 0};
+    if (fstat(fd, &fst) == 0) {
+        m.dev = fst.st_dev;
+        m.ino = fst.st_ino;
+        dl_iterate_phdr(match_loaded, &m);
     }
-    if (!dl) {
-        if (fd >= 0)
+    void *dl = m.found ? dlopen(m.name, RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD) : NULL;
+    if (dl) {
+        release_fd(fd);
+        fd = -1;
+    } else {
+        char proc[64];
+        snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
+        dl = dlopen(proc, RTLD_NOW | RTLD_LOCAL);
+        if (!dl) {
             close(fd);
-        return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
+            return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
+        }
     }
     am_library *lib = calloc(1, sizeof *lib);
     char *copy = strdup(path);
@@ -362,7 +393,7 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
         free(copy);
         dlclose(dl);
         if (fd >= 0)
-            close(fd); /* a library just loaded, unloaded again: its name goes with it */
+            release_fd(fd);
         return loader_fail(err, AM_ERR_NOMEM, path, "out of memory");
     }
     lib->loader = l;

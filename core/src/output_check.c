@@ -26,7 +26,7 @@ static am_status not_input(const char *path, const char *what, const am_output *
 }
 
 static am_status check_one(const am_session *ses, const am_options *o, const char *path,
-                           const char *what, am_error *err)
+                           const char *plan_path, const char *what, am_error *err)
 {
     if (!path)
         return AM_OK;
@@ -39,7 +39,9 @@ static am_status check_one(const am_session *ses, const am_options *o, const cha
         st = am_output_probe(dest, what, err);
     if (st == AM_OK)
         st = not_input(path, what, &t, ses->task ? ses->task->path : o->task, "task file", err);
-    if (st == AM_OK)
+    /* --replay P --out P is fine: the plan is read whole before its trace
+     * replaces it. */
+    if (st == AM_OK && path != plan_path)
         st = not_input(path, what, &t, o->replay, "plan file (--replay)", err);
     if (st == AM_OK)
         st = not_input(path, what, &t, o->compare, "plan file (--compare)", err);
@@ -80,13 +82,14 @@ static am_status check_report(const char *dir, am_error *err)
 am_status am_outputs_check(const am_session *ses, const am_options *o, const char *plan_path,
                            am_error *err)
 {
-    am_status st = check_one(ses, o, plan_path, o->replay ? "trace file" : "plan file", err);
+    am_status st =
+        check_one(ses, o, plan_path, plan_path, o->replay ? "trace file" : "plan file", err);
     if (st == AM_OK && !o->replay)
-        st = check_one(ses, o, o->checkpoint, "checkpoint", err);
+        st = check_one(ses, o, o->checkpoint, plan_path, "checkpoint", err);
     if (st == AM_OK && !o->replay)
-        st = check_one(ses, o, o->learn, "module library", err);
+        st = check_one(ses, o, o->learn, plan_path, "module library", err);
     if (st == AM_OK && !o->replay)
-        st = check_one(ses, o, o->progress_csv, "progress CSV", err);
+        st = check_one(ses, o, o->progress_csv, plan_path, "progress CSV", err);
     if (st == AM_OK && o->report)
         st = check_report(o->report, err);
     return st;
