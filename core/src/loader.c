@@ -360,7 +360,7 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
             return AM_OK;
         }
     /* Before dlopen: opening a file runs its constructors. */
-    int fd;
+    int fd = -1;
     am_status st = open_checked(l, path, root, &fd, err);
     if (st != AM_OK)
         return st;
