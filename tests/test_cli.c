@@ -63,6 +63,8 @@ static void test_usage_errors(void **state)
     assert_string_equal(r.err, "amplan: --jobs must be an integer between 1 and 256, got '0'\n");
     assert_int_equal(RUN_BARE("--time-limit", "-3"), 2);
     assert_string_equal(r.err, "amplan: --time-limit must be a number of seconds > 0, got '-3'\n");
+    assert_int_equal(RUN_BARE("--time-limit", "0x5"), 2);
+    assert_string_equal(r.err, "amplan: --time-limit must be a number of seconds > 0, got '0x5'\n");
     assert_int_equal(RUN_BARE("-t"), 2);
     assert_string_equal(r.err, "amplan: option '-t' needs a value (see --help)\n");
     assert_int_equal(RUN_BARE("-r", "toy", "stray"), 2);
@@ -132,6 +134,10 @@ static void test_libra_task_errors(void **state)
     assert_int_equal(RUN_BARE("-t", TASKS "bad_start_unknown_peg.yaml"), 2);
     assert_string_equal(r.err, "amplan: " TASKS "bad_start_unknown_peg.yaml:12:19: start leg 2 is "
                                "on peg 7, which the world does not have\n");
+    assert_int_equal(RUN_BARE("-t", TASKS "bad_huge_coordinate.yaml"), 2);
+    assert_string_equal(r.err, "amplan: " TASKS "bad_huge_coordinate.yaml:9:20: coordinate 1e6 "
+                               "(1e+06 m) is out of range: LIBRA's world lies within 1000 m of "
+                               "the origin\n");
 }
 
 static void test_robot_mismatch_and_missing(void **state)
@@ -207,6 +213,63 @@ static void test_params_from_task_file(void **state)
                                "'fixfit' must be in [0, 1000] 1/m, got -1\n");
 }
 
+/* The ladder task with its first `find` replaced by `with`, in path. */
+static void ladder_edit(const char *path, const char *find, const char *with)
+{
+    char *text = am_test_slurp("tasks/ladder.yaml");
+    assert_non_null(text);
+    char *at = strstr(text, find);
+    assert_non_null(at);
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fwrite(text, 1, (size_t)(at - text), f);
+    fputs(with, f);
+    fputs(at + strlen(find), f);
+    assert_int_equal(fclose(f), 0);
+    free(text);
+}
+
+/* A `sim:` naming another simulation than the robot's, and a `seed:` where
+ * only the planner takes one, were ignored without a word. */
+static void test_stray_sim_name_and_seed(void **state)
+{
+    (void)state;
+    char path[256], want[1024];
+    am_test_tmp_path(path, sizeof path, "stray.yaml");
+    ladder_edit(path, "fitness: {name: weighted}\n",
+                "fitness: {name: weighted}\nsim: {name: bullet}\n");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
+    snprintf(want, sizeof want,
+             "amplan: %s:41:13: robot 'libra' runs on sim 'box2d'; 'sim.name' names 'bullet' "
+             "(leave it out or write 'box2d')\n",
+             path);
+    assert_string_equal(r.err, want);
+    ladder_edit(path, "fitness: {name: weighted}\n", "fitness: {name: weighted, seed: 3}\n");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--param", "ga.generations=1"), 2);
+    snprintf(want, sizeof want, "amplan: %s:40:27: fitness 'weighted' has no parameter 'seed'\n",
+             path);
+    assert_string_equal(r.err, want);
+    remove(path);
+}
+
+/* Integer ranges print whole (not %g's 4.29497e+09); hexadecimal is no
+ * decimal number. */
+static void test_param_numbers(void **state)
+{
+    (void)state;
+    assert_int_equal(RUN_BARE("-t", "tasks/ladder.yaml", "--planner", "bfs", "--no-lcm",
+                              "--param", "bfs.max_states=4294967295"),
+                     2);
+    assert_string_equal(r.err, "amplan: --param bfs.max_states=4294967295: parameter "
+                               "'max_states' of planner 'bfs' must be in [1, 4294967294], got "
+                               "4294967295\n");
+    assert_int_equal(RUN_BARE("-t", "tasks/ladder.yaml", "--no-lcm", "--param",
+                              "ga.population=0x20"),
+                     2);
+    assert_string_equal(r.err, "amplan: --param ga.population=0x20: parameter 'population' of "
+                               "planner 'ga' must be an integer in [2, 100000], got '0x20'\n");
+}
+
 static void test_list_modules(void **state)
 {
     (void)state;
@@ -242,6 +305,27 @@ static void test_no_planner(void **state)
     assert_non_null(strstr(r.err, "no planner plugin named 'nosuch'"));
 }
 
+/* YAML escapes cannot forge a line or send a terminal escape through a
+ * message, and a NUL cannot cut a name short unseen. */
+static void test_control_characters(void **state)
+{
+    (void)state;
+    char path[256], want[1024];
+    am_test_tmp_path(path, sizeof path, "control.yaml");
+    ladder_edit(path, "robot: libra", "robot: \"x\\namplan: forged\\e[2J\"");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm"), 3);
+    assert_non_null(strstr(r.err, "amplan: no robot plugin named 'x\\namplan: forged\\x1b[2J' ("));
+    assert_null(strchr(r.err, '\033'));
+    assert_ptr_equal(strchr(r.err, '\n'), r.err + strlen(r.err) - 1); /* one line */
+
+    ladder_edit(path, "robot: libra", "robot: \"libra\\0/evil\"");
+    assert_int_equal(RUN_BARE("-t", path, "--no-lcm", "--list-modules"), 2);
+    snprintf(want, sizeof want, "amplan: %s:7:8: a NUL character (\\0) is not allowed in a value\n",
+             path);
+    assert_string_equal(r.err, want);
+    remove(path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +341,9 @@ int main(void)
         cmocka_unit_test(test_list_modules),
         cmocka_unit_test(test_list_plugins),
         cmocka_unit_test(test_no_planner),
+        cmocka_unit_test(test_control_characters),
+        cmocka_unit_test(test_param_numbers),
+        cmocka_unit_test(test_stray_sim_name_and_seed),
     };
     return cmocka_run_group_tests_name("cli", tests, NULL, NULL);
 }

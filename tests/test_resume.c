@@ -1,7 +1,7 @@
 /* Interruptions: --checkpoint/--resume give the plan file of an uninterrupted
  * run with the same seed (outside `run:`), also after SIGKILL; a resume that
- * does not match the run is refused with a clear message; SIGINT and SIGTERM
- * write the best plan so far and exit 130 and 143. Waiting for a run to get
+ * does not match the run is refused with a clear message; SIGINT, SIGTERM and
+ * SIGHUP write the best plan so far and exit 130, 143 and 129. Waiting for a run to get
  * going polls for its checkpoint file (bounded), it never sleeps a fixed
  * time. */
 #include <stdarg.h>
@@ -14,6 +14,7 @@
 #include <signal.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -163,7 +164,7 @@ static void test_resume_refusals(void **state)
 
     const char *other[] = {GA_ARGS("10"), "--out", out, "--resume", "tasks/ladder.yaml", NULL};
     expect_refusal(other, 2, "amplan: tasks/ladder.yaml:1:1: not an amplan checkpoint "
-                             "(expected 'amplan-checkpoint/1' on its first line)\n");
+                             "(expected 'amplan-checkpoint/2' on its first line)\n");
 
     char *text = am_test_slurp(ck);
     assert_non_null(text);
@@ -173,14 +174,16 @@ static void test_resume_refusals(void **state)
     const char *blob = strstr(text, "\nblob: ");
     assert_non_null(blob);
     size_t full = (size_t)strtoul(blob + 7, NULL, 10);
-    size_t head = (size_t)(strchr(blob + 1, '\n') + 1 - text);
+    const char *sum = strstr(blob, "\nsha256: "); /* the blob follows the checksum */
+    assert_non_null(sum);
+    size_t head = (size_t)(strchr(sum + 1, '\n') + 1 - text);
     assert_true(len >= head);
     fwrite(text, 1, head + 10, f);
     fclose(f);
     free(text);
     const char *trunc[] = {GA_ARGS("10"), "--out", out, "--resume", cut, NULL};
     snprintf(want, sizeof want,
-             ":16:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
+             ":17:1: the checkpoint is truncated: the blob should have %zu bytes, 10 follow\n",
              full);
     expect_refusal(trunc, 2, want);
 
@@ -188,6 +191,12 @@ static void test_resume_refusals(void **state)
                              NULL};
     expect_refusal(missing, 2, "amplan: /nonexistent/x.ckpt: cannot read the checkpoint: No "
                                "such file or directory\n");
+    /* A folder says so (it said "Input/output error"); a device is not read. */
+    const char *dir[] = {GA_ARGS("10"), "--out", out, "--resume", "tasks", NULL};
+    expect_refusal(dir, 2, "amplan: tasks: cannot read the checkpoint: Is a directory\n");
+    const char *zero[] = {GA_ARGS("10"), "--out", out, "--resume", "/dev/zero", NULL};
+    expect_refusal(zero, 2, "amplan: /dev/zero: cannot read the checkpoint: it is a character "
+                            "device; amplan reads only files and pipes\n");
 
     const char *bfs[] = {"-t", "tasks/ladder.yaml", "--planner", "bfs", "--quiet", "--no-lcm",
                          "--out", out, "--checkpoint", ck, NULL};
@@ -232,12 +241,74 @@ static void test_sigterm_writes_best_plan(void **state)
     stop_with(SIGTERM, 143);
 }
 
+/* The line of text starting with key, malloc'ed. */
+static char *line_of(const char *text, const char *key)
+{
+    const char *at = strstr(text, key);
+    assert_non_null(at);
+    size_t n = strcspn(at, "\n");
+    char *line = malloc(n + 1);
+    assert_non_null(line);
+    memcpy(line, at, n);
+    line[n] = '\0';
+    return line;
+}
+
+/* A task from a pipe (-t <(cat ...)): the checkpoint identifies the bytes
+ * that were parsed, not a second read of the pipe (which gives nothing). */
+static void test_identity_of_piped_task(void **state)
+{
+    (void)state;
+    char fifo[256], ck[256], ck2[256], out[256];
+    am_test_tmp_path(fifo, sizeof fifo, "task.fifo");
+    am_test_tmp_path(ck, sizeof ck, "pipe.ckpt");
+    am_test_tmp_path(ck2, sizeof ck2, "file.ckpt");
+    am_test_tmp_path(out, sizeof out, "pipe.plan.yaml");
+    unlink(fifo);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    char *task = am_test_slurp(AM_SRC_DIR "/tasks/ladder.yaml");
+    assert_non_null(task);
+    pid_t writer = fork();
+    assert_true(writer >= 0);
+    if (writer == 0) {
+        FILE *f = fopen(fifo, "w"); /* waits for amplan to open it */
+        _exit(f && fputs(task, f) >= 0 && fclose(f) == 0 ? 0 : 1);
+    }
+    const char *a[] = {"-t", fifo, "--param", "ga.population=10", "--param",
+                       "ga.generations=2", "--seed", "3", "--quiet", "--no-lcm", "--out", out,
+                       "--checkpoint", ck, "--checkpoint-every", "1", NULL};
+    int st = am_test_amplan_run(a, &r);
+    assert_true(st == 0 || st == 1);
+    assert_int_equal(am_test_wait(writer), 0);
+    const char *b[] = {"-t", "tasks/ladder.yaml", "--param", "ga.population=10", "--param",
+                       "ga.generations=2", "--seed", "3", "--quiet", "--no-lcm", "--out", out,
+                       "--checkpoint", ck2, "--checkpoint-every", "1", NULL};
+    st = am_test_amplan_run(b, &r);
+    assert_true(st == 0 || st == 1);
+    char *x = am_test_slurp(ck), *y = am_test_slurp(ck2);
+    assert_non_null(x);
+    assert_non_null(y);
+    char *lx = line_of(x, "task_sha256: "), *ly = line_of(y, "task_sha256: ");
+    assert_string_equal(lx, ly);
+    free(lx), free(ly), free(x), free(y), free(task);
+    unlink(fifo), unlink(ck), unlink(ck2), unlink(out);
+}
+
+/* SIGHUP (the terminal closed) like SIGTERM: the run is not lost. */
+static void test_sighup_writes_best_plan(void **state)
+{
+    (void)state;
+    stop_with(SIGHUP, 129);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_resume_matches_uninterrupted),
         cmocka_unit_test(test_resume_after_sigkill),
         cmocka_unit_test(test_resume_refusals),
+        cmocka_unit_test(test_sighup_writes_best_plan),
+        cmocka_unit_test(test_identity_of_piped_task),
         cmocka_unit_test(test_sigint_writes_best_plan),
         cmocka_unit_test(test_sigterm_writes_best_plan),
     };

@@ -9,47 +9,9 @@
 #include <string.h>
 
 #include "atomic_file.h"
+#include "io_limits.h"
 #include "plan_file.h"
 #include "tree.h"
-
-/* The whole of path, malloc'ed, into *data and *len; -1 with errno set. */
-static int read_whole(const char *path, char **data, size_t *len)
-{
-    *data = NULL;
-    *len = 0;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return -1;
-    size_t cap = 0;
-    for (;;) {
-        if (*len == cap) {
-            size_t ncap = cap ? 2 * cap : 65536;
-            char *grown = realloc(*data, ncap);
-            if (!grown) {
-                fclose(f);
-                free(*data);
-                *data = NULL;
-                errno = ENOMEM;
-                return -1;
-            }
-            *data = grown;
-            cap = ncap;
-        }
-        size_t got = fread(*data + *len, 1, cap - *len, f);
-        *len += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(*data);
-        *data = NULL;
-        errno = EIO;
-        return -1;
-    }
-    return 0;
-}
 
 /* SHA-256 of the files' bytes, in order, as hex into out (65 bytes). */
 static am_status hash_files(const char *const *paths, size_t n, char out[65], am_error *err)
@@ -57,11 +19,11 @@ static am_status hash_files(const char *const *paths, size_t n, char out[65], am
     GChecksum *sum = g_checksum_new(G_CHECKSUM_SHA256);
     am_status st = AM_OK;
     for (size_t i = 0; i < n && st == AM_OK; i++) {
-        char *data;
+        char *data, why[200];
         size_t len;
-        if (read_whole(paths[i], &data, &len) != 0) {
+        if (am_read_input(paths[i], &data, &len, why, sizeof why) != 0) {
             st = am_fail(err, AM_ERR_IO, "%s: cannot read it to identify the run: %s", paths[i],
-                         strerror(errno));
+                         why);
             break;
         }
         g_checksum_update(sum, (const guchar *)data, (gssize)len);
@@ -78,8 +40,10 @@ am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
 {
     *out = NULL;
     char task_hash[65], lib_hash[65];
-    am_status st = hash_files(&ses->task->path, 1, task_hash, err);
-    if (st == AM_OK && n_libraries)
+    /* The task as parsed: a pipe (-t <(...)) cannot be read twice. */
+    snprintf(task_hash, sizeof task_hash, "%s", am_doc_sha256(ses->task->doc));
+    am_status st = AM_OK;
+    if (n_libraries)
         st = hash_files(libraries, n_libraries, lib_hash, err);
     if (st != AM_OK)
         return st;
@@ -141,24 +105,88 @@ typedef struct checkpoint_body {
     size_t size;
 } checkpoint_body;
 
-static void write_checkpoint_body(FILE *f, void *vctx)
+/* The header lines, from the format to "blob: N", malloc'ed into *out. */
+static int header_text(const checkpoint_body *b, char **out, size_t *len)
 {
-    const checkpoint_body *b = vctx;
+    FILE *f = open_memstream(out, len);
+    if (!f)
+        return -1;
     am_checkpoint_counters copy = *b->counters;
     fprintf(f, "%s\n%s", AM_CHECKPOINT_FORMAT, b->identity);
     for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
         fprintf(f, "%s: %llu\n", counter_keys[i], (unsigned long long)*counter_field(&copy, i));
     fprintf(f, "blob: %zu\n", b->size);
-    if (b->size)
-        fwrite(b->blob, 1, b->size, f);
+    return fclose(f) == 0 ? 0 : -1;
+}
+
+/* SHA-256 (hex) of the header bytes and the blob, into out. */
+static void checksum(const void *head, size_t head_len, const void *blob, size_t size,
+                     char out[65])
+{
+    GChecksum *sum = g_checksum_new(G_CHECKSUM_SHA256);
+    g_checksum_update(sum, head, (gssize)head_len);
+    if (size)
+        g_checksum_update(sum, blob, (gssize)size);
+    snprintf(out, 65, "%s", g_checksum_get_string(sum));
+    g_checksum_free(sum);
+}
+
+am_status am_checkpoint_text(const char *identity, const am_checkpoint_counters *c,
+                             const void *blob, size_t size, char **out, size_t *len,
+                             am_error *err)
+{
+    checkpoint_body b = {identity, c, blob, size};
+    char *head = NULL, sum[65];
+    size_t head_len = 0;
+    *out = NULL;
+    *len = 0;
+    if (header_text(&b, &head, &head_len) != 0) {
+        free(head);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    checksum(head, head_len, blob, size, sum);
+    size_t n = head_len + 8 + 64 + 1 + size;
+    char *text = malloc(n);
+    if (!text) {
+        free(head);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    memcpy(text, head, head_len);
+    memcpy(text + head_len, "sha256: ", 8);
+    memcpy(text + head_len + 8, sum, 64);
+    text[head_len + 72] = '\n';
+    if (size)
+        memcpy(text + head_len + 73, blob, size);
+    free(head);
+    *out = text;
+    *len = n;
+    return AM_OK;
+}
+
+typedef struct text_body {
+    const char *text;
+    size_t len;
+} text_body;
+
+static void write_text_body(FILE *f, void *vctx)
+{
+    const text_body *b = vctx;
+    fwrite(b->text, 1, b->len, f);
 }
 
 am_status am_checkpoint_write(const char *path, const char *identity,
                               const am_checkpoint_counters *c, const void *blob, size_t size,
                               am_error *err)
 {
-    checkpoint_body b = {identity, c, blob, size};
-    return am_write_atomic(path, "checkpoint", write_checkpoint_body, &b, err);
+    text_body b;
+    char *text;
+    am_status st = am_checkpoint_text(identity, c, blob, size, &text, &b.len, err);
+    if (st != AM_OK)
+        return st;
+    b.text = text;
+    st = am_write_atomic(path, "checkpoint", write_text_body, &b, err);
+    free(text);
+    return st;
 }
 
 /* ---- reading ------------------------------------------------------------- */
@@ -222,11 +250,16 @@ am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
 {
     memset(out, 0, sizeof *out);
     reader r = {name, text, text + len, 0, err};
-    const char *s;
-    size_t n;
+    const char *s = "";
+    size_t n = 0;
     if (!next_line(&r, &s, &n) || n != strlen(AM_CHECKPOINT_FORMAT) ||
         memcmp(s, AM_CHECKPOINT_FORMAT, n) != 0) {
         r.line = 1;
+        if (n == strlen(AM_CHECKPOINT_FORMAT_1) && memcmp(s, AM_CHECKPOINT_FORMAT_1, n) == 0)
+            return at_line(&r, err,
+                           "the checkpoint is in the older format %s, without a checksum; "
+                           "start the run again",
+                           AM_CHECKPOINT_FORMAT_1);
         return at_line(&r, err, "not an amplan checkpoint (expected '%s' on its first line)",
                        AM_CHECKPOINT_FORMAT);
     }
@@ -248,13 +281,37 @@ am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
         if (!next_line(&r, &s, &n) ||
             !read_number(s, n, counter_keys[i], counter_field(&out->counters, i)))
             return at_line(&r, err, "expected '%s: N' (a whole number)", counter_keys[i]);
+    const am_checkpoint_counters *k = &out->counters;
+    /* What a run can have written: the goal is found in a generation the
+     * run has had (the first at the least), after evaluations it has made. */
+    if (k->goal_generation > (k->generations > 0 ? k->generations : 1) ||
+        k->goal_evaluations > k->evaluations)
+        return at_line(&r, err,
+                       "the checkpoint's counters do not fit together (goal_generation %llu of "
+                       "%llu generations, goal_evaluations %llu of %llu evaluations)",
+                       (unsigned long long)k->goal_generation,
+                       (unsigned long long)k->generations,
+                       (unsigned long long)k->goal_evaluations,
+                       (unsigned long long)k->evaluations);
     uint64_t size;
     if (!next_line(&r, &s, &n) || !read_number(s, n, "blob", &size))
         return at_line(&r, err, "expected 'blob: N' (its size in bytes)");
+    size_t head_len = (size_t)(r.p - text);
+    if (!next_line(&r, &s, &n) || n != 8 + 64 || memcmp(s, "sha256: ", 8) != 0)
+        return at_line(&r, err, "expected 'sha256: ' and 64 hex digits (the checksum)");
+    char want_sum[65];
+    memcpy(want_sum, s + 8, 64);
+    want_sum[64] = '\0';
     size_t left = (size_t)(r.end - r.p);
     if (size != left)
         return at_line(&r, err, "the checkpoint is %s: the blob should have %llu bytes, %zu follow",
                        size > left ? "truncated" : "malformed", (unsigned long long)size, left);
+    char sum[65];
+    checksum(text, head_len, r.p, left, sum);
+    if (strcmp(sum, want_sum) != 0)
+        return at_line(&r, err,
+                       "the checkpoint is damaged: its content does not match its SHA-256 "
+                       "checksum");
     out->blob = malloc(left ? left : 1);
     if (!out->blob)
         return am_fail(err, AM_ERR_NOMEM, "out of memory");
@@ -267,11 +324,10 @@ am_status am_checkpoint_read(const char *path, const char *identity, am_checkpoi
                              am_error *err)
 {
     memset(out, 0, sizeof *out);
-    char *data;
+    char *data, why[200];
     size_t len;
-    if (read_whole(path, &data, &len) != 0)
-        return am_fail(err, AM_ERR_IO, "%s: cannot read the checkpoint: %s", path,
-                       strerror(errno));
+    if (am_read_input(path, &data, &len, why, sizeof why) != 0)
+        return am_fail(err, AM_ERR_IO, "%s: cannot read the checkpoint: %s", path, why);
     am_status st = am_checkpoint_parse(path, data, len, identity, out, err);
     free(data);
     return st;

@@ -1,6 +1,5 @@
 /* --list-plugins and --list-modules. */
 #include "listing.h"
-#include "param_text.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -32,15 +31,15 @@ static void print_plugin(void *vf, const char *path, am_plugin *p, const am_erro
     for (uint32_t i = 0; i < h->n_params; i++) {
         const am_param_spec *s = &h->params[i];
         const char *unit = s->unit && *s->unit ? s->unit : "";
-        if (s->type == AM_PARAM_STRING)
+        if (s->type == AM_PARAM_STRING) {
             fprintf(f, "         --param %s.%s (string, default \"%s\")", h->name, s->name,
                     s->def_str);
-        else {
+        } else {
             char def[32], lo[32], hi[32];
             fprintf(f, "         --param %s.%s (%s, default %s%s%s, range [%s, %s])", h->name,
-                    s->name, param_type(s->type), am_param_text(def, sizeof def, s->type, s->def),
-                    *unit ? " " : "", unit, am_param_text(lo, sizeof lo, s->type, s->min),
-                    am_param_text(hi, sizeof hi, s->type, s->max));
+                    s->name, param_type(s->type), am_param_number(s, s->def, def, sizeof def),
+                    *unit ? " " : "", unit, am_param_number(s, s->min, lo, sizeof lo),
+                    am_param_number(s, s->max, hi, sizeof hi));
         }
         fprintf(f, "%s%s\n", s->help ? ": " : "", s->help ? s->help : "");
     }

@@ -10,7 +10,9 @@
 
 #include <dirent.h>
 #include <dlfcn.h>
+#include <link.h>
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -26,6 +28,7 @@
 struct am_library {
     am_loader *loader;
     void *dl;
+    int fd; /* the file dl was loaded from (its name), or -1: see release_fd */
     char *path;
     int refs;
     am_library *next;
@@ -35,6 +38,8 @@ struct am_loader {
     char *dirs[LOADER_MAX_DIRS + 1];
     size_t n_dirs;
     am_library *libs; /* every library opened and not yet closed */
+    am_loader_hook before_load; /* tests only: between the checks and the load */
+    void *before_load_ctx;
 };
 
 static am_status loader_fail(am_error *err, am_status code, const char *path,
@@ -143,12 +148,56 @@ void am_loader_free(am_loader *l)
     free(l);
 }
 
+void am_loader_set_hook(am_loader *l, am_loader_hook fn, void *ctx)
+{
+    l->before_load = fn;
+    l->before_load_ctx = ctx;
+}
+
 const char *const *am_loader_dirs(const am_loader *l)
 {
     return (const char *const *)l->dirs;
 }
 
 /* ---- libraries --------------------------------------------------------- */
+
+/* A library loaded from /proc/self/fd/N answers to that name for as long as
+ * it stays loaded, and dlopen matches names before files: were N closed and
+ * reused for another file, dlopen would hand out the old library for it. So
+ * the descriptor is closed only once nothing loaded answers to its name (a
+ * library marked NODELETE keeps it for the process's life). */
+static void release_fd(int fd)
+{
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
+    void *still = dlopen(proc, RTLD_LAZY | RTLD_NOLOAD);
+    if (still)
+        dlclose(still);
+    else
+        close(fd);
+}
+
+/* Find a loaded object whose file is (dev, ino), by its name. */
+typedef struct loaded_match {
+    dev_t dev;
+    ino_t ino;
+    char name[4096];
+    int found;
+} loaded_match;
+
+static int match_loaded(struct dl_phdr_info *info, size_t size, void *vctx)
+{
+    (void)size;
+    loaded_match *m = vctx;
+    struct stat st;
+    if (info->dlpi_name && info->dlpi_name[0] == '/' && stat(info->dlpi_name, &st) == 0 &&
+        st.st_dev == m->dev && st.st_ino == m->ino) {
+        snprintf(m->name, sizeof m->name, "%s", info->dlpi_name);
+        m->found = 1;
+        return 1;
+    }
+    return 0;
+}
 
 static void library_release(am_library *lib)
 {
@@ -163,6 +212,8 @@ static void library_release(am_library *lib)
             }
     }
     dlclose(lib->dl);
+    if (lib->fd >= 0)
+        release_fd(lib->fd);
     free(lib->path);
     free(lib);
 }
@@ -172,21 +223,17 @@ static void library_release(am_library *lib)
  * than its owner, or owned by someone but root or this user. A sticky
  * folder (like /tmp) lets others add only files of their own, which the
  * owner check refuses, so it passes. what is "the plugin file" or "its
- * folder DIR". */
-static am_status check_owner_only(const char *file, const char *path, const char *what,
-                                  am_error *err)
+ * folder DIR"; path is the name the chmod advice gives. */
+static am_status check_mode(const char *file, const struct stat *st, const char *path,
+                            const char *what, am_error *err)
 {
-    struct stat st;
-    if (stat(path, &st) != 0)
-        return loader_fail(err, AM_ERR_PLUGIN, file, "refused: cannot check %s: %s", what,
-                           strerror(errno));
-    if (st.st_uid != 0 && st.st_uid != geteuid())
+    if (st->st_uid != 0 && st->st_uid != geteuid())
         return loader_fail(err, AM_ERR_PLUGIN, file,
                            "refused: %s is owned by uid %u, neither root nor you (uid %u); a "
                            "plugin runs as you, so only you or root may own it and its folders",
-                           what, (unsigned)st.st_uid, (unsigned)geteuid());
-    mode_t w = st.st_mode & (S_IWGRP | S_IWOTH);
-    if (w && !(S_ISDIR(st.st_mode) && (st.st_mode & S_ISVTX)))
+                           what, (unsigned)st->st_uid, (unsigned)geteuid());
+    mode_t w = st->st_mode & (S_IWGRP | S_IWOTH);
+    if (w && !(S_ISDIR(st->st_mode) && (st->st_mode & S_ISVTX)))
         return loader_fail(err, AM_ERR_PLUGIN, file,
                            "refused: %s is writable by %s (mode %04o), and whoever can change "
                            "it chooses the code amplan runs; make it writable by its owner "
@@ -195,15 +242,27 @@ static am_status check_owner_only(const char *file, const char *path, const char
                            w == (S_IWGRP | S_IWOTH) ? "its group and others"
                            : w == S_IWGRP           ? "its group"
                                                     : "others",
-                           (unsigned)(st.st_mode & 07777), path);
+                           (unsigned)(st->st_mode & 07777), path);
     return AM_OK;
 }
 
-/* Check path and the folders from its own up to root (a search-path folder),
- * or only its own folder when root is NULL (a path from the command line). */
-static am_status check_permissions(const char *path, const char *root, am_error *err)
+static am_status check_owner_only(const char *file, const char *path, const char *what,
+                                  am_error *err)
 {
-    am_status st = check_owner_only(path, path, "the plugin file", err);
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return loader_fail(err, AM_ERR_PLUGIN, file, "refused: cannot check %s: %s", what,
+                           strerror(errno));
+    return check_mode(file, &st, path, what, err);
+}
+
+/* Check the folders of path from its own up to root (a search-path folder),
+ * or only its own folder when root is NULL (a path from the command line),
+ * or every folder up to "/" when all is set (the real path of the file). */
+static am_status check_folders(const char *file, const char *path, const char *root, int all,
+                               am_error *err)
+{
+    am_status st = AM_OK;
     char dir[4096];
     snprintf(dir, sizeof dir, "%s", path);
     size_t stop = root ? strlen(root) : 0;
@@ -218,11 +277,82 @@ static am_status check_permissions(const char *path, const char *root, am_error 
         }
         char what[4200];
         snprintf(what, sizeof what, "its folder %s", dir);
-        st = check_owner_only(path, dir, what, err);
-        if (!root || strlen(dir) <= stop || !slash || slash == dir)
+        st = check_owner_only(file, dir, what, err);
+        if ((!all && (!root || strlen(dir) <= stop)) || !slash || slash == dir)
             break;
     }
     return st;
+}
+
+/* Every symbolic link on the path as written must be root's or this user's:
+ * in a sticky folder others may plant links of their own, pointing anywhere. */
+static am_status check_links(const char *path, am_error *err)
+{
+    char prefix[4096];
+    size_t n = strlen(path);
+    if (n >= sizeof prefix)
+        return loader_fail(err, AM_ERR_PLUGIN, path, "refused: the path is too long");
+    for (size_t i = 1; i <= n; i++) {
+        if (i < n && path[i] != '/')
+            continue;
+        memcpy(prefix, path, i);
+        prefix[i] = '\0';
+        struct stat st;
+        if (lstat(prefix, &st) != 0 || !S_ISLNK(st.st_mode))
+            continue; /* a missing part: open() below says so */
+        if (st.st_uid != 0 && st.st_uid != geteuid())
+            return loader_fail(err, AM_ERR_PLUGIN, path,
+                               "refused: the symbolic link %s is owned by uid %u, neither root "
+                               "nor you (uid %u); whoever owns a link chooses where it leads",
+                               prefix, (unsigned)st.st_uid, (unsigned)geteuid());
+    }
+    return AM_OK;
+}
+
+/* Open path once and check what was opened, not a name that can change
+ * between the check and the load: the links on the way, the open file
+ * (regular, owner, mode) and every folder of its real path. On success *fd
+ * is the caller's to close; dlopen of /proc/self/fd/N loads that same file. */
+static am_status open_checked(const am_loader *l, const char *path, const char *root, int *fd,
+                              am_error *err)
+{
+    am_status st = check_links(path, err);
+    if (st == AM_OK)
+        st = check_owner_only(path, path, "the plugin file", err);
+    if (st == AM_OK)
+        st = check_folders(path, path, root, 0, err);
+    if (st != AM_OK)
+        return st;
+    /* O_NONBLOCK: a FIFO planted under the name does not hang the open. */
+    int f = open(path, O_RDONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+    if (f < 0)
+        return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", strerror(errno));
+    struct stat fst;
+    char real[4096];
+    char proc[64];
+    snprintf(proc, sizeof proc, "/proc/self/fd/%d", f);
+    ssize_t rn = -1;
+    if (fstat(f, &fst) != 0)
+        st = loader_fail(err, AM_ERR_PLUGIN, path, "refused: cannot check the plugin file: %s",
+                         strerror(errno));
+    else if (!S_ISREG(fst.st_mode))
+        st = loader_fail(err, AM_ERR_PLUGIN, path, "refused: the plugin file is not a regular file");
+    else if ((st = check_mode(path, &fst, path, "the plugin file", err)) == AM_OK &&
+             ((rn = readlink(proc, real, sizeof real - 1)) <= 0 || (size_t)rn >= sizeof real - 1))
+        st = loader_fail(err, AM_ERR_PLUGIN, path,
+                         "refused: cannot find the real path of the plugin file (%s)", proc);
+    if (st == AM_OK) {
+        real[rn] = '\0';
+        st = check_folders(path, real, NULL, 1, err);
+    }
+    if (st == AM_OK && l->before_load)
+        l->before_load(l->before_load_ctx, path);
+    if (st != AM_OK) {
+        close(f);
+        return st;
+    }
+    *fd = f;
+    return AM_OK;
 }
 
 static am_status library_open(am_loader *l, const char *path, const char *root, am_library **out,
@@ -235,22 +365,45 @@ static am_status library_open(am_loader *l, const char *path, const char *root, 
             return AM_OK;
         }
     /* Before dlopen: opening a file runs its constructors. */
-    am_status st = check_permissions(path, root, err);
+    int fd = -1;
+    am_status st = open_checked(l, path, root, &fd, err);
     if (st != AM_OK)
         return st;
-    void *dl = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!dl)
-        return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
+    /* The same file already loaded (by another loader, or kept by the
+     * runtime): take it by the name it has, which adds no new name. */
+    struct stat fst;
+    loaded_match m = {0, 0, "", 0};
+    if (fstat(fd, &fst) == 0) {
+        m.dev = fst.st_dev;
+        m.ino = fst.st_ino;
+        dl_iterate_phdr(match_loaded, &m);
+    }
+    void *dl = m.found ? dlopen(m.name, RTLD_NOW | RTLD_LOCAL | RTLD_NOLOAD) : NULL;
+    if (dl) {
+        release_fd(fd);
+        fd = -1;
+    } else {
+        char proc[64];
+        snprintf(proc, sizeof proc, "/proc/self/fd/%d", fd);
+        dl = dlopen(proc, RTLD_NOW | RTLD_LOCAL);
+        if (!dl) {
+            close(fd);
+            return loader_fail(err, AM_ERR_PLUGIN, path, "cannot load: %s", dlerror());
+        }
+    }
     am_library *lib = calloc(1, sizeof *lib);
     char *copy = strdup(path);
     if (!lib || !copy) {
         free(lib);
         free(copy);
         dlclose(dl);
+        if (fd >= 0)
+            release_fd(fd);
         return loader_fail(err, AM_ERR_NOMEM, path, "out of memory");
     }
     lib->loader = l;
     lib->dl = dl;
+    lib->fd = fd;
     lib->path = copy;
     lib->refs = 1;
     lib->next = l->libs;
@@ -738,6 +891,15 @@ void am_loader_scan(am_loader *l, am_loader_visit_fn fn, void *ctx)
 
 /* ---- parameters -------------------------------------------------------------------- */
 
+const char *am_param_number(const am_param_spec *s, double v, char *buf, size_t size)
+{
+    if (s->type != AM_PARAM_REAL && is_integral(v) && fabs(v) < 1e18)
+        snprintf(buf, size, "%.0f", v);
+    else
+        snprintf(buf, size, "%g", v);
+    return buf;
+}
+
 static const char *type_name(am_param_type t)
 {
     switch (t) {
@@ -788,22 +950,24 @@ am_status am_plugin_set_param(am_plugin *p, const char *name, const char *text,
         else if (!strcmp(text, "false") || !strcmp(text, "no") || !strcmp(text, "0"))
             v = 0, ok = 1;
     } else {
-        char *end;
+        char *end = NULL;
         errno = 0;
-        v = strtod(text, &end);
-        ok = *text && *end == '\0' && errno == 0 && isfinite(v) &&
+        v = am_is_decimal(text) ? strtod(text, &end) : NAN;
+        ok = isfinite(v) && end && *end == '\0' && errno == 0 &&
              (s->type == AM_PARAM_REAL || is_integral(v));
     }
+    char lo[32], hi[32];
+    am_param_number(s, s->min, lo, sizeof lo);
+    am_param_number(s, s->max, hi, sizeof hi);
     if (!ok)
         return loader_fail(err, AM_ERR_INPUT, NULL,
-                           "%s: parameter '%s' of %s '%s' must be %s in [%g, %g]%s%s, got '%s'",
+                           "%s: parameter '%s' of %s '%s' must be %s in [%s, %s]%s%s, got '%s'",
                            where, s->name, am_kind_name(h->kind), h->name, type_name(s->type),
-                           s->min, s->max, sp, unit, text);
+                           lo, hi, sp, unit, text);
     if (!(v >= s->min && v <= s->max))
         return loader_fail(err, AM_ERR_INPUT, NULL,
-                           "%s: parameter '%s' of %s '%s' must be in [%g, %g]%s%s, got %s", where,
-                           s->name, am_kind_name(h->kind), h->name, s->min, s->max, sp, unit,
-                           text);
+                           "%s: parameter '%s' of %s '%s' must be in [%s, %s]%s%s, got %s", where,
+                           s->name, am_kind_name(h->kind), h->name, lo, hi, sp, unit, text);
     p->values[i].num = v;
     return AM_OK;
 }

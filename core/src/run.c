@@ -14,6 +14,7 @@
 #include "checkpoint.h"
 #include "loader.h"
 #include "macros.h"
+#include "output_check.h"
 #include "plan_file.h"
 #include "report.h"
 #include "search.h"
@@ -194,6 +195,12 @@ static am_status report(const am_options *o, am_session *ses, am_search *s, cons
     am_status st = am_report_write(o->report, &in, err);
     if (st == AM_OK)
         fprintf(f, "report: %s/index.html\n", o->report);
+    else if (st == AM_ERR_IO) { /* say what did succeed */
+        char why[AM_ERROR_MSG_MAX];
+        snprintf(why, sizeof why, "%s", err->msg);
+        am_fail(err, st, "%s; the plan file %s was written, and %s keeps its earlier report",
+                why, path, o->report);
+    }
     return st;
 }
 
@@ -219,6 +226,11 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     cfg.stop = stop;
     cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
 
+    char out_buf[1024]; /* every output checked before the search, not after */
+    am_status cst = am_outputs_check(
+        ses, o, o->out ? o->out : default_out(ses, ".plan.yaml", out_buf, sizeof out_buf), err);
+    if (cst != AM_OK)
+        return cst;
     if (o->compare) {
         am_status st = am_report_check_compare(ses, o->compare, err);
         if (st != AM_OK)
@@ -415,8 +427,12 @@ out:
     am_macro_lib_free(&lib);
     am_fitness_log_free(&log);
     close_broadcast(bc);
-    if (cfg.progress_csv && fclose(cfg.progress_csv) != 0 && st == AM_OK)
-        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV", o->progress_csv);
+    /* A row lost part way (a full disk) is an error even if the last flush
+     * worked, and even for a run without a plan. */
+    if (cfg.progress_csv && (ferror(cfg.progress_csv) | (fclose(cfg.progress_csv) != 0)) &&
+        (st == AM_OK || st == AM_NO_PLAN))
+        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV in full: rows were lost",
+                     o->progress_csv);
     return st;
 }
 
@@ -521,8 +537,14 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     if (o->dynamic && !ses->robot_def->dynamic_replay)
         return am_fail(err, AM_ERR_INPUT, "--dynamic: robot '%s' offers no dynamic replay",
                        ses->robot_def->header.name);
+    char out_buf[1024];
+    am_status st = am_outputs_check(
+        ses, o, o->out ? o->out : default_out(ses, ".replay.plan.yaml", out_buf, sizeof out_buf),
+        err);
+    if (st != AM_OK)
+        return st;
     am_plan_in in;
-    am_status st = am_plan_read(o->replay, ses, &in, err);
+    st = am_plan_read(o->replay, ses, &in, err);
     if (st != AM_OK)
         return st;
     am_search_config cfg = {0};

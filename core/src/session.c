@@ -3,9 +3,11 @@
 #include "paths.h"
 
 #include <stdarg.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "tree.h"
@@ -20,6 +22,7 @@ void am_host_log(void *vctx, am_log_level level, const char *fmt, ...)
     va_start(ap, fmt);
     vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    am_escape_controls(line, sizeof line);
     fprintf(stderr, "amplan: %s: %s%s\n", ctx->plugin, level == AM_LOG_WARN ? "warning: " : "",
             line);
 }
@@ -32,20 +35,27 @@ int am_find_task_file(const char *name, char *buf, size_t size)
         if (i > 0 && name[0] == '/')
             break;
         snprintf(buf, size, i == 2 ? "%s/tasks/%s" : "%s%s", dirs[i], name);
-        if (access(buf, R_OK) == 0)
+        /* Only a name with nothing there falls through: a file that is
+         * there but cannot be read (its mode, a link loop) is the answer,
+         * and reading it then says why. */
+        struct stat st;
+        if (lstat(buf, &st) == 0 || (errno != ENOENT && errno != ENOTDIR))
             return 1;
     }
     return 0;
 }
 
-/* Set every key of section (but `name`) as a parameter of p, at its node. */
+/* Set every key of section (but `name`, and the planner's `seed`, which the
+ * task reader takes) as a parameter of p, at its node: a stray key is an
+ * unknown parameter, never ignored. */
 static am_status params_from_task(am_plugin *p, const am_node *section, am_error *err)
 {
     const am_tree *t = am_tree_reader();
+    int planner = p->header->kind == AM_KIND_PLANNER;
     for (size_t i = 0; i < t->length(section); i++) {
         const am_node *k = t->key(section, i), *v = t->item(section, i);
         const char *key = t->text(k);
-        if (!key || strcmp(key, "name") == 0 || strcmp(key, "seed") == 0)
+        if (!key || strcmp(key, "name") == 0 || (planner && strcmp(key, "seed") == 0))
             continue;
         if (t->type(v) != AM_NODE_SCALAR)
             return t->fail(v, err, "parameter '%s' must be a scalar", key);
@@ -281,6 +291,16 @@ am_status am_session_open(am_session *s, const am_options *o, am_error *err)
         st = am_loader_find(s->loader, AM_KIND_SIM, s->robot_def->sim, &s->sim_plugin, err);
         if (st != AM_OK)
             return st;
+        /* The robot chooses its simulation; a `sim: {name: ...}` naming
+         * another is a mistake, not a choice to ignore. */
+        const am_tree *t = am_tree_reader();
+        const am_node *name = s->task->sim_node ? t->get(s->task->sim_node, "name") : NULL;
+        if (name && (!t->text(name) || strcmp(t->text(name), s->robot_def->sim) != 0))
+            return t->fail(name, err,
+                           "robot '%s' runs on sim '%s'; 'sim.name' names '%s' (leave it out "
+                           "or write '%s')",
+                           s->robot_def->header.name, s->robot_def->sim,
+                           t->text(name) ? t->text(name) : "", s->robot_def->sim);
         if ((st = params_from_task(s->sim_plugin, s->task->sim_node, err)) != AM_OK ||
             (st = params_from_cli(s->sim_plugin, o, err)) != AM_OK)
             return st;

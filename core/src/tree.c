@@ -7,6 +7,7 @@
 #include "tree.h"
 #include "paths.h"
 
+#include <glib.h>
 #include <yaml.h>
 
 #include <assert.h>
@@ -17,6 +18,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "io_limits.h"
 
 struct am_node {
     am_node_type type;
@@ -35,6 +38,7 @@ struct am_doc {
     am_units units;
     am_node **all; /* every node, so freeing needs no recursion */
     size_t n_all, cap_all;
+    char sha256[65]; /* of the bytes parsed */
 };
 
 /* ---- errors ---------------------------------------------------------------- */
@@ -87,7 +91,47 @@ const char *am_error_format(const am_error *err, char *buf, size_t size)
         snprintf(buf, size, "%s: %s", err->file, err->msg);
     else
         snprintf(buf, size, "%s", err->msg);
+    am_escape_controls(buf, size);
     return buf;
+}
+
+void am_escape_controls(char *s, size_t size)
+{
+    size_t n = strlen(s), extra = 0;
+    for (size_t i = 0; i < n; i++)
+        if ((unsigned char)s[i] < 0x20 || s[i] == 0x7f)
+            extra += 3;
+    if (!extra)
+        return;
+    char *copy = strdup(s);
+    if (!copy) { /* no memory for the escapes: at least no raw control character */
+        for (size_t i = 0; i < n; i++)
+            if ((unsigned char)s[i] < 0x20 || s[i] == 0x7f)
+                s[i] = '?';
+        return;
+    }
+    size_t o = 0;
+    for (size_t i = 0; i < n && o + 1 < size; i++) {
+        unsigned char c = (unsigned char)copy[i];
+        char esc[8];
+        if (c == '\n')
+            snprintf(esc, sizeof esc, "\\n");
+        else if (c == '\t')
+            snprintf(esc, sizeof esc, "\\t");
+        else if (c == '\r')
+            snprintf(esc, sizeof esc, "\\r");
+        else if (c < 0x20 || c == 0x7f)
+            snprintf(esc, sizeof esc, "\\x%02x", c);
+        else
+            esc[0] = (char)c, esc[1] = '\0';
+        size_t k = strlen(esc);
+        if (o + k + 1 > size)
+            break; /* cut, never half an escape */
+        memcpy(s + o, esc, k);
+        o += k;
+    }
+    s[o] = '\0';
+    free(copy);
 }
 
 static am_status nomem(am_error *err) { return am_fail(err, AM_ERR_NOMEM, "out of memory"); }
@@ -221,6 +265,12 @@ static am_status on_event(builder *b, const yaml_event_t *ev)
         if ((st = refuse_anchor(b, ev, ev->data.scalar.anchor)) != AM_OK)
             return st;
         n = new_node(b, plain_null(ev) ? AM_NODE_NULL : AM_NODE_SCALAR, ev->start_mark);
+        /* A NUL would cut the text short unseen ("libra\0/evil" read as
+         * "libra"): no amplan value holds one. */
+        if (memchr(ev->data.scalar.value, 0, ev->data.scalar.length))
+            return fail_at(b->err, AM_ERR_INPUT, b->doc->file, mark_int(ev->start_mark.line),
+                           mark_int(ev->start_mark.column),
+                           "a NUL character (\\0) is not allowed in a value");
         if (!n || !(n->text = malloc(ev->data.scalar.length + 1)))
             return nomem(b->err);
         memcpy(n->text, ev->data.scalar.value, ev->data.scalar.length);
@@ -233,6 +283,11 @@ static am_status on_event(builder *b, const yaml_event_t *ev)
                                       : ev->data.mapping_start.anchor);
         if (st != AM_OK)
             return st;
+        if (b->depth >= AM_YAML_MAX_DEPTH)
+            return fail_at(b->err, AM_ERR_INPUT, b->doc->file, mark_int(ev->start_mark.line),
+                           mark_int(ev->start_mark.column),
+                           "nested deeper than %d sequences and mappings, the most amplan reads",
+                           AM_YAML_MAX_DEPTH);
         n = new_node(b, seq ? AM_NODE_SEQ : AM_NODE_MAP, ev->start_mark);
         if (!n)
             return nomem(b->err);
@@ -281,6 +336,16 @@ am_status am_doc_parse(const char *name, const char *text, size_t len, am_doc **
         return nomem(err);
     }
     am_units_default(&doc->units);
+    /* What was parsed, not what a second read of the path would give (a
+     * pipe gives nothing the second time). */
+    gchar *sum = g_compute_checksum_for_data(G_CHECKSUM_SHA256,
+                                             (const guchar *)(text ? text : ""), len);
+    if (!sum) {
+        am_doc_free(doc);
+        return nomem(err);
+    }
+    snprintf(doc->sha256, sizeof doc->sha256, "%s", sum);
+    g_free(sum);
 
     yaml_parser_t p;
     if (!yaml_parser_initialize(&p)) {
@@ -318,31 +383,12 @@ am_status am_doc_load(const char *path, am_doc **out, am_error *err)
 {
     assert(path && out);
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return fail_at(err, AM_ERR_IO, path, 0, 0, "cannot open: %s", strerror(errno));
-    char *buf = NULL;
-    size_t len = 0, cap = 0;
-    for (;;) {
-        char *more = grow(buf, &cap, len + 4096, 1);
-        if (!more) {
-            free(buf);
-            fclose(f);
-            return nomem(err);
-        }
-        buf = more;
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    int e = errno;
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return fail_at(err, AM_ERR_IO, path, 0, 0, "cannot read: %s", strerror(e));
-    }
+    char *buf, why[200];
+    size_t len;
+    int rc = am_read_input(path, &buf, &len, why, sizeof why);
+    if (rc)
+        return fail_at(err, AM_ERR_IO, path, 0, 0, "%s: %s", rc == 1 ? "cannot open" : "cannot read",
+                       why);
     am_status st = am_doc_parse(path, buf, len, out, err);
     free(buf);
     return st;
@@ -365,6 +411,8 @@ void am_doc_free(am_doc *doc)
 }
 
 const am_node *am_doc_root(const am_doc *doc) { return doc ? doc->root : NULL; }
+
+const char *am_doc_sha256(const am_doc *doc) { return doc->sha256; }
 
 void am_doc_set_units(am_doc *doc, const am_units *u)
 {
@@ -486,6 +534,30 @@ static const char *describe(const am_node *n)
     return "a scalar";
 }
 
+int am_is_decimal(const char *s)
+{
+    size_t i = 0, digits = 0;
+    if (s[i] == '+' || s[i] == '-')
+        i++;
+    for (; isdigit((unsigned char)s[i]); i++)
+        digits++;
+    if (s[i] == '.')
+        for (i++; isdigit((unsigned char)s[i]); i++)
+            digits++;
+    if (!digits)
+        return 0;
+    if (s[i] == 'e' || s[i] == 'E') {
+        i++;
+        if (s[i] == '+' || s[i] == '-')
+            i++;
+        if (!isdigit((unsigned char)s[i]))
+            return 0;
+        while (isdigit((unsigned char)s[i]))
+            i++;
+    }
+    return s[i] == '\0';
+}
+
 static am_status r_number(const am_node *n, am_quantity q, double *out, am_error *err)
 {
     assert(out && (unsigned)q <= AM_Q_TIME);
@@ -494,7 +566,7 @@ static am_status r_number(const am_node *n, am_quantity q, double *out, am_error
     const char *s = n->text;
     char *end = NULL;
     double v = 0.0;
-    if (*s && !isspace((unsigned char)*s))
+    if (am_is_decimal(s)) /* not strtod's hexadecimal, inf or nan */
         v = strtod(s, &end);
     if (!end || end == s || *end || !isfinite(v))
         return r_fail(n, err, "expected a number, got '%s'", s);

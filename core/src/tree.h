@@ -45,6 +45,8 @@ am_status am_doc_parse(const char *name, const char *text, size_t len, am_doc **
 void am_doc_free(am_doc *doc); /* NULL is a no-op */
 
 const am_node *am_doc_root(const am_doc *doc);
+/* The SHA-256 (64 hex digits) of the bytes the document was parsed from. */
+const char *am_doc_sha256(const am_doc *doc);
 /* The units am_tree's number() converts with; set by the task loader. */
 void am_doc_set_units(am_doc *doc, const am_units *u);
 
@@ -54,8 +56,16 @@ const am_tree *am_tree_reader(void);
 /* Fill err with a position-less message and return AM_ERR_INPUT (or code). */
 am_status am_fail(am_error *err, am_status code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
-/* Render err as "file:line:col: message" into buf. */
+/* Render err as "file:line:col: message" into buf, with control characters
+ * escaped (am_escape_controls): a message is one line, whatever it quotes. */
 const char *am_error_format(const am_error *err, char *buf, size_t size);
+/* Rewrite control characters and DEL in s (a buffer of size bytes) as \n,
+ * \t, \r or \xNN, so text from a file cannot forge lines or send terminal
+ * escapes; cut to fit, never inside an escape. */
+void am_escape_controls(char *s, size_t size);
+/* Whether s is a whole decimal number as the README promises ("-1.5",
+ * "+.5", "2e-3"): no hexadecimal ("0x20", "-0x1.4p3"), inf, nan or spaces. */
+int am_is_decimal(const char *s);
 
 /* The closest of the NULL-terminated candidates to word (Levenshtein distance
  * at most max(2, len/3)), or NULL. */

@@ -15,6 +15,7 @@
  * which no three-digit id can be. */
 #define LIBRA_MAX_PEGS 999
 #define LIBRA_PEG_ID_SHORT 90
+#define LIBRA_MAX_COORD_M 1000.0 /* |x|, |y| of every point a task gives, in m */
 #define LIBRA_MAX_STAGES 32
 
 typedef struct libra_peg {
