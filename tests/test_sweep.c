@@ -204,7 +204,10 @@ static void test_sweep_resume_after_sigint(void **state)
     int done = count_records(dir);
     print_message("sweep stopped with %d of 7 runs complete (exit %d)\n", done, status);
     if (status == 130) {
-        assert_true(done >= 1 && done < 7);
+        /* Usually part way; on a loaded machine the last run can end between
+         * the first record and the signal, and the sweep still stops before
+         * its tables. */
+        assert_true(done >= 1 && done <= 7);
         struct stat st;
         char path[512];
         snprintf(path, sizeof path, "%s/summary.txt", dir);
