@@ -495,7 +495,7 @@ static void memq_run(double rate, got *g)
     am_trace t = {0};
     uint32_t mods[2] = {am_search_slot_module(s, 0), am_search_slot_module(s, 1)};
     assert_int_equal(am_search_trace(s, mods, NULL, 2, &t, &err), AM_OK);
-    am_broadcast_end(b, &t);
+    am_broadcast_end(b, &t, 0);
     while (lcm_handle_timeout(l, 0) > 0)
         ;
     assert_null(am_broadcast_failure(b));

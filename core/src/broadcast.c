@@ -348,7 +348,7 @@ void am_broadcast_start(am_broadcast *b, uint64_t seed, unsigned jobs, size_t n_
     broadcast_check(b, amplan_summary_t_publish(b->lcm, b->ch_summary, &m), b->ch_summary);
 }
 
-void am_broadcast_end(am_broadcast *b, const am_trace *t)
+void am_broadcast_end(am_broadcast *b, const am_trace *t, size_t raw_length)
 {
     if (!b || !b->lcm || !b->ses)
         return;
@@ -366,6 +366,7 @@ void am_broadcast_end(am_broadcast *b, const am_trace *t)
     m.reached = (int8_t)t->reached;
     m.length = (int32_t)(t->failed ? t->n - 1 : t->n);
     m.failed_step = t->failed ? (int32_t)t->n : 0;
+    m.raw_length = raw_length ? (int32_t)raw_length : m.length;
     m.stages_reached = (int32_t)t->terms.stage;
     m.stages = (int32_t)t->terms.n_stages;
     m.fitness = t->fitness;

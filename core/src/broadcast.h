@@ -37,7 +37,7 @@ void am_broadcast_start(am_broadcast *b, uint64_t seed, unsigned jobs, size_t n_
 
 /* The progress report held back by the rate limit, if any, then summary_t
  * "end" with the result t and the search's figures. */
-void am_broadcast_end(am_broadcast *b, const am_trace *t);
+void am_broadcast_end(am_broadcast *b, const am_trace *t, size_t raw_length);
 
 /* --replay: state_t for the start and each feasible step of t, in order,
  * at most rate_hz per second (sleeps between them; 0: no pause). */

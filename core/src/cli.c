@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "simplify.h"
 #include "tree.h"
 
 enum {
@@ -33,7 +34,12 @@ enum {
     OPT_CHECKPOINT,
     OPT_CHECKPOINT_EVERY,
     OPT_RESUME,
-    OPT_COMPARE
+    OPT_COMPARE,
+    OPT_NO_SIMPLIFY,
+    OPT_SIMPLIFY,
+    OPT_SIMPLIFY_WINDOW,
+    OPT_SIMPLIFY_BUDGET,
+    OPT_NO_CANONICAL
 };
 
 static const struct option long_options[] = {
@@ -64,6 +70,11 @@ static const struct option long_options[] = {
     {"checkpoint-every", required_argument, NULL, OPT_CHECKPOINT_EVERY},
     {"resume", required_argument, NULL, OPT_RESUME},
     {"compare", required_argument, NULL, OPT_COMPARE},
+    {"no-simplify", no_argument, NULL, OPT_NO_SIMPLIFY},
+    {"simplify", no_argument, NULL, OPT_SIMPLIFY},
+    {"simplify-window", required_argument, NULL, OPT_SIMPLIFY_WINDOW},
+    {"simplify-budget", required_argument, NULL, OPT_SIMPLIFY_BUDGET},
+    {"no-canonical-grabs", no_argument, NULL, OPT_NO_CANONICAL},
     {NULL, 0, NULL, 0},
 };
 
@@ -105,6 +116,15 @@ void am_cli_help(FILE *f)
           "                        macro-module library FILE (created if missing)\n"
           "      --modules FILE    add the macro modules of library FILE to the\n"
           "                        inventory (repeatable)\n"
+          "      --no-simplify     print and write the search's plan as it is (default:\n"
+          "                        the plan simplifier takes out loops and detours)\n"
+          "      --simplify        with --replay: simplify the replayed plan first\n"
+          "      --simplify-window N  deepest shortcut the simplifier searches, in\n"
+          "                        modules (default: 8)\n"
+          "      --simplify-budget N  robot steps the simplifier's shortcut search may\n"
+          "                        spend (default: 60000; 0: no limit)\n"
+          "      --no-canonical-grabs  keep named grabs (NXX) where a relative one\n"
+          "                        (N91..N93) takes the same peg (default: rewrite)\n"
           "      --param P.N=V     set parameter N of plugin P (repeatable;\n"
           "                        default: the task's value, else the plugin's)\n"
           "      --lcm-url URL     LCM provider (default: LCM's default, $LCM_DEFAULT_URL)\n"
@@ -147,6 +167,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     o->seed = -1;
     o->lcm_rate = 10.0;
     o->checkpoint_every = 10;
+    o->simplify_window = AM_SIMPLIFY_WINDOW;
+    o->simplify_budget = AM_SIMPLIFY_BUDGET;
     int every_given = 0;
     optind = 1;
     opterr = 0;
@@ -221,6 +243,17 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             every_given = 1;
             break;
         case OPT_RESUME: o->resume = optarg; break;
+        case OPT_NO_SIMPLIFY: o->no_simplify = 1; break;
+        case OPT_SIMPLIFY: o->simplify = 1; break;
+        case OPT_NO_CANONICAL: o->no_canonical = 1; break;
+        case OPT_SIMPLIFY_WINDOW:
+            st = parse_long("--simplify-window", optarg, 1, 64, &v, err);
+            o->simplify_window = v;
+            break;
+        case OPT_SIMPLIFY_BUDGET:
+            st = parse_long("--simplify-budget", optarg, 0, 1000000000000L, &v, err);
+            o->simplify_budget = v;
+            break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
                 return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
@@ -247,6 +280,10 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "--checkpoint and --resume go with a search, not --replay");
     if (o->compare && !o->report)
         return am_fail(err, AM_ERR_INPUT, "--compare PLAN draws into a report: it needs --report DIR");
+    if (o->simplify && !o->replay)
+        return am_fail(err, AM_ERR_INPUT, "--simplify goes with --replay PLAN (a search simplifies by default)");
+    if (o->simplify && o->no_simplify)
+        return am_fail(err, AM_ERR_INPUT, "--simplify and --no-simplify contradict each other");
     if (o->learn && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;

@@ -34,6 +34,11 @@ typedef struct am_options {
     const char *checkpoint;  /* --checkpoint FILE */
     long checkpoint_every;   /* --checkpoint-every K generations; default 10 */
     const char *resume;      /* --resume FILE */
+    int no_simplify;         /* --no-simplify */
+    int simplify;            /* --simplify (with --replay) */
+    long simplify_window;    /* --simplify-window N modules */
+    long simplify_budget;    /* --simplify-budget N robot steps; 0: no limit */
+    int no_canonical;        /* --no-canonical-grabs */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

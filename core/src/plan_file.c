@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "atomic_file.h"
+#include "simplify.h"
 #include "tree.h"
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
@@ -102,6 +103,27 @@ static void state(FILE *f, const am_state_desc *d)
     fputc('\n', f);
 }
 
+/* simplify: what the simplifier made of the search's plan (tasks/README.md). */
+static void write_simplify(FILE *f, const am_simplify_result *r)
+{
+    if (!r->done) {
+        fprintf(f, "simplify: {done: false, why: ");
+        am_yaml_quote(f, r->why);
+        fprintf(f, "}\n");
+        return;
+    }
+    fprintf(f, "simplify: {from: %zu, to: %zu, loops: %zu, loop_modules: %zu, shortcuts: %zu, "
+               "shortcut_modules: %zu, canonical_grabs: %zu, refused: %zu, budget_spent: %s, "
+               "robot_steps: %llu, peak_torque_from: ",
+            r->from, r->to, r->loops, r->loop_modules, r->shortcuts, r->shortcut_modules,
+            r->canonical, r->refused, r->budget_spent ? "true" : "false",
+            (unsigned long long)r->steps);
+    num(f, r->peak_from);
+    fprintf(f, ", power_from: ");
+    num(f, r->power_from);
+    fprintf(f, "}\n");
+}
+
 static void write_body(FILE *f, const am_session *ses, const am_search *s,
                        const am_plan_meta *m, const am_trace *t)
 {
@@ -169,6 +191,8 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
         am_yaml_quote(f, m->outcome);
         fputc('\n', f);
     }
+    if (m->simplify)
+        write_simplify(f, m->simplify);
     fprintf(f, "terms: {d_body: ");
     num(f, t->terms.d_body);
     fprintf(f, ", d_limbs: ");
@@ -229,6 +253,10 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
     }
     fprintf(f, ", robot_steps: %llu, cached_steps: %llu", (unsigned long long)m->steps,
             (unsigned long long)m->cached_steps);
+    if (m->simplify && m->simplify->done) {
+        fprintf(f, ", simplify_s: ");
+        num(f, m->simplify->seconds);
+    }
     if (m->peak_rss_kib > 0)
         fprintf(f, ", peak_rss_kib: %ld", m->peak_rss_kib);
     fprintf(f, "}\n");

@@ -22,6 +22,7 @@ typedef struct am_plan_meta {
     uint64_t evaluations, generations;
     uint64_t goal_generation, goal_evaluations; /* when the goal was first reached; 0: never */
     const char *outcome;   /* the planner's one line, or NULL */
+    const struct am_simplify_result *simplify; /* what the simplifier did, or NULL */
     /* run: */
     double wall_s;
     double goal_wall_s;    /* wall_s when the goal was first reached; 0: never */

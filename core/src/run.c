@@ -17,6 +17,7 @@
 #include "plan_file.h"
 #include "report.h"
 #include "search.h"
+#include "simplify.h"
 #include "tree.h"
 
 #define AM_PLAN_CAP 4096
@@ -197,6 +198,28 @@ static am_status report(const am_options *o, am_session *ses, am_search *s, cons
     return st;
 }
 
+/* The simplifier with the command line's settings; prints its one line. */
+static am_status simplify(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
+                          am_simplify_result *r, FILE *f, am_error *err)
+{
+    am_simplify_config c;
+    am_simplify_defaults(&c);
+    c.window = (size_t)o->simplify_window;
+    c.budget = (uint64_t)o->simplify_budget;
+    c.canonical = !o->no_canonical;
+    am_status st = am_simplify(s, &c, plan, len, AM_PLAN_CAP, r, err);
+    if (st == AM_OK && r->done)
+        fprintf(f, "simplified: %zu -> %zu modules (%zu loop%s, %zu shortcut%s, %zu canonical "
+                   "grab%s; %llu robot steps, %.2f s%s)\n",
+                r->from, r->to, r->loops, r->loops == 1 ? "" : "s", r->shortcuts,
+                r->shortcuts == 1 ? "" : "s", r->canonical, r->canonical == 1 ? "" : "s",
+                (unsigned long long)r->steps, r->seconds,
+                r->budget_spent ? "; budget spent" : "");
+    else if (st == AM_OK)
+        fprintf(f, "not simplified: %s\n", r->why);
+    return st;
+}
+
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
@@ -303,6 +326,9 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     }
     if (len > AM_PLAN_CAP)
         len = AM_PLAN_CAP;
+    am_simplify_result simp = {0};
+    if (!o->no_simplify && pst == AM_OK && (st = simplify(o, s, plan, &len, &simp, f, err)) != AM_OK)
+        goto out;
     size_t n = 0;
     if ((st = expand(s, plan, len, &mods, &slot_of, &n, err)) != AM_OK ||
         (st = am_search_trace(s, mods, slot_of, n, &t, err)) != AM_OK)
@@ -316,7 +342,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
 
     print_trace(ses, s, &t, f);
     print_summary(ses, &t, f);
-    am_broadcast_end(bc, &t);
+    am_broadcast_end(bc, &t, simp.done ? simp.from : 0);
     double wall = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
     fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
@@ -353,6 +379,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     meta.goal_generation = am_search_goal_generation(s);
     meta.goal_evaluations = am_search_goal_evaluations(s);
     meta.outcome = perr.msg[0] ? perr.msg : NULL;
+    meta.simplify = simp.done || simp.why[0] ? &simp : NULL;
     meta.wall_s = wall;
     meta.goal_wall_s = am_search_goal_elapsed(s);
     struct rusage ru;
@@ -442,6 +469,36 @@ out:
     return st;
 }
 
+/* --replay --simplify: the plan's modules as search slots, simplified, and
+ * back. A module the task's filters removed has no slot: then the plan is
+ * left alone. */
+static am_status simplify_replayed(const am_options *o, am_search *s, am_plan_in *in,
+                                   am_simplify_result *r, FILE *f, am_error *err)
+{
+    uint32_t *slots = calloc(AM_PLAN_CAP, sizeof *slots);
+    if (!slots)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    size_t n = in->n < AM_PLAN_CAP ? in->n : AM_PLAN_CAP;
+    am_status st = AM_OK;
+    for (size_t i = 0; i < n; i++) {
+        long slot = am_search_module_slot(s, in->module[i]);
+        if (slot < 0) {
+            snprintf(r->why, sizeof r->why, "module %zu is one the task's filters remove", i + 1);
+            fprintf(f, "not simplified: %s\n", r->why);
+            goto out;
+        }
+        slots[i] = (uint32_t)slot;
+    }
+    if ((st = simplify(o, s, slots, &n, r, f, err)) != AM_OK || !r->done)
+        goto out;
+    for (size_t i = 0; i < n; i++)
+        in->module[i] = am_search_slot_module(s, slots[i]);
+    in->n = n;
+out:
+    free(slots);
+    return st;
+}
+
 am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
 {
     if (o->dynamic && !ses->robot_def->dynamic_replay)
@@ -456,10 +513,12 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_search *s = NULL;
     am_trace t = {0};
     am_broadcast *bc = NULL;
+    am_simplify_result simp = {0};
+    FILE *f = stdout;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
+        (o->simplify && (st = simplify_replayed(o, s, &in, &simp, f, err)) != AM_OK) ||
         (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
         goto out;
-    FILE *f = stdout;
     fprintf(f, "replay of %s (%zu modules) on task '%s' (robot %s)\n", o->replay, in.n,
             ses->task->name, ses->robot_def->header.name);
     if (in.task[0] && strcmp(in.task, ses->task->name) != 0)
@@ -482,6 +541,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_plan_meta meta = {0};
     meta.replay = 1;
     meta.replayed_from = o->replay;
+    meta.simplify = simp.done || simp.why[0] ? &simp : NULL;
     meta.wall_s = am_search_elapsed(s);
     meta.jobs = 1;
     meta.steps = am_search_steps(s);

@@ -37,14 +37,15 @@ typedef struct libra_module {
     libra_module_kind kind;
     int leg;     /* 0-based, for leg modules */
     int arg;
-    double dx, dy, dtheta;
+    int32_t dcell[3]; /* moves and turns: the lattice step */
     am_module_info info;
 } libra_module;
 
 typedef struct libra {
     const am_host *host;
     libra_model model; /* torque limits already lowered to the task's */
-    libra_task task;
+    libra_task task;  /* in the start frame (libra_state.h) */
+    libra_lattice lat;
     libra_geometry geom;
     const am_sim_def *sim;
     void *sim_inst;
@@ -80,20 +81,20 @@ static void build_inventory(libra *r)
 {
     static const char *const move_names[] = {"move body +x", "move body -x", "move body +y",
                                              "move body -y"};
-    static const double dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    static const int32_t dir[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
     /* Generous buffers: ids and names are short, but the compiler cannot
      * see the bounds on leg and peg numbers. */
     char id[32], name[96];
     for (int i = 0; i < 4; i++) {
         snprintf(id, sizeof id, "%03d", i + 1);
         add_module(r, LIBRA_MOVE, -1, 0, id, move_names[i]);
-        r->module[r->n_modules - 1].dx = dir[i][0] * r->task.body_step;
-        r->module[r->n_modules - 1].dy = dir[i][1] * r->task.body_step;
+        r->module[r->n_modules - 1].dcell[0] = dir[i][0];
+        r->module[r->n_modules - 1].dcell[1] = dir[i][1];
     }
     add_module(r, LIBRA_ROTATE, -1, 0, "005", "rotate body +");
-    r->module[r->n_modules - 1].dtheta = r->task.rotate_step;
+    r->module[r->n_modules - 1].dcell[2] = 1;
     add_module(r, LIBRA_ROTATE, -1, 0, "006", "rotate body -");
-    r->module[r->n_modules - 1].dtheta = -r->task.rotate_step;
+    r->module[r->n_modules - 1].dcell[2] = -1;
     static const char *const nth[] = {"nearest", "2nd nearest", "3rd nearest"};
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
         snprintf(id, sizeof id, "%d00", leg + 1);
@@ -247,45 +248,64 @@ static int peg_open(const libra_state *s, int p)
     return 1;
 }
 
-/* The k-th nearest open peg to leg's hip, or -1. */
-static int nth_nearest(libra *r, const libra_state *s, int leg, int k)
+/* Distances from a hip that differ by less than this (m) are a tie. */
+#define LIBRA_TIE 1e-12
+
+/* Does peg a come before peg b as seen from the hip: nearer, and on a tie
+ * lower, then further left. Geometry only, never a peg's id or index, so a
+ * renumbered or moved copy of the task chooses the same pegs. */
+static int peg_before(const libra *r, const double hip[2], int a, int b)
+{
+    const double *pa = r->task.peg[a].at, *pb = r->task.peg[b].at;
+    double da = hypot(pa[0] - hip[0], pa[1] - hip[1]);
+    double db = hypot(pb[0] - hip[0], pb[1] - hip[1]);
+    if (fabs(da - db) > LIBRA_TIE)
+        return da < db;
+    if (pa[1] != pb[1])
+        return pa[1] < pb[1];
+    return pa[0] < pb[0];
+}
+
+/* The open pegs in leg's order of nearness (peg_before), at most cap. */
+static int open_by_nearness(libra *r, const libra_state *s, int leg, int *out, int cap)
 {
     double hip[2];
     libra_hip_point(&r->model, leg, &s->body, hip);
-    int best[3] = {-1, -1, -1};
-    double d[3] = {INFINITY, INFINITY, INFINITY};
+    int n = 0;
     for (size_t p = 0; p < r->task.n_pegs; p++) {
         if (!peg_open(s, (int)p))
             continue;
-        double dp = hypot(r->task.peg[p].at[0] - hip[0], r->task.peg[p].at[1] - hip[1]);
-        for (int i = 0; i < 3; i++)
-            if (dp < d[i]) {
-                for (int j = 2; j > i; j--)
-                    d[j] = d[j - 1], best[j] = best[j - 1];
-                d[i] = dp;
-                best[i] = (int)p;
-                break;
-            }
+        int at = n < cap ? n++ : cap;
+        while (at > 0 && peg_before(r, hip, (int)p, out[at - 1])) {
+            if (at < cap)
+                out[at] = out[at - 1];
+            at--;
+        }
+        if (at < cap)
+            out[at] = (int)p;
     }
-    return best[k];
+    return n;
 }
 
-/* N99: a "random" open peg that is a fixed function of the state, so a plan
- * evaluates the same way every time (LIBRA.md). */
+/* The k-th nearest open peg to leg's hip (k = 0, 1, 2), or -1. */
+static int nth_nearest(libra *r, const libra_state *s, int leg, int k)
+{
+    int best[3];
+    return open_by_nearness(r, s, leg, best, 3) > k ? best[k] : -1;
+}
+
+/* N99: a "random" open peg that is a fixed function of the plan-relative
+ * state (LIBRA.md): a hash of the lattice cell, the leg and which legs hold
+ * picks a rank among the open pegs ordered by nearness. */
 static int random_open(libra *r, const libra_state *s, int leg)
 {
     uint64_t h = 0x9E3779B97F4A7C15ull * (uint64_t)(leg + 1);
-    int32_t cell[3] = {(int32_t)lround(s->body.x / r->task.body_step),
-                       (int32_t)lround(s->body.y / r->task.body_step),
-                       (int32_t)lround(s->body.theta / r->task.rotate_step)};
     for (int i = 0; i < 3; i++) {
-        h ^= (uint64_t)(uint32_t)cell[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-        h ^= (uint64_t)(uint32_t)s->peg[i] * 0xBF58476D1CE4E5B9ull;
+        h ^= (uint64_t)(uint32_t)s->cell[i] + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+        h ^= (uint64_t)(s->peg[i] >= 0) * 0xBF58476D1CE4E5B9ull * (uint64_t)(i + 1);
     }
-    int open[LIBRA_MAX_PEGS], n = 0;
-    for (size_t p = 0; p < r->task.n_pegs; p++)
-        if (peg_open(s, (int)p))
-            open[n++] = (int)p;
+    int open[LIBRA_MAX_PEGS];
+    int n = open_by_nearness(r, s, leg, open, LIBRA_MAX_PEGS);
     return n ? open[h % (uint64_t)n] : -1;
 }
 
@@ -339,9 +359,9 @@ static int apply_module(libra *r, const libra_state *s, const libra_module *m, l
     switch (m->kind) {
     case LIBRA_MOVE:
     case LIBRA_ROTATE:
-        n->body.x += m->dx;
-        n->body.y += m->dy;
-        n->body.theta = libra_wrap(n->body.theta + m->dtheta);
+        for (int i = 0; i < 3; i++)
+            n->cell[i] += m->dcell[i];
+        n->body = libra_lattice_pose(&r->lat, n->cell);
         for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
             if (n->peg[leg] >= 0 && !reach_peg(r, leg, &n->body, n->peg[leg], n->q[leg], step))
                 return 0;
@@ -389,6 +409,38 @@ static int check_state(libra *r, const libra_state *n, am_step *step)
     return check_statics(r, n, step, &in_state);
 }
 
+/* ---- the start frame ------------------------------------------------------------ */
+
+/* Lengths go to the nearest nanometre and angles to the nearest picoradian
+ * once read, so that a task moved or written in other units gives the same
+ * numbers to the last bit (0.0254 m read as 1 in or as 2.54 cm differs in
+ * its last bit otherwise). */
+static double snap(double v, double grid) { return nearbyint(v / grid) * grid; }
+#define LIBRA_LENGTH_GRID 1e-9
+#define LIBRA_ANGLE_GRID 1e-12
+
+/* Move the task into the start frame (libra_state.h) and set the lattice. */
+static void to_start_frame(libra *r)
+{
+    libra_task *t = &r->task;
+    libra_lattice *l = &r->lat;
+    l->origin[0] = t->start.x;
+    l->origin[1] = t->start.y;
+    l->step = t->body_step = snap(t->body_step, LIBRA_LENGTH_GRID);
+    l->rotate_step = t->rotate_step = snap(t->rotate_step, LIBRA_ANGLE_GRID);
+    l->theta0 = snap(t->start.theta, LIBRA_ANGLE_GRID);
+    for (size_t p = 0; p < t->n_pegs; p++)
+        for (int k = 0; k < 2; k++)
+            t->peg[p].at[k] = snap(t->peg[p].at[k] - l->origin[k], LIBRA_LENGTH_GRID);
+    for (size_t g = 0; g < t->n_stages; g++) {
+        for (int k = 0; k < 2; k++)
+            t->stage[g].at[k] = snap(t->stage[g].at[k] - l->origin[k], LIBRA_LENGTH_GRID);
+        t->stage[g].tolerance = snap(t->stage[g].tolerance, LIBRA_LENGTH_GRID);
+    }
+    static const int32_t zero[3] = {0, 0, 0};
+    t->start = libra_lattice_pose(l, zero);
+}
+
 /* ---- the robot ABI ---------------------------------------------------------------- */
 
 static void libra_destroy(void *inst)
@@ -426,6 +478,7 @@ static am_status libra_create(const am_host *host, const am_params *params,
         free(r);
         return st;
     }
+    to_start_frame(r);
     /* The task's limit lowers the actuators' saturation, never raises it. */
     for (int j = 0; j < LIBRA_N_JOINTS; j++)
         if (r->task.joint_torque > 0 && r->task.joint_torque < r->model.actuator[j].torque_limit)
@@ -463,7 +516,7 @@ static am_status libra_start_state(void *inst, void *state, am_error *err)
     libra *r = inst;
     libra_state s;
     memset(&s, 0, sizeof s);
-    s.body = r->task.start;
+    s.body = r->task.start; /* cell (0, 0, 0) */
     am_step step = {0};
     step.ok = 1;
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
@@ -514,7 +567,9 @@ static void libra_progress(void *inst, const void *state, size_t stage, am_progr
     libra_fk_legs(&r->model, &s.body, (const double(*)[LIBRA_N_JOINTS])s.q, pts);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
         out->limbs += hypot(pts[leg].foot[0] - g->at[0], pts[leg].foot[1] - g->at[1]);
-    out->reached = out->body <= g->tolerance;
+    /* Exact up to rounding: a body on the tolerance circle is there, in any
+     * frame (the lattice and the goal are the same numbers in all). */
+    out->reached = out->body <= g->tolerance * (1 + 1e-9);
 }
 
 typedef struct libra_key {
@@ -529,17 +584,17 @@ static size_t libra_key_size(void *inst)
 }
 
 /* Free legs are always stowed and held legs' angles follow from the body
- * and the peg, so the body's grid cell and the pegs identify a state. */
+ * and the peg, so the body's lattice cell and the pegs identify a state. */
 static void libra_state_key(void *inst, const void *state, void *key)
 {
-    libra *r = inst;
+    (void)inst;
     libra_state s;
     memcpy(&s, state, sizeof s);
     libra_key k;
     memset(&k, 0, sizeof k);
-    k.x = (int32_t)lround((s.body.x - r->task.start.x) / r->task.body_step);
-    k.y = (int32_t)lround((s.body.y - r->task.start.y) / r->task.body_step);
-    k.theta = (int32_t)lround((s.body.theta - r->task.start.theta) / r->task.rotate_step);
+    k.x = s.cell[0];
+    k.y = s.cell[1];
+    k.theta = s.cell[2];
     memcpy(k.peg, s.peg, sizeof k.peg);
     memcpy(key, &k, sizeof k);
 }
@@ -550,7 +605,10 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
     libra_state s;
     memcpy(&s, state, sizeof s);
     memset(out, 0, sizeof *out);
+    const double *o = r->lat.origin; /* described in the world */
     out->body = s.body;
+    out->body.x += o[0];
+    out->body.y += o[1];
     out->n_limbs = LIBRA_N_LEGS;
     libra_stance st = libra_stance_of(&s);
     libra_statics sx;
@@ -563,9 +621,11 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
         l->contact = s.peg[leg];
         l->contact_id = s.peg[leg] >= 0 ? r->task.peg[s.peg[leg]].id : -1;
         l->n_points = 3;
-        memcpy(l->point[0], p.hip, sizeof p.hip);
-        memcpy(l->point[1], p.knee, sizeof p.knee);
-        memcpy(l->point[2], p.foot, sizeof p.foot);
+        for (int k = 0; k < 2; k++) {
+            l->point[0][k] = p.hip[k] + o[k];
+            l->point[1][k] = p.knee[k] + o[k];
+            l->point[2][k] = p.foot[k] + o[k];
+        }
         l->n_joints = LIBRA_N_JOINTS;
         for (int j = 0; j < LIBRA_N_JOINTS; j++) {
             l->q[j] = s.q[leg][j];
@@ -606,8 +666,8 @@ static size_t libra_n_contacts(void *inst) { return ((libra *)inst)->task.n_pegs
 static void libra_contact_at(void *inst, size_t contact, double xy[2])
 {
     const libra *r = inst;
-    xy[0] = r->task.peg[contact].at[0];
-    xy[1] = r->task.peg[contact].at[1];
+    xy[0] = r->task.peg[contact].at[0] + r->lat.origin[0];
+    xy[1] = r->task.peg[contact].at[1] + r->lat.origin[1];
 }
 
 /* Hip-foot distance at knee bend b (rad, |q2|): law of cosines. */
@@ -648,8 +708,8 @@ static void libra_reach(void *inst, am_robot_reach *out)
 static void libra_stage_target(void *inst, size_t stage, double xy[2])
 {
     const libra *r = inst;
-    xy[0] = r->task.stage[stage].at[0];
-    xy[1] = r->task.stage[stage].at[1];
+    xy[0] = r->task.stage[stage].at[0] + r->lat.origin[0];
+    xy[1] = r->task.stage[stage].at[1] + r->lat.origin[1];
 }
 
 /* The dynamic replay lives in libra_dynamic.c; it needs these of the instance. */
@@ -661,6 +721,40 @@ static am_status libra_dynamic(void *inst, const void *const *states, size_t n, 
     return libra_dynamic_replay(&w, states, n, peak, held, err);
 }
 
+/* The simulation draws in the start frame; the sink hears the world. */
+typedef struct world_sink {
+    const am_draw_sink *to;
+    double o[2];
+} world_sink;
+
+#define LIBRA_DRAW_MAX_VERTICES 64
+
+static void ws_polygon(void *ctx, const double (*v)[2], uint32_t n, uint32_t colour, int filled)
+{
+    const world_sink *w = ctx;
+    double t[LIBRA_DRAW_MAX_VERTICES][2];
+    if (n > LIBRA_DRAW_MAX_VERTICES)
+        n = LIBRA_DRAW_MAX_VERTICES;
+    for (uint32_t i = 0; i < n; i++)
+        t[i][0] = v[i][0] + w->o[0], t[i][1] = v[i][1] + w->o[1];
+    w->to->polygon(w->to->ctx, (const double(*)[2])t, n, colour, filled);
+}
+
+static void ws_circle(void *ctx, const double c[2], double rad, uint32_t colour, int filled)
+{
+    const world_sink *w = ctx;
+    const double t[2] = {c[0] + w->o[0], c[1] + w->o[1]};
+    w->to->circle(w->to->ctx, t, rad, colour, filled);
+}
+
+static void ws_segment(void *ctx, const double a[2], const double b[2], uint32_t colour)
+{
+    const world_sink *w = ctx;
+    const double ta[2] = {a[0] + w->o[0], a[1] + w->o[1]};
+    const double tb[2] = {b[0] + w->o[0], b[1] + w->o[1]};
+    w->to->segment(w->to->ctx, ta, tb, colour);
+}
+
 /* The pegs and the robot in a state, drawn by the simulation plugin from
  * the same model its interference query uses. */
 static am_status libra_draw(void *inst, const void *state, const am_draw_sink *sink)
@@ -670,7 +764,9 @@ static am_status libra_draw(void *inst, const void *state, const am_draw_sink *s
     memcpy(&s, state, sizeof s);
     am_pose poses[LIBRA_N_BODIES];
     libra_geometry_poses(&r->model, &s.body, s.q, poses);
-    return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
+    world_sink w = {sink, {r->lat.origin[0], r->lat.origin[1]}};
+    am_draw_sink ws = {&w, ws_polygon, ws_circle, ws_segment};
+    return r->sim->draw(r->sim_inst, poses, &ws) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
 }
 
 static const am_robot_def libra_def = {

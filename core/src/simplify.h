@@ -1,0 +1,65 @@
+/* The plan simplifier: takes the detours out of a plan that reaches the goal,
+ * for any planner and any robot, after the example of OMPL's PathSimplifier.
+ *
+ * It sees the robot only through the search API (step, key, admitted,
+ * evaluate) plus the robot's module_action query for canonical grasps, so it
+ * works for every robot plugin. Three passes, in order:
+ *   1. loops: where the search state after entry i has the key of the state
+ *      after a later entry j (the key holds the goal stage), entries i+1..j go;
+ *   2. shortcuts: from each plan state, a bounded breadth-first search over
+ *      the primitive modules for the key of any later plan state (or the
+ *      goal) in fewer modules than the plan spends; the best one replaces the
+ *      segment; passes repeat until one changes nothing or the budget is spent;
+ *   3. canonical grasps: a grasp of a named contact is written as the first
+ *      robot-chosen grasp module of the same limb (LIBRA: N91, N92, N93, N99
+ *      in that order) that leads to the same state.
+ * Never worse: every change is re-checked by stepping the robot and
+ * evaluating the whole plan; one that would raise the peak torque or the
+ * summed power, or lose the goal, is refused.
+ */
+#ifndef AMPLAN_CORE_SIMPLIFY_H
+#define AMPLAN_CORE_SIMPLIFY_H
+
+#include <stdint.h>
+
+#include "search.h"
+
+typedef struct am_simplify_config {
+    size_t window;   /* deepest shortcut searched, in modules (>= 1) */
+    size_t nodes;    /* states one shortcut search may hold */
+    uint64_t budget; /* robot steps the shortcut passes may spend; 0: none */
+    int canonical;   /* rewrite named grasps as robot-chosen ones */
+} am_simplify_config;
+
+/* The defaults (--simplify-window, --simplify-budget), chosen on held-out
+ * seeds 101..120 (README, "The plan simplifier"). */
+#define AM_SIMPLIFY_WINDOW 8
+#define AM_SIMPLIFY_NODES 4000
+#define AM_SIMPLIFY_BUDGET 60000
+
+/* What a run of the simplifier did; lengths in modules (macros expanded). */
+typedef struct am_simplify_result {
+    int done;               /* 0: the plan was left alone (why says why) */
+    char why[128];
+    size_t from, to;
+    size_t loops, loop_modules;         /* stretches cut, modules they held */
+    size_t shortcuts, shortcut_modules; /* segments replaced, modules saved */
+    size_t refused;                     /* candidates refused as worse */
+    size_t canonical;                   /* grasps rewritten */
+    int budget_spent;
+    uint64_t steps;                     /* robot steps the simplifier made */
+    double seconds;
+    double peak_from, peak_to;          /* N*m */
+    double power_from, power_to;        /* W*step */
+} am_simplify_result;
+
+void am_simplify_defaults(am_simplify_config *cfg);
+
+/* Simplify plan[0..*len) (search slots; cap entries of room) in place on
+ * search s, which must be idle (no planner running). A plan that does not
+ * reach the goal is left alone (out->done = 0). Returns AM_OK, or an error
+ * when the robot or the memory fails; the plan is then unchanged. */
+am_status am_simplify(am_search *s, const am_simplify_config *cfg, uint32_t *plan, size_t *len,
+                      size_t cap, am_simplify_result *out, am_error *err);
+
+#endif /* AMPLAN_CORE_SIMPLIFY_H */
