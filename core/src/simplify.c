@@ -10,7 +10,6 @@
 void am_simplify_defaults(am_simplify_config *cfg)
 {
     cfg->window = AM_SIMPLIFY_WINDOW;
-    cfg->nodes = AM_SIMPLIFY_NODES;
     cfg->budget = AM_SIMPLIFY_BUDGET;
     cfg->canonical = 1;
 }
@@ -73,6 +72,28 @@ static size_t map_find(const key_map *m, const unsigned char *key)
 static long map_get(const key_map *m, const unsigned char *key)
 {
     return m->val[map_find(m, key)];
+}
+
+/* Make room for want keys, keeping those held. */
+static int map_grow(key_map *m, size_t want)
+{
+    if (2 * want + 2 <= m->cap)
+        return 1;
+    key_map g;
+    if (!map_init(&g, m->ks, want)) {
+        map_free(&g);
+        return 0;
+    }
+    for (size_t i = 0; i < m->cap; i++)
+        if (m->val[i] >= 0) {
+            size_t at = map_find(&g, m->keys + i * m->ks);
+            memcpy(g.keys + at * g.ks, m->keys + i * m->ks, m->ks);
+            g.val[at] = m->val[i];
+            g.n++;
+        }
+    map_free(m);
+    *m = g;
+    return 1;
 }
 
 /* Set key's value (v >= 0); the caller keeps n below cap / 2. */
@@ -219,175 +240,300 @@ static am_status cut_loops(simp *p, am_error *err)
 
 /* ---- 2. shortcuts ------------------------------------------------------------ */
 
-typedef struct bfs_node {
-    long parent; /* node index, -1: the search's root (plan state i) */
-    uint32_t slot;
-    uint32_t depth;
-    int goal; /* reaches every stage: a plan ends there, never expanded */
-} bfs_node;
-
-#define AM_SIMPLIFY_CANDIDATES 4
-
-typedef struct shortcut {
-    long node;   /* the search node that matches */
-    size_t j;    /* the plan state it matches */
-    size_t gain; /* modules saved */
-} shortcut;
-
-/* Keep the best candidates, at most one per plan state j. */
-static void offer(shortcut *c, size_t *nc, long node, size_t j, size_t gain)
+/* One slot applied as the search API's step does, also giving the largest
+ * peak torque of its modules (N*m), so the search can refuse a state that
+ * would raise the plan's peak before it goes further. */
+static am_status step_peak(simp *p, const void *state, uint32_t slot, void *next, int *ok,
+                           int *goal, double *peak, am_error *err)
 {
-    for (size_t k = 0; k < *nc; k++)
-        if (c[k].j == j)
-            return; /* found at a smaller depth already */
-    size_t at = *nc;
-    if (*nc == AM_SIMPLIFY_CANDIDATES) {
-        if (c[*nc - 1].gain >= gain)
-            return;
-        at = *nc - 1;
-    } else {
-        (*nc)++;
+    am_search *s = p->s;
+    unsigned char *a = s->work_a;
+    memcpy(a, state, p->ss);
+    am_acc acc;
+    memset(&acc, 0, sizeof acc);
+    acc.stage = *am_search_stage_of(s, a);
+    int failed = 0;
+    am_status st = am_search_apply_slot(s, s->robot[0], slot, a, s->work_b, &acc, &failed, err);
+    *ok = st == AM_OK && !failed;
+    *goal = *ok && acc.stage >= s->n_stages;
+    *peak = acc.peak;
+    if (*ok) {
+        memcpy(next, a, p->ss);
+        *am_search_stage_of(s, next) = acc.stage;
     }
-    c[at] = (shortcut){node, j, gain};
-    for (size_t k = at; k > 0 && c[k].gain > c[k - 1].gain; k--) {
-        shortcut t = c[k];
-        c[k] = c[k - 1];
-        c[k - 1] = t;
-    }
+    return st;
 }
 
-typedef struct bfs_space {
-    bfs_node *node;
-    unsigned char *state, *key;
-    uint32_t *admitted, *path;
-    key_map seen, target;
-} bfs_space;
+/* A state the corridor search holds. */
+typedef struct cnode {
+    long parent;    /* node it was reached from, -1: the start */
+    uint32_t slot;  /* the slot that led here */
+    uint32_t h;     /* modules since the last plan state (0: a plan state) */
+    size_t g;       /* modules from the start */
+    long plan_j;    /* the plan state it is, or -1 */
+    int closed, goal;
+} cnode;
 
-/* A bounded breadth-first search from plan state i for any later plan state
- * (or the goal) in fewer modules than the plan spends to get there; the
- * best candidates go to c. */
-static am_status search_from(simp *p, bfs_space *w, size_t i, size_t window, shortcut *c,
-                             size_t *nc, am_error *err)
+typedef struct centry {
+    size_t g;
+    uint32_t h;
+    size_t seq; /* first in, first out among equals: deterministic */
+    long node;
+} centry;
+
+static int centry_less(const centry *a, const centry *b)
+{
+    if (a->g != b->g)
+        return a->g < b->g;
+    if (a->h != b->h)
+        return a->h < b->h;
+    return a->seq < b->seq;
+}
+
+typedef struct corridor {
+    cnode *node;
+    unsigned char *state;
+    size_t n, cap;
+    centry *heap;
+    size_t nh, hcap, seq;
+    key_map seen, target;
+    unsigned char *key, *next;
+    uint32_t *admitted, *path;
+} corridor;
+
+static int heap_push(corridor *c, size_t g, uint32_t h, long node)
+{
+    if (c->nh == c->hcap) {
+        size_t cap = c->hcap ? 2 * c->hcap : 1024;
+        centry *e = realloc(c->heap, cap * sizeof *e);
+        if (!e)
+            return 0;
+        c->heap = e;
+        c->hcap = cap;
+    }
+    size_t i = c->nh++;
+    c->heap[i] = (centry){g, h, c->seq++, node};
+    while (i > 0 && centry_less(&c->heap[i], &c->heap[(i - 1) / 2])) {
+        centry t = c->heap[i];
+        c->heap[i] = c->heap[(i - 1) / 2];
+        c->heap[(i - 1) / 2] = t;
+        i = (i - 1) / 2;
+    }
+    return 1;
+}
+
+static centry heap_pop(corridor *c)
+{
+    centry top = c->heap[0];
+    c->heap[0] = c->heap[--c->nh];
+    for (size_t i = 0;;) {
+        size_t l = 2 * i + 1, r = l + 1, m = i;
+        if (l < c->nh && centry_less(&c->heap[l], &c->heap[m]))
+            m = l;
+        if (r < c->nh && centry_less(&c->heap[r], &c->heap[m]))
+            m = r;
+        if (m == i)
+            break;
+        centry t = c->heap[i];
+        c->heap[i] = c->heap[m];
+        c->heap[m] = t;
+        i = m;
+    }
+    return top;
+}
+
+/* Offer state (its key in c->key) reached from node `from` by slot at cost
+ * g, h modules off the plan. Returns 0 when out of room. */
+static int reach(simp *p, corridor *c, long from, uint32_t slot, size_t g, uint32_t h,
+                 const unsigned char *state, int goal)
+{
+    long j = map_get(&c->target, c->key);
+    if (j >= 0)
+        h = 0;
+    long v = map_get(&c->seen, c->key);
+    if (v < 0) {
+        if (c->n == c->cap) {
+            size_t cap = 2 * c->cap;
+            cnode *nn = realloc(c->node, cap * sizeof *nn);
+            if (nn)
+                c->node = nn;
+            unsigned char *ns = nn ? realloc(c->state, cap * p->ss) : NULL;
+            if (!ns)
+                return 0;
+            c->state = ns;
+            c->cap = cap;
+            if (!map_grow(&c->seen, cap))
+                return 0;
+        }
+        v = (long)c->n++;
+        map_put(&c->seen, c->key, v);
+        memcpy(c->state + (size_t)v * p->ss, state, p->ss);
+        c->node[v] = (cnode){from, slot, h, g, j, 0, goal};
+    } else {
+        cnode *x = &c->node[v];
+        if (x->closed || x->g < g || (x->g == g && x->h <= h))
+            return 1;
+        x->parent = from;
+        x->slot = slot;
+        x->g = g;
+        x->h = h;
+    }
+    return heap_push(c, g, h, v);
+}
+
+/* The shortest plan from the start to the goal that never strays more than
+ * window modules from a state of the plan (a bounded breadth-first search
+ * from every plan state at once, for any later plan state or the goal; plan
+ * steps are edges too) and whose every step keeps the peak torque within
+ * the input's. Leaves it in p->scratch[0..*m), or *m = 0 if none shorter
+ * was found. Off-plan states stop being expanded once the budget or the
+ * memory is spent; the plan's own steps still carry the search home. */
+static am_status corridor_search(simp *p, corridor *c, size_t *m, am_error *err)
 {
     const am_search_api *api = p->api;
-    const size_t ss = p->ss, ks = p->ks, rest = p->pc[p->n] - p->pc[i];
-    *nc = 0;
-    if (rest < 2)
-        return AM_OK;
-    map_clear(&w->target);
-    for (size_t j = i + 1; j <= p->n; j++)
-        map_put(&w->target, p->keys + j * ks, (long)j); /* the latest j wins */
-    map_clear(&w->seen);
-    for (size_t j = 0; j <= i; j++)
-        map_put(&w->seen, p->keys + j * ks, 0); /* no way back to where the plan was */
-    size_t n_nodes = 0, level_start = 0, level_end = 0;
-    size_t n_prim = am_search_n_primitive(p->s);
-    for (uint32_t depth = 1; depth <= window && depth < rest; depth++) {
-        if (*nc && c[0].gain + depth >= rest)
-            break; /* nothing deeper can beat the best found */
-        size_t from_lo = depth == 1 ? 0 : level_start, from_hi = depth == 1 ? 1 : level_end;
-        level_start = n_nodes;
-        for (size_t f = from_lo; f < from_hi; f++) {
-            if (depth > 1 && w->node[f].goal)
-                continue;
-            const unsigned char *src =
-                depth == 1 ? p->states + i * ss : w->state + f * ss;
-            size_t na = api->admitted(p->s, src, w->admitted);
-            for (size_t a = 0; a < na; a++) {
-                uint32_t slot = w->admitted[a];
-                if (slot >= n_prim)
-                    continue; /* macros have their own lengths; primitives suffice */
-                if (n_nodes >= p->cfg->nodes || over_budget(p))
-                    goto done;
-                unsigned char *dst = w->state + n_nodes * ss;
-                int ok = 0, goal = 0;
-                am_status st = api->step(p->s, src, slot, dst, &ok, &goal, err);
-                if (st != AM_OK)
-                    return st;
-                if (!ok)
-                    continue;
-                api->key(p->s, dst, w->key);
-                if (map_get(&w->seen, w->key) >= 0)
-                    continue;
-                map_put(&w->seen, w->key, 1);
-                w->node[n_nodes] = (bfs_node){depth == 1 ? -1 : (long)f, slot, depth, goal};
-                long j = goal ? (long)p->n : map_get(&w->target, w->key);
-                if (j > (long)i && p->pc[j] - p->pc[i] > depth)
-                    offer(c, nc, (long)n_nodes, (size_t)j, p->pc[j] - p->pc[i] - depth);
-                n_nodes++;
+    const size_t ss = p->ss, n_prim = am_search_n_primitive(p->s);
+    *m = 0;
+    c->n = c->nh = c->seq = 0;
+    map_clear(&c->seen);
+    map_clear(&c->target);
+    for (size_t j = 0; j <= p->n; j++)
+        map_put(&c->target, p->keys + j * p->ks, (long)j);
+    memcpy(c->key, p->keys, p->ks);
+    if (!reach(p, c, -1, 0, 0, 0, p->states, 0))
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    int room = 1;
+    long goal = -1;
+    am_status st = AM_OK;
+    while (c->nh) {
+        centry e = heap_pop(c);
+        cnode *x = &c->node[e.node];
+        if (x->closed || x->g != e.g || x->h != e.h)
+            continue; /* a stale entry */
+        x->closed = 1;
+        if (x->goal) {
+            goal = e.node;
+            break;
+        }
+        const size_t g = x->g;
+        const uint32_t h = x->h;
+        const long plan_j = x->plan_j;
+        /* The plan's own step from here. */
+        if (plan_j >= 0 && (size_t)plan_j < p->n) {
+            uint32_t slot = p->plan[plan_j];
+            int ok, gl;
+            double peak;
+            if ((st = step_peak(p, c->state + (size_t)e.node * ss, slot, c->next, &ok, &gl, &peak,
+                                err)) != AM_OK)
+                return st;
+            if (ok) {
+                api->key(p->s, c->next, c->key);
+                if (!reach(p, c, e.node, slot, g + slot_cost(p->s, slot), 0, c->next, gl))
+                    room = 0;
             }
         }
-        level_end = n_nodes;
-        if (level_end == level_start)
-            break;
+        if (!room || h + 1 > p->cfg->window || over_budget(p))
+            continue;
+        size_t na = api->admitted(p->s, c->state + (size_t)e.node * ss, c->admitted);
+        for (size_t a = 0; a < na && room; a++) {
+            uint32_t slot = c->admitted[a];
+            if (slot >= n_prim)
+                continue; /* macros have their own lengths; primitives suffice */
+            int ok, gl;
+            double peak;
+            if ((st = step_peak(p, c->state + (size_t)e.node * ss, slot, c->next, &ok, &gl, &peak,
+                                err)) != AM_OK)
+                return st;
+            if (!ok || peak > p->peak0)
+                continue;
+            api->key(p->s, c->next, c->key);
+            long j = map_get(&c->target, c->key);
+            if (j < 0 && !gl && h + 1 >= p->cfg->window)
+                continue; /* would have to stop off the plan */
+            if (!reach(p, c, e.node, slot, g + 1, h + 1, c->next, gl))
+                room = 0;
+        }
     }
-done:
+    if (goal < 0 || c->node[goal].g >= p->pc[p->n])
+        return AM_OK;
+    size_t len = 0;
+    for (long v = goal; v > 0; v = c->node[v].parent)
+        len++;
+    if (len > p->cap)
+        return AM_OK;
+    size_t k = len;
+    for (long v = goal; v > 0; v = c->node[v].parent)
+        p->scratch[--k] = c->node[v].slot;
+    *m = len;
     return AM_OK;
 }
 
 static am_status shortcuts(simp *p, am_error *err)
 {
-    bfs_space w = {0};
+    corridor c = {0};
     am_status st = AM_OK;
-    size_t nodes = p->cfg->nodes + 1;
-    w.node = malloc(nodes * sizeof *w.node);
-    w.state = malloc(nodes * p->ss);
-    w.key = malloc(p->ks);
-    w.admitted = malloc((p->api->n_modules(p->s) + 1) * sizeof *w.admitted);
-    w.path = malloc((p->cfg->window + 1) * sizeof *w.path);
-    int maps = map_init(&w.seen, p->ks, nodes + p->cap) && map_init(&w.target, p->ks, p->cap + 1);
-    if (!w.node || !w.state || !w.key || !w.admitted || !w.path || !maps) {
+    c.cap = 4096 + p->cap;
+    c.node = malloc(c.cap * sizeof *c.node);
+    c.state = malloc(c.cap * p->ss);
+    c.key = malloc(p->ks);
+    c.next = malloc(p->ss);
+    c.admitted = malloc((p->api->n_modules(p->s) + 1) * sizeof *c.admitted);
+    int maps = map_init(&c.seen, p->ks, c.cap) && map_init(&c.target, p->ks, p->cap + 1);
+    if (!c.node || !c.state || !c.key || !c.next || !c.admitted || !maps) {
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
         goto out;
     }
-    /* Shallow searches everywhere first, then deeper ones: the budget goes
-     * to the cheap shortcuts of the whole plan before the dear ones. */
-    for (size_t window = 2; window <= p->cfg->window && !over_budget(p); window++)
-    for (int changed = 1; changed && !over_budget(p);) {
-        changed = 0;
-        for (size_t i = 0; i < p->n && !over_budget(p); i++) {
-            shortcut c[AM_SIMPLIFY_CANDIDATES];
-            size_t nc = 0;
-            if ((st = search_from(p, &w, i, window, c, &nc, err)) != AM_OK)
-                goto out;
-            for (size_t k = 0; k < nc; k++) {
-                size_t plen = 0;
-                for (long v = c[k].node; v >= 0; v = w.node[v].parent)
-                    w.path[plen++] = w.node[v].slot;
-                size_t m = 0;
-                memcpy(p->scratch, p->plan, i * sizeof *p->plan);
-                m = i;
-                for (size_t q = plen; q > 0; q--)
-                    p->scratch[m++] = w.path[q - 1];
-                memcpy(p->scratch + m, p->plan + c[k].j, (p->n - c[k].j) * sizeof *p->plan);
-                m += p->n - c[k].j;
-                if (m > p->cap)
-                    continue; /* longer in entries (a macro replaced): no room */
-                int yes;
-                if ((st = acceptable(p, p->scratch, m, &yes, err)) != AM_OK)
-                    goto out;
-                if (!yes) {
-                    p->res->refused++;
-                    continue;
-                }
-                p->res->shortcuts++;
-                p->res->shortcut_modules += c[k].gain;
-                if ((st = adopt(p, p->scratch, m, err)) != AM_OK)
-                    goto out;
-                changed = 1;
-                break;
-            }
+    /* Again on the shorter plan (a new corridor) until one changes nothing. */
+    while (!over_budget(p)) {
+        size_t m = 0, before = p->pc[p->n];
+        if ((st = corridor_search(p, &c, &m, err)) != AM_OK)
+            goto out;
+        if (!m)
+            break;
+        int yes;
+        if ((st = acceptable(p, p->scratch, m, &yes, err)) != AM_OK)
+            goto out;
+        if (!yes) {
+            p->res->refused++;
+            break;
         }
+        /* Count the segments that changed: runs of the new plan off the old. */
+        size_t segs = 0;
+        {
+            key_map *old = &c.target; /* still the old plan's keys */
+            unsigned char *st0 = malloc(p->ss);
+            int off = 0;
+            if (!st0) {
+                st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+                goto out;
+            }
+            p->api->start(p->s, st0, err);
+            for (size_t k = 0; k < m; k++) {
+                int ok, gl;
+                p->api->step(p->s, st0, p->scratch[k], c.next, &ok, &gl, err);
+                memcpy(st0, c.next, p->ss);
+                p->api->key(p->s, st0, c.key);
+                int on = map_get(old, c.key) >= 0 || gl;
+                if (!on && !off)
+                    segs++;
+                off = !on;
+            }
+            free(st0);
+        }
+        if ((st = adopt(p, p->scratch, m, err)) != AM_OK)
+            goto out;
+        p->res->shortcuts += segs ? segs : 1;
+        p->res->shortcut_modules += before - p->pc[p->n];
     }
 out:
     p->res->budget_spent = over_budget(p);
-    free(w.node);
-    free(w.state);
-    free(w.key);
-    free(w.admitted);
-    free(w.path);
-    map_free(&w.seen);
-    map_free(&w.target);
+    free(c.node);
+    free(c.state);
+    free(c.key);
+    free(c.next);
+    free(c.admitted);
+    free(c.heap);
+    map_free(&c.seen);
+    map_free(&c.target);
     return st;
 }
 

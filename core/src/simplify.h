@@ -26,7 +26,6 @@
 
 typedef struct am_simplify_config {
     size_t window;   /* deepest shortcut searched, in modules (>= 1) */
-    size_t nodes;    /* states one shortcut search may hold */
     uint64_t budget; /* robot steps the shortcut passes may spend; 0: none */
     int canonical;   /* rewrite named grasps as robot-chosen ones */
 } am_simplify_config;
@@ -34,7 +33,6 @@ typedef struct am_simplify_config {
 /* The defaults (--simplify-window, --simplify-budget), chosen on held-out
  * seeds 101..120 (README, "The plan simplifier"). */
 #define AM_SIMPLIFY_WINDOW 8
-#define AM_SIMPLIFY_NODES 4000
 #define AM_SIMPLIFY_BUDGET 60000
 
 /* What a run of the simplifier did; lengths in modules (macros expanded). */
