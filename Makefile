@@ -4,7 +4,8 @@
 #   make run      install missing packages, build, plan the default task
 #   make test     install missing packages, build under ASan+UBSan, run every test
 #   make deps     install the Debian 12 packages that are missing
-#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance")
+#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance"),
+#                 and the simplifier's plan lengths: build/bench/simplify.json
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
@@ -228,6 +229,7 @@ $(BUILD)/tests/bench/bench_dynamic: $(BUILD)/tests/bench/bench_dynamic.o $(BUILD
 bench: deps-run
 	$(MAKE) all $(BENCHES)
 	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
+	tests/bench/simplify.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run

@@ -4,7 +4,7 @@
  * peg pitch, written in cm and in m, and with its peg ids reversed has the
  * same shortest plan length; moved and in other units the GA finds the same
  * plan, module for module (before the lattice, the moved copy gave another
- * GA plan, and its shortest plan had 25 modules against 24). *
+ * GA plan, and its shortest plan had 25 modules against 24). */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>

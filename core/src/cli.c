@@ -120,7 +120,7 @@ void am_cli_help(FILE *f)
           "                        the plan simplifier takes out loops and detours)\n"
           "      --simplify        with --replay: simplify the replayed plan first\n"
           "      --simplify-window N  deepest shortcut the simplifier searches, in\n"
-          "                        modules (default: 8)\n"
+          "                        modules (default: 10)\n"
           "      --simplify-budget N  robot steps the simplifier's shortcut search may\n"
           "                        spend (default: 60000; 0: no limit)\n"
           "      --no-canonical-grabs  keep named grabs (NXX) where a relative one\n"

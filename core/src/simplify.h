@@ -32,7 +32,7 @@ typedef struct am_simplify_config {
 
 /* The defaults (--simplify-window, --simplify-budget), chosen on held-out
  * seeds 101..120 (README, "The plan simplifier"). */
-#define AM_SIMPLIFY_WINDOW 8
+#define AM_SIMPLIFY_WINDOW 10
 #define AM_SIMPLIFY_BUDGET 60000
 
 /* What a run of the simplifier did; lengths in modules (macros expanded). */
