@@ -115,7 +115,10 @@ typedef struct simp {
     const am_simplify_config *cfg;
     am_simplify_result *res;
     size_t ss, ks;
-    uint64_t steps0;
+    /* Modules the simplifier applied itself (evaluations not counted: their
+     * cache makes their cost depend on the search's history, and the budget
+     * must not, or the result would). */
+    uint64_t steps;
     /* The plan (slots), its states (n + 1), their keys, and the modules
      * spent up to each entry (pc[k]: modules of plan[0..k)). */
     uint32_t *plan, *scratch;
@@ -132,7 +135,7 @@ static size_t slot_cost(const am_search *s, uint32_t slot)
 
 static uint64_t spent(const simp *p)
 {
-    return am_search_steps(p->s) - p->steps0;
+    return p->steps;
 }
 
 static int over_budget(const simp *p)
@@ -155,6 +158,7 @@ static am_status walk(simp *p, int *ok, int *goal, am_error *err)
     for (size_t k = 0; k < p->n; k++) {
         unsigned char *a = p->states + k * p->ss, *b = a + p->ss;
         int sok = 0, sgoal = 0;
+        p->steps += slot_cost(p->s, p->plan[k]);
         if ((st = p->api->step(p->s, a, p->plan[k], b, &sok, &sgoal, err)) != AM_OK)
             return st;
         if (!sok) {
@@ -253,6 +257,7 @@ static am_status step_peak(simp *p, const void *state, uint32_t slot, void *next
     memset(&acc, 0, sizeof acc);
     acc.stage = *am_search_stage_of(s, a);
     int failed = 0;
+    p->steps += slot_cost(s, slot);
     am_status st = am_search_apply_slot(s, s->robot[0], slot, a, s->work_b, &acc, &failed, err);
     *ok = st == AM_OK && !failed;
     *goal = *ok && acc.stage >= s->n_stages;
@@ -509,6 +514,7 @@ static am_status shortcuts(simp *p, am_error *err)
             p->api->start(p->s, st0, err);
             for (size_t k = 0; k < m; k++) {
                 int ok, gl;
+                p->steps += slot_cost(p->s, p->scratch[k]);
                 p->api->step(p->s, st0, p->scratch[k], c.next, &ok, &gl, err);
                 memcpy(st0, c.next, p->ss);
                 p->api->key(p->s, st0, c.key);
@@ -566,6 +572,7 @@ static am_status canonical(simp *p, am_error *err)
                 act[c].limb != act[slot].limb)
                 continue;
             int ok = 0, goal = 0;
+            p->steps++;
             if ((st = p->api->step(p->s, p->states + k * p->ss, c, next, &ok, &goal, err)) !=
                 AM_OK)
                 goto out;
@@ -619,7 +626,6 @@ am_status am_simplify(am_search *s, const am_simplify_config *cfg, uint32_t *pla
     p.res = out;
     p.ss = p.api->state_size(s);
     p.ks = p.api->key_size(s);
-    p.steps0 = am_search_steps(s);
     p.cap = *len > cap ? cap : *len;
     p.n = p.cap;
     p.plan = malloc((p.cap + cfg->window + 1) * sizeof *p.plan);
@@ -670,7 +676,7 @@ am_status am_simplify(am_search *s, const am_simplify_config *cfg, uint32_t *pla
     memcpy(plan, p.plan, p.n * sizeof *plan);
     *len = p.n;
 out:
-    out->steps = am_search_steps(s) - p.steps0;
+    out->steps = p.steps;
     out->seconds = seconds_since(&t0);
     free(p.plan);
     free(p.scratch);

@@ -6,10 +6,13 @@
  * works for every robot plugin. Three passes, in order:
  *   1. loops: where the search state after entry i has the key of the state
  *      after a later entry j (the key holds the goal stage), entries i+1..j go;
- *   2. shortcuts: from each plan state, a bounded breadth-first search over
- *      the primitive modules for the key of any later plan state (or the
- *      goal) in fewer modules than the plan spends; the best one replaces the
- *      segment; passes repeat until one changes nothing or the budget is spent;
+ *   2. shortcuts: one breadth-first search from the start over the plan's own
+ *      steps and the primitive modules, whose states may stray at most
+ *      `window` modules from a state of the plan: a bounded search from every
+ *      plan state at once for any later plan state or the goal, so it finds
+ *      the shortest plan made of the input and detours of up to `window`
+ *      modules; a step above the input's peak torque is not taken; repeated on
+ *      the shorter plan until it finds nothing or the budget is spent;
  *   3. canonical grasps: a grasp of a named contact is written as the first
  *      robot-chosen grasp module of the same limb (LIBRA: N91, N92, N93, N99
  *      in that order) that leads to the same state.
@@ -25,7 +28,7 @@
 #include "search.h"
 
 typedef struct am_simplify_config {
-    size_t window;   /* deepest shortcut searched, in modules (>= 1) */
+    size_t window;   /* longest detour off the plan searched, in modules (>= 1) */
     uint64_t budget; /* robot steps the shortcut passes may spend; 0: none */
     int canonical;   /* rewrite named grasps as robot-chosen ones */
 } am_simplify_config;
@@ -45,7 +48,7 @@ typedef struct am_simplify_result {
     size_t refused;                     /* candidates refused as worse */
     size_t canonical;                   /* grasps rewritten */
     int budget_spent;
-    uint64_t steps;                     /* robot steps the simplifier made */
+    uint64_t steps;                     /* modules the simplifier applied (its evaluations aside) */
     double seconds;
     double peak_from, peak_to;          /* N*m */
     double power_from, power_to;        /* W*step */
