@@ -140,11 +140,12 @@ static am_status api_start(am_search *s, void *state, am_error *err)
     return AM_OK;
 }
 
-static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,
-                          int *goal, am_error *err)
+am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
+                              int *ok, int *goal, double *peak, am_error *err)
 {
     *ok = 0;
     *goal = 0;
+    *peak = 0;
     if (slot >= s->n_slots)
         return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu", slot,
                        s->n_slots);
@@ -160,10 +161,18 @@ static am_status api_step(am_search *s, const void *state, uint32_t slot, void *
         *am_search_stage_of(s, next) = acc.stage;
         *ok = 1;
         *goal = acc.stage >= s->n_stages;
+        *peak = acc.peak;
     } else {
         memcpy(next, state, s->state_size);
     }
     return st;
+}
+
+static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,
+                          int *goal, am_error *err)
+{
+    double peak;
+    return am_search_step_peak(s, state, slot, next, ok, goal, &peak, err);
 }
 
 static void api_key(am_search *s, const void *state, void *key)

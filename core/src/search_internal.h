@@ -81,6 +81,12 @@ void am_search_add_step(const am_search *s, void *robot, const void *rs, const a
 am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigned char *a,
                                unsigned char *b, am_acc *acc, int *failed, am_error *err);
 
+/* The search API's step (planner.h), also giving the largest peak torque of
+ * the slot's modules (N*m; 0 when infeasible): the simplifier refuses a step
+ * over a plan's peak with it. On the planner's thread only. */
+am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
+                              int *ok, int *goal, double *peak, am_error *err);
+
 /* The goal stage stored at the end of a search state. */
 static inline uint32_t *am_search_stage_of(const am_search *s, void *state)
 {

@@ -244,29 +244,12 @@ static am_status cut_loops(simp *p, am_error *err)
 
 /* ---- 2. shortcuts ------------------------------------------------------------ */
 
-/* One slot applied as the search API's step does, also giving the largest
- * peak torque of its modules (N*m), so the search can refuse a state that
- * would raise the plan's peak before it goes further. */
+/* One slot applied as the search API's step does, with its peak torque. */
 static am_status step_peak(simp *p, const void *state, uint32_t slot, void *next, int *ok,
                            int *goal, double *peak, am_error *err)
 {
-    am_search *s = p->s;
-    unsigned char *a = s->work_a;
-    memcpy(a, state, p->ss);
-    am_acc acc;
-    memset(&acc, 0, sizeof acc);
-    acc.stage = *am_search_stage_of(s, a);
-    int failed = 0;
-    p->steps += slot_cost(s, slot);
-    am_status st = am_search_apply_slot(s, s->robot[0], slot, a, s->work_b, &acc, &failed, err);
-    *ok = st == AM_OK && !failed;
-    *goal = *ok && acc.stage >= s->n_stages;
-    *peak = acc.peak;
-    if (*ok) {
-        memcpy(next, a, p->ss);
-        *am_search_stage_of(s, next) = acc.stage;
-    }
-    return st;
+    p->steps += slot_cost(p->s, slot);
+    return am_search_step_peak(p->s, state, slot, next, ok, goal, peak, err);
 }
 
 /* A state the corridor search holds. */
