@@ -399,22 +399,33 @@ static void test_ladder_plan_held(void **state)
         assert_true(step.ok);
         qs[i + 1] = step.peak_torque;
     }
-    const void *states[LADDER_STEPS + 1];
-    for (size_t i = 0; i <= LADDER_STEPS; i++)
+    /* The robot keeps its states in the start frame (libra_state.h); the
+     * hand-built world is in the task's frame: the same states moved there. */
+    libra_state sw[LADDER_STEPS + 1];
+    const void *states[LADDER_STEPS + 1], *states_w[LADDER_STEPS + 1];
+    const double origin[2] = {desc.body.x - s[0].body.x, desc.body.y - s[0].body.y};
+    assert_true(fabs(origin[1] - 7 * IN) < 1e-12);
+    for (size_t i = 0; i <= LADDER_STEPS; i++) {
         states[i] = &s[i];
+        sw[i] = s[i];
+        sw[i].body.x += origin[0];
+        sw[i].body.y += origin[1];
+        states_w[i] = &sw[i];
+    }
     double peak[LADDER_STEPS + 1], torque[LADDER_STEPS + 1][NJ];
     int held[LADDER_STEPS + 1], held_j[LADDER_STEPS + 1];
     assert_int_equal(d->dynamic_replay(W->s.robot, states, LADDER_STEPS + 1, peak, held, &err),
                      AM_OK);
     /* The same replay through the per-joint entry, for the equilibrium check. */
     assert_int_equal(
-        libra_dynamic_replay_joints(&W->w, states, LADDER_STEPS + 1, torque, held_j, &err), AM_OK);
+        libra_dynamic_replay_joints(&W->w, states_w, LADDER_STEPS + 1, torque, held_j, &err),
+        AM_OK);
     for (size_t i = 0; i <= LADDER_STEPS; i++) {
         double z[3], pj = 0;
         int nz;
         for (int j = 0; j < NJ; j++)
             pj = fmax(pj, torque[i][j]);
-        double gap = equilibrium_gap(W, &s[i], torque[i], z, &nz);
+        double gap = equilibrium_gap(W, &sw[i], torque[i], z, &nz);
         print_message("step %2zu %-5s quasi-static %.3f dynamic %.3f N*m (%+6.1f %%) held %d, "
                       "equilibrium gap %.2f %%\n",
                       i, i ? ids[i - 1] : "start", qs[i], peak[i], 100 * (peak[i] - qs[i]) / qs[i],

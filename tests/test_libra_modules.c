@@ -163,9 +163,10 @@ static void test_joint_limit_failures(void **state)
 static void test_reach_failure(void **state)
 {
     (void)state;
-    /* N99's peg is a fixed function of the state: here peg 16 (6, 42) in. */
+    /* N99's peg is a fixed function of the plan-relative state (the lattice
+     * cell, which legs hold): here peg 9 (-6, 24) in. */
     const plan_case cases[] = {
-        {{"399"}, 1, 0, "leg 3 cannot reach peg 16: 1.026 m > 0.320 m"},
+        {{"399"}, 1, 0, "leg 3 cannot reach peg 9: 0.578 m > 0.320 m"},
     };
     check_cases("tests/fixtures/tasks/libra_ladder12.yaml", cases, sizeof cases / sizeof cases[0]);
 }

@@ -190,7 +190,7 @@ static void test_parameters(void **state)
     am_plugin *p;
     assert_int_equal(am_loader_find(l, AM_KIND_ROBOT, "toy", &p, &err), AM_OK);
     am_params v = am_plugin_params(p);
-    assert_int_equal(v.count, 4);
+    assert_int_equal(v.count, 6);
     assert_true(v.value[0].num == 0.1); /* the declared default */
     assert_string_equal(v.value[1].str, "toy");
 

@@ -70,7 +70,7 @@ static void test_h_task_human_plan(void **state)
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
                          "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
                      0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 276 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "plan reaches the goal: 273 modules, 3 of 3 stages reached\n"));
     assert_non_null(strstr(r.out, "peak joint torque: 2338 oz-in (16.509 N*m)"));
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
                          "--out", out, "--quiet", "--no-lcm"),
@@ -92,8 +92,9 @@ static void test_h_task_ga_subgoals(void **state)
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
                          "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "plan does not reach the goal: 214 modules, 1 of 3 stages reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 1374 oz-in (9.706 N*m)"));
+    assert_non_null(strstr(r.out, "plan does not reach the goal: 266 modules, 1 of 3 stages "
+                                  "reached; step 267 (006) fails"));
+    assert_non_null(strstr(r.out, "peak joint torque: 925 oz-in (6.529 N*m)"));
     unlink(out);
 }
 

@@ -24,7 +24,7 @@
  * checkpoint many times. */
 #define GA_ARGS(gens)                                                                      \
     "-t", "tasks/ladder.yaml", "--param", "ga.population=40", "--param",                \
-        "ga.generations=" gens, "--seed", "3", "--quiet", "--no-lcm"
+        "ga.generations=" gens, "--seed", "5", "--quiet", "--no-lcm"
 
 static am_test_result r;
 
@@ -141,7 +141,7 @@ static void test_resume_refusals(void **state)
 
     const char *seed[] = {GA_ARGS("10"), "--seed", "4", "--out", out, "--resume", ck, NULL};
     snprintf(want, sizeof want,
-             "amplan: %s:3:1: the checkpoint was made with 'seed: 3', this run has 'seed: 4'; "
+             "amplan: %s:3:1: the checkpoint was made with 'seed: 5', this run has 'seed: 4'; "
              "resume with the same task file, plugins, parameters, seed and --modules\n",
              ck);
     expect_refusal(seed, 2, want);
@@ -156,7 +156,7 @@ static void test_resume_refusals(void **state)
     assert_non_null(strstr(r.err, "this run has 'planner: {name: \"ga\""));
 
     const char *task[] = {"-t", "tasks/ladder_long.yaml", "--param", "ga.population=40",
-                          "--param", "ga.generations=10", "--quiet", "--no-lcm", "--seed", "3",
+                          "--param", "ga.generations=10", "--quiet", "--no-lcm", "--seed", "5",
                           "--out", out, "--resume", ck, NULL};
     snprintf(want, sizeof want, "%s:2:1: the checkpoint was made with 'task_sha256: ", ck);
     expect_refusal(task, 2, want);

@@ -13,6 +13,7 @@
 #include "report_page.h"
 #include "report_plot.h"
 #include "report_scene.h"
+#include "simplify.h"
 #include "tree.h"
 
 /* The scene's canvas in px: fits beside the summary at 1280x800. */
@@ -460,6 +461,14 @@ static void summary_table(FILE *f, const report *r)
     if (t->terms.n_stages > 1)
         fprintf(f, "; %zu of %zu stages reached", t->terms.stage, t->terms.n_stages);
     fprintf(f, "</td></tr>\n");
+    if (m->simplify && m->simplify->done) {
+        const am_simplify_result *sr = m->simplify;
+        row(f, "simplified");
+        fprintf(f, "from %zu to %zu modules: %zu loop%s cut, %zu shortcut%s, %zu canonical "
+                   "grab%s</td></tr>\n",
+                sr->from, sr->to, sr->loops, sr->loops == 1 ? "" : "s", sr->shortcuts,
+                sr->shortcuts == 1 ? "" : "s", sr->canonical, sr->canonical == 1 ? "" : "s");
+    }
     if (t->failed) {
         row(f, "fails at");
         fprintf(f, "step %zu (%s): ", t->n, ses->modules[t->step[t->n - 1].module].id);

@@ -28,10 +28,20 @@ lb=$(result "$out/ladder_bfs.plan.yaml" length)
 m1=$(grep -c '^  - id:' "$out/ladder.macros.yaml" || true)
 top=$(sed -n 's/^    modules: \[\(.*\)\]/\1/p' "$out/ladder.macros.yaml" | head -n 1 | tr -d '"')
 topb=$(sed -n 's/^    modules: \[\(.*\)\]/\1/p' "$out/ladder_bfs.macros.yaml" | head -n 1 | tr -d '"')
+raw1=$(grep '^simplify:' "$out/ladder.plan.yaml" | sed -n 's/.*[{ ]from: \([^,}]*\).*/\1/p')
+# A regrasp cycle: a learned sequence with a release (N00) and a grab (N9x or NXX).
+cyc=$(sed -n 's/^    modules: \[\(.*\)\]/\1/p' "$out/ladder.macros.yaml" | tr -d '"' |
+      grep -E '(^|, )[123]00(,|$)' | grep -E '(^|, )[123](9[1-39]|0[1-9]|[1-8][0-9]|90)(,|$)' | head -n 1 || true)
 h1=partly
 [ "$r1" = true ] || h1=no
+if [ -n "$cyc" ]; then
+    what="a regrasp cycle is among them: [$cyc]"
+    [ "$r1" = true ] && h1=yes
+else
+    what="none holds both a release and a grab: they are runs of body moves, not a leg cycle"
+fi
 add "1 ladder: a nominal periodic gait" "a gait (Figure 6)" \
-    "GA seed 1 reaches the goal: $r1, $l1 modules (shortest: $lb, bfs); $m1 repeated sequences learned, the one covering most of the plan [$top], of the shortest plan [$topb]; they are runs of body moves, not a leg cycle: regrasps use pegs by id and never repeat" "$h1"
+    "GA seed 1 reaches the goal: $r1, $l1 modules after the simplifier ($raw1 before; shortest: $lb, bfs); $m1 repeated sequences learned, the one covering most of the plan [$top], of the shortest plan [$topb]; $what" "$h1"
 
 # 2. Modified ladder without 005/006: no plan.
 run -t tasks/modified_ladder_norot.yaml --planner bfs --out "$out/modified_norot_bfs.plan.yaml" \
@@ -60,8 +70,9 @@ w3=$(sed -n 's/.*[{ ]wall_s: \([^,}]*\).*/\1/p' "$f")
 l3b=$(result "$out/modified_ladder_bfs.plan.yaml" length)
 h3=no
 [ "$r3" = true ] && h3=yes
+raw3=$(grep '^simplify:' "$f" | sed -n 's/.*[{ ]from: \([^,}]*\).*/\1/p')
 add "3 modified ladder with 005/006: a plan" "found, 60 steps (Table 2)" \
-    "GA seed 1: reached $r3, $l3 modules, $g3 generations, $e3 evaluations, $(printf '%.1f' "$w3") s, peak $(ozin "$p3") oz-in; shortest (bfs) $l3b" "$h3"
+    "GA seed 1: reached $r3, $l3 modules after the simplifier ($raw3 before), $g3 generations, $e3 evaluations, $(printf '%.1f' "$w3") s, peak $(ozin "$p3") oz-in; shortest (bfs) $l3b" "$h3"
 
 # 4. A 6-inch body step finds no plan; a finer one does.
 first=""
