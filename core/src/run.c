@@ -198,28 +198,6 @@ static am_status report(const am_options *o, am_session *ses, am_search *s, cons
     return st;
 }
 
-/* The simplifier with the command line's settings; prints its one line. */
-static am_status simplify(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
-                          am_simplify_result *r, FILE *f, am_error *err)
-{
-    am_simplify_config c;
-    am_simplify_defaults(&c);
-    c.window = (size_t)o->simplify_window;
-    c.budget = (uint64_t)o->simplify_budget;
-    c.canonical = !o->no_canonical;
-    am_status st = am_simplify(s, &c, plan, len, AM_PLAN_CAP, r, err);
-    if (st == AM_OK && r->done)
-        fprintf(f, "simplified: %zu -> %zu modules (%zu loop%s, %zu shortcut%s, %zu canonical "
-                   "grab%s; %llu robot steps, %.2f s%s)\n",
-                r->from, r->to, r->loops, r->loops == 1 ? "" : "s", r->shortcuts,
-                r->shortcuts == 1 ? "" : "s", r->canonical, r->canonical == 1 ? "" : "s",
-                (unsigned long long)r->steps, r->seconds,
-                r->budget_spent ? "; budget spent" : "");
-    else if (st == AM_OK)
-        fprintf(f, "not simplified: %s\n", r->why);
-    return st;
-}
-
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
@@ -327,7 +305,7 @@ am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomi
     if (len > AM_PLAN_CAP)
         len = AM_PLAN_CAP;
     am_simplify_result simp = {0};
-    if (!o->no_simplify && pst == AM_OK && (st = simplify(o, s, plan, &len, &simp, f, err)) != AM_OK)
+    if (!o->no_simplify && pst == AM_OK && (st = am_simplify_run(o, s, plan, &len, AM_PLAN_CAP, &simp, f, err)) != AM_OK)
         goto out;
     size_t n = 0;
     if ((st = expand(s, plan, len, &mods, &slot_of, &n, err)) != AM_OK ||
@@ -469,36 +447,6 @@ out:
     return st;
 }
 
-/* --replay --simplify: the plan's modules as search slots, simplified, and
- * back. A module the task's filters removed has no slot: then the plan is
- * left alone. */
-static am_status simplify_replayed(const am_options *o, am_search *s, am_plan_in *in,
-                                   am_simplify_result *r, FILE *f, am_error *err)
-{
-    uint32_t *slots = calloc(AM_PLAN_CAP, sizeof *slots);
-    if (!slots)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    size_t n = in->n < AM_PLAN_CAP ? in->n : AM_PLAN_CAP;
-    am_status st = AM_OK;
-    for (size_t i = 0; i < n; i++) {
-        long slot = am_search_module_slot(s, in->module[i]);
-        if (slot < 0) {
-            snprintf(r->why, sizeof r->why, "module %zu is one the task's filters remove", i + 1);
-            fprintf(f, "not simplified: %s\n", r->why);
-            goto out;
-        }
-        slots[i] = (uint32_t)slot;
-    }
-    if ((st = simplify(o, s, slots, &n, r, f, err)) != AM_OK || !r->done)
-        goto out;
-    for (size_t i = 0; i < n; i++)
-        in->module[i] = am_search_slot_module(s, slots[i]);
-    in->n = n;
-out:
-    free(slots);
-    return st;
-}
-
 am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
 {
     if (o->dynamic && !ses->robot_def->dynamic_replay)
@@ -516,7 +464,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_simplify_result simp = {0};
     FILE *f = stdout;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
-        (o->simplify && (st = simplify_replayed(o, s, &in, &simp, f, err)) != AM_OK) ||
+        (o->simplify && (st = am_simplify_replayed(o, s, in.module, &in.n, AM_PLAN_CAP, &simp, f, err)) != AM_OK) ||
         (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
         goto out;
     fprintf(f, "replay of %s (%zu modules) on task '%s' (robot %s)\n", o->replay, in.n,

@@ -1,6 +1,7 @@
 /* The plan simplifier (simplify.h): loops, shortcuts, canonical grasps. */
 #include "simplify.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -666,5 +667,55 @@ out:
     free(p.states);
     free(p.keys);
     free(p.pc);
+    return st;
+}
+
+/* ---- the command's use ---------------------------------------------------------- */
+
+am_status am_simplify_run(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
+                          size_t cap, am_simplify_result *r, FILE *f, am_error *err)
+{
+    am_simplify_config c;
+    am_simplify_defaults(&c);
+    c.window = (size_t)o->simplify_window;
+    c.budget = (uint64_t)o->simplify_budget;
+    c.canonical = !o->no_canonical;
+    am_status st = am_simplify(s, &c, plan, len, cap, r, err);
+    if (st == AM_OK && r->done)
+        fprintf(f, "simplified: %zu -> %zu modules (%zu loop%s, %zu shortcut%s, %zu canonical "
+                   "grab%s; %llu robot steps, %.2f s%s)\n",
+                r->from, r->to, r->loops, r->loops == 1 ? "" : "s", r->shortcuts,
+                r->shortcuts == 1 ? "" : "s", r->canonical, r->canonical == 1 ? "" : "s",
+                (unsigned long long)r->steps, r->seconds,
+                r->budget_spent ? "; budget spent" : "");
+    else if (st == AM_OK)
+        fprintf(f, "not simplified: %s\n", r->why);
+    return st;
+}
+
+am_status am_simplify_replayed(const am_options *o, am_search *s, uint32_t *modules, size_t *n,
+                               size_t cap, am_simplify_result *r, FILE *f, am_error *err)
+{
+    size_t len = *n < cap ? *n : cap;
+    uint32_t *slots = calloc(len + 1, sizeof *slots);
+    if (!slots)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    am_status st = AM_OK;
+    for (size_t i = 0; i < len; i++) {
+        long slot = am_search_module_slot(s, modules[i]);
+        if (slot < 0) {
+            snprintf(r->why, sizeof r->why, "module %zu is one the task's filters remove", i + 1);
+            fprintf(f, "not simplified: %s\n", r->why);
+            goto out;
+        }
+        slots[i] = (uint32_t)slot;
+    }
+    if ((st = am_simplify_run(o, s, slots, &len, len, r, f, err)) != AM_OK || !r->done)
+        goto out;
+    for (size_t i = 0; i < len; i++)
+        modules[i] = am_search_slot_module(s, slots[i]);
+    *n = len;
+out:
+    free(slots);
     return st;
 }

@@ -24,7 +24,9 @@
 #define AMPLAN_CORE_SIMPLIFY_H
 
 #include <stdint.h>
+#include <stdio.h>
 
+#include "cli.h"
 #include "search.h"
 
 typedef struct am_simplify_config {
@@ -62,5 +64,18 @@ void am_simplify_defaults(am_simplify_config *cfg);
  * when the robot or the memory fails; the plan is then unchanged. */
 am_status am_simplify(am_search *s, const am_simplify_config *cfg, uint32_t *plan, size_t *len,
                       size_t cap, am_simplify_result *out, am_error *err);
+
+/* The command's simplifier: am_simplify with the options' window, budget and
+ * canonical setting on plan[0..*len) (search slots, cap entries of room),
+ * and one line on f saying what it did (or why not). */
+am_status am_simplify_run(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
+                          size_t cap, am_simplify_result *r, FILE *f, am_error *err);
+
+/* --replay --simplify: modules[0..*n) (inventory indices, as a plan file
+ * reads) simplified in place; *n shrinks. A module the task's filters
+ * removed has no search slot: the plan is then left alone (r->why). At most
+ * cap modules are looked at. */
+am_status am_simplify_replayed(const am_options *o, am_search *s, uint32_t *modules, size_t *n,
+                               size_t cap, am_simplify_result *r, FILE *f, am_error *err);
 
 #endif /* AMPLAN_CORE_SIMPLIFY_H */
