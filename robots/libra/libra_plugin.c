@@ -251,14 +251,12 @@ static int peg_open(const libra_state *s, int p)
 /* Distances from a hip that differ by less than this (m) are a tie. */
 #define LIBRA_TIE 1e-12
 
-/* Does peg a come before peg b as seen from the hip: nearer, and on a tie
- * lower, then further left. Geometry only, never a peg's id or index, so a
- * renumbered or moved copy of the task chooses the same pegs. */
-static int peg_before(const libra *r, const double hip[2], int a, int b)
+/* Does peg a (da m from the hip) come before peg b (db m): nearer, and on a
+ * tie lower, then further left. Geometry only, never a peg's id or index,
+ * so a renumbered or moved copy of the task chooses the same pegs. */
+static int peg_before(const libra *r, int a, double da, int b, double db)
 {
     const double *pa = r->task.peg[a].at, *pb = r->task.peg[b].at;
-    double da = hypot(pa[0] - hip[0], pa[1] - hip[1]);
-    double db = hypot(pb[0] - hip[0], pb[1] - hip[1]);
     if (fabs(da - db) > LIBRA_TIE)
         return da < db;
     if (pa[1] != pb[1])
@@ -266,23 +264,25 @@ static int peg_before(const libra *r, const double hip[2], int a, int b)
     return pa[0] < pb[0];
 }
 
-/* The open pegs in leg's order of nearness (peg_before), at most cap. */
+/* The open pegs in leg's order of nearness (peg_before), at most cap of
+ * them into out; returns how many. */
 static int open_by_nearness(libra *r, const libra_state *s, int leg, int *out, int cap)
 {
-    double hip[2];
+    double hip[2], d[LIBRA_MAX_PEGS];
     libra_hip_point(&r->model, leg, &s->body, hip);
     int n = 0;
     for (size_t p = 0; p < r->task.n_pegs; p++) {
         if (!peg_open(s, (int)p))
             continue;
+        double dp = hypot(r->task.peg[p].at[0] - hip[0], r->task.peg[p].at[1] - hip[1]);
         int at = n < cap ? n++ : cap;
-        while (at > 0 && peg_before(r, hip, (int)p, out[at - 1])) {
+        while (at > 0 && peg_before(r, (int)p, dp, out[at - 1], d[at - 1])) {
             if (at < cap)
-                out[at] = out[at - 1];
+                out[at] = out[at - 1], d[at] = d[at - 1];
             at--;
         }
         if (at < cap)
-            out[at] = (int)p;
+            out[at] = (int)p, d[at] = dp;
     }
     return n;
 }
