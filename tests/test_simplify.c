@@ -121,6 +121,20 @@ static void check_replays_without_repeats(fx *f, const uint32_t *plan, size_t n)
     free(keys);
 }
 
+/* prefix (NULL-terminated), then the shortest plan from its entry skip on,
+ * as slots into plan; returns the length. */
+static size_t detour_plan(fx *f, const char *const *prefix, size_t skip, uint32_t *plan)
+{
+    const char *ids[64];
+    size_t n = 0;
+    for (; prefix[n]; n++)
+        ids[n] = prefix[n];
+    for (size_t k = skip; ladder_bfs[k]; k++)
+        ids[n++] = ladder_bfs[k];
+    ids[n] = NULL;
+    return plan_of(f, ids, plan);
+}
+
 static am_simplify_result simplify(fx *f, uint32_t *plan, size_t *n, int canonical)
 {
     am_simplify_config c;
@@ -165,11 +179,9 @@ static void test_libra_loops(void **state)
     (void)state;
     fx f;
     open_fx(&f, "tasks/ladder.yaml", NULL);
-    const char *ids[64] = {"200", "208", "004", "003", "006", "005"};
-    for (size_t k = 0; ladder_bfs[k]; k++)
-        ids[6 + k] = ladder_bfs[k];
     uint32_t plan[MAX_PLAN];
-    size_t n = plan_of(&f, ids, plan);
+    static const char *const detour[] = {"200", "208", "004", "003", "006", "005", NULL};
+    size_t n = detour_plan(&f, detour, 0, plan);
     assert_int_equal(n, 52);
     am_simplify_result r = simplify(&f, plan, &n, 0);
     assert_int_equal(r.from, 52);
@@ -189,11 +201,8 @@ static void test_libra_shortcut(void **state)
     (void)state;
     fx f;
     open_fx(&f, "tasks/ladder.yaml", NULL);
-    const char *ids[64] = {"004", "005", "003"};
-    for (size_t k = 1; ladder_bfs[k]; k++)
-        ids[2 + k] = ladder_bfs[k];
     uint32_t plan[MAX_PLAN];
-    size_t n = plan_of(&f, ids, plan);
+    size_t n = detour_plan(&f, (const char *const[]){"004", "005", "003", NULL}, 1, plan);
     assert_int_equal(n, 48);
     am_simplify_result r = simplify(&f, plan, &n, 0);
     assert_int_equal(r.loops, 0);
