@@ -6,6 +6,7 @@
 #   make deps     install the Debian 12 packages that are missing
 #   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance"),
 #                 then the planner comparison, build/bench/planners.md (README, "Planners")
+#                 and the simplifier's plan lengths: build/bench/simplify.json
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
@@ -266,6 +267,7 @@ bench: deps-run
 	$(MAKE) all $(BENCHES)
 	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
 	tests/bench/planners.sh $(BUILD) $(BUILD)/bench
+	tests/bench/simplify.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run

@@ -474,6 +474,19 @@ static libra_state *plan_states(am_session *ses, const char *plan, double **qs, 
     return s;
 }
 
+/* The robot keeps its states in the start frame (libra_state.h); a
+ * hand-built world is in the task's frame: the same states moved there. */
+static void to_task_frame(am_session *ses, libra_state *s, size_t n)
+{
+    am_state_desc desc;
+    ses->robot_def->describe(ses->robot, &s[0], &desc);
+    const double origin[2] = {desc.body.x - s[0].body.x, desc.body.y - s[0].body.y};
+    for (size_t i = 0; i < n; i++) {
+        s[i].body.x += origin[0];
+        s[i].body.y += origin[1];
+    }
+}
+
 #define LADDER_STEPS 20
 
 /* Velocity motors, the first 20 modules of the ladder's shortest plan: the
@@ -489,6 +502,7 @@ static void test_ladder_plan_velocity(void **state)
     size_t n;
     libra_state *s = plan_states(&W->s, PLAN, &qs, &n);
     assert_int_equal(n, 47);
+    to_task_frame(&W->s, s, n);
     n = LADDER_STEPS + 1;
     const void *states[LADDER_STEPS + 1];
     for (size_t i = 0; i < n; i++)

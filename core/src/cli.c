@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "simplify.h"
 #include "tree.h"
 
 enum {
@@ -36,7 +37,12 @@ enum {
     OPT_COMPARE,
     OPT_SWEEP,
     OPT_ISLANDS,
-    OPT_MIGRATE_EVERY
+    OPT_MIGRATE_EVERY,
+    OPT_NO_SIMPLIFY,
+    OPT_SIMPLIFY,
+    OPT_SIMPLIFY_WINDOW,
+    OPT_SIMPLIFY_BUDGET,
+    OPT_NO_CANONICAL
 };
 
 static const struct option long_options[] = {
@@ -70,6 +76,11 @@ static const struct option long_options[] = {
     {"sweep", required_argument, NULL, OPT_SWEEP},
     {"islands", no_argument, NULL, OPT_ISLANDS},
     {"migrate-every", required_argument, NULL, OPT_MIGRATE_EVERY},
+    {"no-simplify", no_argument, NULL, OPT_NO_SIMPLIFY},
+    {"simplify", no_argument, NULL, OPT_SIMPLIFY},
+    {"simplify-window", required_argument, NULL, OPT_SIMPLIFY_WINDOW},
+    {"simplify-budget", required_argument, NULL, OPT_SIMPLIFY_BUDGET},
+    {"no-canonical-grabs", no_argument, NULL, OPT_NO_CANONICAL},
     {NULL, 0, NULL, 0},
 };
 
@@ -112,6 +123,15 @@ void am_cli_help(FILE *f)
           "                        macro-module library FILE (created if missing)\n"
           "      --modules FILE    add the macro modules of library FILE to the\n"
           "                        inventory (repeatable)\n"
+          "      --no-simplify     print and write the search's plan as it is (default:\n"
+          "                        the plan simplifier takes out loops and detours)\n"
+          "      --simplify        with --replay: simplify the replayed plan first\n"
+          "      --simplify-window N  longest detour off the plan the simplifier's\n"
+          "                        shortcut search takes, in modules (default: 10)\n"
+          "      --simplify-budget N  robot steps the simplifier's shortcut search may\n"
+          "                        spend (default: 60000; 0: no limit)\n"
+          "      --no-canonical-grabs  keep named grabs (NXX) where a relative one\n"
+          "                        (N91..N93) takes the same peg (default: rewrite)\n"
           "      --param P.N=V     set parameter N of plugin P (repeatable;\n"
           "                        default: the task's value, else the plugin's)\n"
           ,
@@ -167,6 +187,8 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
     o->lcm_rate = 10.0;
     o->checkpoint_every = 10;
     o->migrate_every = 10;
+    o->simplify_window = AM_SIMPLIFY_WINDOW;
+    o->simplify_budget = AM_SIMPLIFY_BUDGET;
     int every_given = 0, migrate_given = 0;
     optind = 1;
     opterr = 0;
@@ -249,6 +271,17 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
             o->migrate_every = v;
             migrate_given = 1;
             break;
+        case OPT_NO_SIMPLIFY: o->no_simplify = 1; break;
+        case OPT_SIMPLIFY: o->simplify = 1; break;
+        case OPT_NO_CANONICAL: o->no_canonical = 1; break;
+        case OPT_SIMPLIFY_WINDOW:
+            st = parse_long("--simplify-window", optarg, 1, 64, &v, err);
+            o->simplify_window = v;
+            break;
+        case OPT_SIMPLIFY_BUDGET:
+            st = parse_long("--simplify-budget", optarg, 0, 1000000000000L, &v, err);
+            o->simplify_budget = v;
+            break;
         case OPT_MODULES:
             if (o->n_libraries == AM_CLI_MAX_LIBRARIES)
                 return am_fail(err, AM_ERR_INPUT, "too many --modules options (at most %d)",
@@ -292,6 +325,10 @@ am_status am_cli_parse(int argc, char **argv, am_options *o, am_error *err)
         return am_fail(err, AM_ERR_INPUT, "--checkpoint and --resume go with a search, not --replay");
     if (o->compare && !o->report)
         return am_fail(err, AM_ERR_INPUT, "--compare PLAN draws into a report: it needs --report DIR");
+    if (o->simplify && !o->replay)
+        return am_fail(err, AM_ERR_INPUT, "--simplify goes with --replay PLAN (a search simplifies by default)");
+    if (o->simplify && o->no_simplify)
+        return am_fail(err, AM_ERR_INPUT, "--simplify and --no-simplify contradict each other");
     if (o->learn && o->replay)
         return am_fail(err, AM_ERR_INPUT, "--learn learns from a search; it cannot go with --replay");
     return AM_OK;

@@ -38,6 +38,11 @@ typedef struct am_options {
     const char *sweep;       /* --sweep FILE (with --out DIR; --jobs: runs at once) */
     int islands;             /* --islands: one GA island per MPI rank (amplan-mpi) */
     long migrate_every;      /* --migrate-every K generations; default 10 */
+    int no_simplify;         /* --no-simplify */
+    int simplify;            /* --simplify (with --replay) */
+    long simplify_window;    /* --simplify-window N modules */
+    long simplify_budget;    /* --simplify-budget N robot steps; 0: no limit */
+    int no_canonical;        /* --no-canonical-grabs */
     size_t n_libraries;
     const char *libraries[AM_CLI_MAX_LIBRARIES]; /* --modules FILE, in order */
     size_t n_params;

@@ -18,6 +18,7 @@
 #include "plan_file.h"
 #include "report.h"
 #include "search.h"
+#include "simplify.h"
 #include "tree.h"
 
 #define AM_PLAN_CAP 4096
@@ -326,6 +327,9 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     }
     if (len > AM_PLAN_CAP)
         len = AM_PLAN_CAP;
+    am_simplify_result simp = {0};
+    if (!o->no_simplify && pst == AM_OK && (st = am_simplify_run(o, s, plan, &len, AM_PLAN_CAP, &simp, f, err)) != AM_OK)
+        goto out;
     size_t n = 0;
     if ((st = expand(s, plan, len, &mods, &slot_of, &n, err)) != AM_OK ||
         (st = am_search_trace(s, mods, slot_of, n, &t, err)) != AM_OK)
@@ -339,7 +343,7 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
 
     print_trace(ses, s, &t, f);
     print_summary(ses, &t, f);
-    am_broadcast_end(bc, &t);
+    am_broadcast_end(bc, &t, simp.done ? simp.from : 0);
     double wall = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
     const char *why_stopped =
@@ -389,6 +393,7 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     meta.goal_generation = am_search_goal_generation(s);
     meta.goal_evaluations = am_search_goal_evaluations(s);
     meta.outcome = perr.msg[0] ? perr.msg : NULL;
+    meta.simplify = simp.done || simp.why[0] ? &simp : NULL;
     meta.wall_s = wall;
     meta.goal_wall_s = am_search_goal_elapsed(s);
     struct rusage ru;
@@ -553,10 +558,12 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_trace t = {0};
     am_broadcast *bc = NULL;
     am_dynamic_state *dyn = NULL;
+    am_simplify_result simp = {0};
+    FILE *f = stdout;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
+        (o->simplify && (st = am_simplify_replayed(o, s, in.module, &in.n, AM_PLAN_CAP, &simp, f, err)) != AM_OK) ||
         (st = am_search_trace(s, in.module, NULL, in.n, &t, err)) != AM_OK)
         goto out;
-    FILE *f = stdout;
     fprintf(f, "replay of %s (%zu modules) on task '%s' (robot %s)\n", o->replay, in.n,
             ses->task->name, ses->robot_def->header.name);
     if (in.task[0] && strcmp(in.task, ses->task->name) != 0)
@@ -584,6 +591,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_plan_meta meta = {0};
     meta.replay = 1;
     meta.replayed_from = o->replay;
+    meta.simplify = simp.done || simp.why[0] ? &simp : NULL;
     meta.wall_s = am_search_elapsed(s);
     meta.jobs = 1;
     meta.steps = am_search_steps(s);

@@ -142,8 +142,8 @@ static am_status api_start(am_search *s, void *state, am_error *err)
 }
 
 /* A step and the largest peak torque of the states it passed through. */
-static am_status api_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
-                               int *ok, int *goal, double *peak, am_error *err)
+am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
+                              int *ok, int *goal, double *peak, am_error *err)
 {
     *ok = 0;
     *goal = 0;
@@ -174,7 +174,7 @@ static am_status api_step(am_search *s, const void *state, uint32_t slot, void *
                           int *goal, am_error *err)
 {
     double peak;
-    return api_step_peak(s, state, slot, next, ok, goal, &peak, err);
+    return am_search_step_peak(s, state, slot, next, ok, goal, &peak, err);
 }
 
 /* The robot's bound in inventory modules, in search modules: a macro
@@ -331,7 +331,7 @@ static const am_search_api table = {
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
-    api_heuristic,         api_step_peak, api_migrate,
+    api_heuristic,         am_search_step_peak, api_migrate,
 };
 
 const am_search_api *am_search_table(void) { return &table; }
