@@ -327,6 +327,8 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     }
     if (len > AM_PLAN_CAP)
         len = AM_PLAN_CAP;
+    /* The planner's own count: the simplifier's evaluations come after. */
+    const uint64_t planner_evals = am_search_evaluations(s);
     am_simplify_result simp = {0};
     if (!o->no_simplify && pst == AM_OK && (st = am_simplify_run(o, s, plan, &len, AM_PLAN_CAP, &simp, f, err)) != AM_OK)
         goto out;
@@ -348,7 +350,7 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     uint64_t evals = am_search_evaluations(s);
     const char *why_stopped =
         am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "";
-    if (evals > 0) {
+    if (planner_evals > 0) {
         fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
                    "%llu robot steps simulated, %llu reused from the cache%s\n",
                 (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
@@ -360,7 +362,8 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
                     (unsigned long long)am_search_goal_evaluations(s));
     } else {
         /* A planner that steps states (bfs) evaluates no plans and has no
-         * generations: its progress counter is the depth searched. */
+         * generations: its progress counter is the depth searched (the
+         * simplifier's few evaluations of the plan found do not count). */
         fprintf(f, "search: %llu robot steps simulated, %.2f s (%.0f steps/s), depth %llu%s\n",
                 (unsigned long long)am_search_steps(s), wall,
                 wall > 0 ? (double)am_search_steps(s) / wall : 0.0,
