@@ -14,6 +14,7 @@
 
 #include "session.h"
 #include "support/open_session.h"
+#include "task.h"
 #include "support/plan_check.h"
 #include "tree.h"
 
@@ -126,6 +127,17 @@ static void reason_holds(fx *f, const void *s, const char *reason)
     int leg;
     char joint[16];
     double at, lo, hi;
+    if (sscanf(reason, "leg %d %15s torque %lf N*m exceeds the limit %lf N*m", &leg, joint, &at,
+               &lo) == 4) {
+        /* A saturation: the torque named is past the limit named, which is
+         * the task's (within the 0.01 N*m printed), for a leg and joint. */
+        assert_true(leg >= 1 && leg <= AM_TEST_LEGS);
+        assert_true(strcmp(joint, "hip") == 0 || strcmp(joint, "knee") == 0);
+        assert_true(at > lo);
+        assert_true(f->s.task->joint_torque > 0);
+        assert_true(fabs(lo - f->s.task->joint_torque) < 0.005);
+        return;
+    }
     if (sscanf(reason, "leg %d %15s would be at %lf deg for peg %*d, outside [%lf, %lf] deg", &leg,
                joint, &at, &lo, &hi) != 5)
         return; /* not a joint-limit reason */

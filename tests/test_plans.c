@@ -224,6 +224,12 @@ static void test_default_plan_file(void **state)
     char *text = slurp(AM_SRC_DIR "/ladder12.plan.yaml");
     assert_non_null(strstr(text, "result: {reached: false"));
     free(text);
+    /* Whatever the count: bfs without a plan writes the empty one. */
+    am_test_plan_facts pf;
+    am_test_plan_facts_of(AM_SRC_DIR "/ladder12.plan.yaml", 0, &pf);
+    assert_false(pf.reached);
+    assert_int_equal(pf.modules, 0);
+    assert_int_equal(pf.steps, 0);
     unlink(AM_SRC_DIR "/ladder12.plan.yaml");
 }
 
@@ -356,6 +362,13 @@ static void test_replay_failing_plan(void **state)
     assert_non_null(strstr(text, "result: {reached: false, failed_step: 2, failure: \"only 1 "
                                  "leg on pegs"));
     free(text);
+    /* The reason agrees with the trace: the failing step is the last, a
+     * release, from a state where two legs hold pegs. */
+    am_test_plan_facts pf;
+    am_test_plan_facts_of(out, 0, &pf);
+    assert_int_equal(pf.failed_step, (long)pf.steps);
+    assert_int_equal(pf.held_last, 2);
+    assert_non_null(strstr(pf.failure, "only 1 leg on pegs"));
     unlink(out);
 }
 

@@ -100,9 +100,12 @@ void am_test_plan_facts_of(const char *path, double torque_limit, am_test_plan_f
         s->x = num(t, t->get(body, "x"));
         s->y = num(t, t->get(body, "y"));
         s->theta = num(t, t->get(body, "theta"));
+        out->held_last = 0;
         for (size_t l = 0; l < AM_TEST_LEGS; l++) {
             const am_node *leg = t->item(legs, l);
-            snprintf(s->pegs[l], sizeof s->pegs[l], "%s", t->text(t->get(leg, "peg")));
+            const char *peg = t->text(t->get(leg, "peg"));
+            snprintf(s->pegs[l], sizeof s->pegs[l], "%s", peg ? peg : "~");
+            out->held_last += peg && *peg && strcmp(peg, "~") != 0;
             const am_node *q = t->get(leg, "q"), *tq = t->get(leg, "torque");
             for (int j = 0; j < 2; j++) {
                 double a = num(t, t->item(q, (size_t)j)), tau = fabs(num(t, t->item(tq, (size_t)j)));

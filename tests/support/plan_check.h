@@ -18,6 +18,7 @@ typedef struct am_test_plan_facts {
     long length;           /* result: length */
     size_t modules;        /* ids in modules: [...] */
     size_t repeated;       /* states equal to an earlier one (pegs, body pose within 1e-6) */
+    int held_last;         /* legs holding a peg in the trace's last state */
     size_t outside_limits; /* joint angles outside robots/libra/libra.yaml's ranges */
     double peak_torque;    /* N*m: the largest |torque| of any joint in any state */
     double result_peak;    /* N*m: result: peak_torque */
