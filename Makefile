@@ -4,13 +4,16 @@
 #   make run      install missing packages, build, plan the default task
 #   make test     install missing packages, build under ASan+UBSan, run every test
 #   make deps     install the Debian 12 packages that are missing
-#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance")
+#   make bench    measure speed: table on stdout, build/bench/bench.json (README, "Performance"),
+#                 then the planner comparison, build/bench/planners.md (README, "Planners")
 #   make bench-learned  the learned-module experiment (README)
 #   make paper    the paper's findings as experiments, table on stdout, files in results/
 #   make fuzz     libFuzzer harnesses (tests/fuzz/), FUZZ_TIME seconds each (default 60)
 #   make test-valgrind  the end-to-end runs under valgrind: no leaks, no errors
 #   make mutate   apply tests/mutations.txt's small bugs one at a time to a scratch
 #                 copy (build/mutate/tree) and check a test catches each (slow)
+#   make deps-mpi  Open MPI and OMPL's benchmark tools: build/amplan-mpi for
+#                 sweeps under mpirun, and the MPI and OMPL-log tests
 #   make install  install amplan, the plugins, the headers, the LCM types and
 #                 amplan.pc under $(PREFIX) (staged under $(DESTDIR) if given)
 #   make clean    remove build outputs
@@ -64,7 +67,8 @@ LCM_LIBS = $(shell pkg-config --libs lcm)
 
 CFLAGS_ALL = -std=c17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
 CXXFLAGS_ALL = -std=c++17 $(OPT) -g $(WARN) $(SANFLAGS) -fPIC -MMD -MP -Icore/include $(DEFS)
-PLUGIN_FLAGS = -fvisibility=hidden
+# plugins/shared/: header-only helpers several plugins include (they link nothing shared).
+PLUGIN_FLAGS = -fvisibility=hidden -Iplugins/shared
 PLUGIN_LDFLAGS = -shared $(SANFLAGS) -Wl,--version-script=$(ROOT)/core/plugin.map
 # -z defs proves a plugin links against nothing of the core; sanitizer builds
 # leave the sanitizer runtime undefined in shared objects, so only release.
@@ -79,6 +83,12 @@ PKGS_TEST := libcmocka-dev libglpk-dev binutils chromium
 PKGS_FUZZ := clang
 PKGS_VALGRIND := valgrind
 PKGS_SPY := liblcm-java libjchart2d-java default-jre-headless default-jdk-headless xvfb
+
+PKGS_MPI := openmpi-bin libopenmpi-dev ompl-demos
+
+# The MPI helper is built when Open MPI's compiler wrapper is installed.
+MPICC ?= mpicc
+AMPLAN_MPI := $(if $(shell command -v $(MPICC) 2>/dev/null),$(BUILD)/amplan-mpi)
 
 # ---- sources ----------------------------------------------------------------
 # LCM message types: C generated from core/lcm/*.lcm under $(BUILD)/lcm
@@ -113,10 +123,10 @@ TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
 .PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install tests-build \
         plugins fixtures mutate \
-        fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind
+        fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind deps-mpi
 .DEFAULT_GOAL := all
 
-all: $(BUILD)/amplan $(PLUGINS) amplan-link
+all: $(BUILD)/amplan $(PLUGINS) amplan-link $(AMPLAN_MPI)
 
 # ./amplan at the top level is the release build.
 amplan-link: $(BUILD)/amplan
@@ -137,6 +147,7 @@ $(LCM_GEN_OBJS): %.o: %.c $(LCM_GEN_H) Makefile
 	$(CC) -std=gnu17 $(OPT) -g $(SANFLAGS) $(if $(SANFLAGS),-fno-sanitize=nonnull-attribute) -fPIC -w $(LCM_INC) -c $< -o $@
 # Sources that include the generated headers.
 $(BUILD)/core/src/broadcast.o: | $(LCM_GEN_H)
+$(BUILD)/core/src/sweep_pool.o: | $(LCM_GEN_H)
 
 # The installed plugin folder is compiled into the loader: rebuild it when
 # PREFIX changes (make install PREFIX=... after a plain make).
@@ -153,6 +164,14 @@ $(CORE_LIB): $(CORE_OBJS)
 
 $(BUILD)/amplan: $(BUILD)/core/src/main.o $(CORE_LIB)
 	$(CC) $(LDFLAGS_ALL) -rdynamic -o $@ $^ $(CORE_LIBS)
+
+# amplan-mpi: sweeps over MPI ranks (README, "Sweeps"), only where mpicc
+# exists (make deps-mpi), so amplan itself never links MPI; amplan --sweep
+# under mpirun hands over to it.
+MPI_SRCS := $(wildcard core/mpi/*.c)
+$(BUILD)/amplan-mpi: $(MPI_SRCS) $(wildcard core/mpi/*.h) $(CORE_LIB) Makefile
+	$(MPICC) $(CFLAGS_ALL) $(YAML_CFLAGS) $(LCM_INC) -Icore/src -Icore/mpi -o $@ $(MPI_SRCS) \
+	    $(CORE_LIB) $(CORE_LIBS)
 
 # One rule set per plugin folder.
 define PLUGIN_RULES
@@ -233,6 +252,7 @@ $(BUILD)/tests/bench/bench_dynamic: $(BUILD)/tests/bench/bench_dynamic.o $(BUILD
 bench: deps-run
 	$(MAKE) all $(BENCHES)
 	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
+	tests/bench/planners.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run
@@ -316,6 +336,7 @@ install: all
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(PREFIX)/include/amplan \
 	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR)
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(PREFIX)/bin/amplan
+	$(if $(AMPLAN_MPI),install -m 755 $(AMPLAN_MPI) $(DESTDIR)$(PREFIX)/bin/amplan-mpi)
 	install -m 644 core/include/amplan/*.h $(DESTDIR)$(PREFIX)/include/amplan/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
@@ -363,5 +384,8 @@ deps-fuzz: deps-run
 
 deps-valgrind: deps-run
 	$(call INSTALL_PKGS,$(PKGS_VALGRIND))
+
+deps-mpi: deps-run
+	$(call INSTALL_PKGS,$(PKGS_MPI))
 
 -include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

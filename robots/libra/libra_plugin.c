@@ -15,6 +15,7 @@
 
 #include "libra_dynamic.h"
 #include "libra_geometry.h"
+#include "libra_heuristic.h"
 #include "libra_kinematics.h"
 #include "libra_model.h"
 #include "libra_state.h"
@@ -30,7 +31,7 @@ typedef enum libra_module_kind {
     LIBRA_RELEASE,       /* N00 */
     LIBRA_GRAB_NEAREST,  /* N91..N93: arg = 0, 1, 2 (k-th nearest) */
     LIBRA_GRAB_RANDOM,   /* N99 */
-    LIBRA_GRAB_PEG       /* NXX: arg = peg index */
+    LIBRA_GRAB_PEG       /* NXX, Np<id> past peg 90 (libra_task.h): arg = peg index */
 } libra_module_kind;
 
 typedef struct libra_module {
@@ -49,17 +50,24 @@ typedef struct libra {
     const am_sim_def *sim;
     void *sim_inst;
     int swing_samples;
+    libra_dyn_controller controller; /* the dynamic replay's */
+    double replay_rate;              /* rad/s, the dynamic replay's pace */
+    libra_heuristic heuristic;
     size_t n_modules;
     libra_module module[LIBRA_MAX_MODULES];
 } libra;
 
-enum { PARAM_MODEL, PARAM_SWING_SAMPLES, N_PARAMS };
+enum { PARAM_MODEL, PARAM_SWING_SAMPLES, PARAM_FEEDFORWARD, PARAM_REPLAY_RATE, N_PARAMS };
 
 static const am_param_spec libra_params[N_PARAMS] = {
     {"model", AM_PARAM_STRING, 0, AM_SRC_DIR "/robots/libra/libra.yaml", 0, 0, "",
      "the robot model file (every number of the model)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference along a leg's swing to a peg"},
+    {"feedforward", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
+     "dynamic replay: command the planned joint torques plus PD (1), or velocity motors (0)"},
+    {"replay_rate", AM_PARAM_REAL, LIBRA_DYN_RATE, NULL, 0.01, 100, "rad/s",
+     "dynamic replay: the joints' pace along a motion"},
 };
 
 /* ---- inventory ------------------------------------------------------------ */
@@ -110,7 +118,11 @@ static void build_inventory(libra *r)
     }
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
         for (size_t p = 0; p < r->task.n_pegs; p++) {
-            snprintf(id, sizeof id, "%d%02d", leg + 1, r->task.peg[p].id);
+            const int pid = r->task.peg[p].id;
+            if (pid <= LIBRA_PEG_ID_SHORT)
+                snprintf(id, sizeof id, "%d%02d", leg + 1, pid);
+            else /* cannot read as N91..N99 (libra_task.h) */
+                snprintf(id, sizeof id, "%dp%d", leg + 1, pid);
             snprintf(name, sizeof name, "leg %d grab peg %d", leg + 1, r->task.peg[p].id);
             add_module(r, LIBRA_GRAB_PEG, leg, (int)p, id, name);
         }
@@ -391,6 +403,8 @@ static int check_state(libra *r, const libra_state *n, am_step *step)
 
 /* ---- the robot ABI ---------------------------------------------------------------- */
 
+static void libra_reach(void *inst, am_robot_reach *out); /* below, with the filters' queries */
+
 static void libra_destroy(void *inst)
 {
     libra *r = inst;
@@ -414,6 +428,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
         return AM_ERR_NOMEM;
     r->host = host;
     r->swing_samples = (int)params->value[PARAM_SWING_SAMPLES].num;
+    r->controller = params->value[PARAM_FEEDFORWARD].num != 0 ? LIBRA_DYN_FEEDFORWARD
+                                                              : LIBRA_DYN_VELOCITY;
+    r->replay_rate = params->value[PARAM_REPLAY_RATE].num;
     const am_tree *t = host->tree;
     const am_node *root = NULL;
     am_status st = t->load(params->value[PARAM_MODEL].str, &root, err);
@@ -431,6 +448,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
         if (r->task.joint_torque > 0 && r->task.joint_torque < r->model.actuator[j].torque_limit)
             r->model.actuator[j].torque_limit = r->task.joint_torque;
     build_inventory(r);
+    am_robot_reach reach;
+    libra_reach(r, &reach);
+    libra_heuristic_init(&r->heuristic, &r->task, &reach);
     libra_geometry_init(&r->geom, &r->model, &r->task);
     r->sim = host->sim->def;
     am_error serr = {0};
@@ -657,8 +677,18 @@ static am_status libra_dynamic(void *inst, const void *const *states, size_t n, 
                                int *held, am_error *err)
 {
     const libra *r = inst;
-    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst};
+    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst, r->controller,
+                             r->replay_rate};
     return libra_dynamic_replay(&w, states, n, peak, held, err);
+}
+
+static am_status libra_dynamic_detail(void *inst, const void *const *states, size_t n,
+                                      am_dynamic_state *out, am_error *err)
+{
+    const libra *r = inst;
+    libra_dynamic_world w = {&r->model, &r->task, r->sim, r->sim_inst, r->controller,
+                             r->replay_rate};
+    return libra_dynamic_replay_detail(&w, states, n, NULL, out, err);
 }
 
 /* The pegs and the robot in a state, drawn by the simulation plugin from
@@ -671,6 +701,12 @@ static am_status libra_draw(void *inst, const void *state, const am_draw_sink *s
     am_pose poses[LIBRA_N_BODIES];
     libra_geometry_poses(&r->model, &s.body, s.q, poses);
     return r->sim->draw(r->sim_inst, poses, sink) == AM_OK ? AM_OK : AM_ERR_PLUGIN;
+}
+
+/* The search heuristic lives in libra_heuristic.c. */
+static double libra_heuristic_hook(void *inst, const void *state, size_t stage)
+{
+    return libra_heuristic_of(&((const libra *)inst)->heuristic, state, stage);
 }
 
 static const am_robot_def libra_def = {
@@ -697,6 +733,8 @@ static const am_robot_def libra_def = {
     libra_stage_target,
     libra_dynamic,
     libra_draw,
+    libra_heuristic_hook,
+    libra_dynamic_detail,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -108,6 +108,36 @@ typedef struct am_search_api {
      * gets its length. The blob comes from a file: the planner checks it
      * and fails with AM_ERR_INPUT if it does not fit this run. */
     const void *(*resume_blob)(am_search *s, size_t *size);
+
+    /* ---- ABI 1.3: informed search (a planner checks size before using
+     * them) ---- */
+    /* A lower bound on the search modules any plan needs from state to the
+     * goal: the robot's heuristic hook for the state's stage (it adds the
+     * later stages' legs), divided by the longest macro's length when
+     * --modules adds macros (a search module covers at most that many
+     * inventory modules), rounded up. 0 for a state at the goal and for a
+     * robot without the hook (uniform cost). */
+    double (*heuristic)(am_search *s, const void *state);
+    /* step(), and also *peak: the largest peak joint torque (N*m,
+     * am_step.peak_torque) of the states module passed through (every
+     * inventory module of a macro); 0 when !*ok. What a least-peak search
+     * needs, since a path's peak is the largest of its states'. */
+    am_status (*step_peak)(am_search *s, const void *state, uint32_t module, void *next,
+                           int *ok, int *goal, double *peak, am_error *err);
+
+    /* ---- ABI 1.5: islands (a planner checks size before using it) -------
+     * `--islands` under mpirun runs one search per MPI rank, an island, in a
+     * ring. A planner that keeps a population may call migrate between two
+     * generations (after breeding, before the next evaluation) with its best
+     * plan so far (best_len 0: none yet); every --migrate-every generations
+     * the core sends it to the next island and returns the plan the previous
+     * one sent, copied into in (cap entries), which the planner takes in
+     * place of one plan that is not an elite. Returns the migrant's length,
+     * 0 when there is none (no islands, or not a migration generation). The
+     * exchange is synchronous, so the result is a function of the seed and
+     * the number of islands. */
+    size_t (*migrate)(am_search *s, uint64_t generation, const uint32_t *best, size_t best_len,
+                      uint32_t *in, size_t cap);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */
