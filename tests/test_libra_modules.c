@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "../robots/libra/libra_state.h"
 #include "session.h"
 #include "support/open_session.h"
 #include "task.h"
@@ -62,6 +63,65 @@ static size_t run_plan(fx *f, const char *const *ids, size_t n, void *out, am_st
     free(a);
     free(b);
     return i;
+}
+
+/* The lattice's turn count stays within one turn: 72 steps of 5 deg are the
+ * same pose, so they must be the same cell (and key). */
+static void test_lattice_wrap(void **state)
+{
+    (void)state;
+    libra_lattice l = {{0, 0}, 0.0254, 5 * M_PI / 180, 0, 72};
+    const int32_t in[] = {0, 1, 36, 37, -35, -36, 72, 73, -72, 144 + 5, -1};
+    const int32_t out[] = {0, 1, 36, -35, -35, 36, 0, 1, 0, 5, -1};
+    for (size_t i = 0; i < sizeof in / sizeof in[0]; i++) {
+        int32_t c[3] = {3, -2, in[i]};
+        libra_lattice_wrap(&l, c);
+        assert_int_equal(c[2], out[i]);
+        assert_int_equal(c[0], 3);
+        assert_int_equal(c[1], -2);
+    }
+    l.turn = 5; /* odd: (-2.5, 2.5] */
+    const int32_t in5[] = {2, 3, -2, -3, 5};
+    const int32_t out5[] = {2, -2, -2, 2, 0};
+    for (size_t i = 0; i < sizeof in5 / sizeof in5[0]; i++) {
+        int32_t c[3] = {0, 0, in5[i]};
+        libra_lattice_wrap(&l, c);
+        assert_int_equal(c[2], out5[i]);
+    }
+    l.turn = 0; /* a turn that is no whole number of steps: counted as they come */
+    int32_t c[3] = {0, 0, 1000};
+    libra_lattice_wrap(&l, c);
+    assert_int_equal(c[2], 1000);
+}
+
+/* The robot applies it: a rotation from a state turned once round lands on
+ * the key of the same rotation from the unturned state. Without it the
+ * lattice is infinite in the turn count, and a search exploring every state
+ * of equal cost (astar's least peak on the H task) never ends. */
+static void test_whole_turn_same_key(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tasks/modified_ladder.yaml");
+    assert_int_equal(f.size, sizeof(libra_state));
+    libra_state a, turned, b, b2;
+    am_error err;
+    assert_int_equal(f.d->start_state(f.r, &a, &err), AM_OK);
+    turned = a;
+    turned.cell[2] += 72; /* 72 x 5 deg: the same pose */
+    am_step step;
+    assert_int_equal(f.d->apply(f.r, &a, module(&f, "005"), &b, &step), AM_OK);
+    assert_true(step.ok);
+    assert_int_equal(f.d->apply(f.r, &turned, module(&f, "005"), &b2, &step), AM_OK);
+    assert_true(step.ok);
+    assert_int_equal(b2.cell[2], b.cell[2]);
+    size_t ks = f.d->key_size(f.r);
+    unsigned char k1[256], k2[256];
+    assert_true(ks <= sizeof k1);
+    f.d->state_key(f.r, &b, k1);
+    f.d->state_key(f.r, &b2, k2);
+    assert_memory_equal(k1, k2, ks);
+    am_session_close(&f.s);
 }
 
 static void test_inventory(void **state)
@@ -283,6 +343,8 @@ static void test_saturation_failure(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_lattice_wrap),
+        cmocka_unit_test(test_whole_turn_same_key),
         cmocka_unit_test(test_inventory),
         cmocka_unit_test(test_move_keeps_feet_on_pegs),
         cmocka_unit_test(test_joint_limit_failures),

@@ -376,6 +376,7 @@ static int apply_module(libra *r, const libra_state *s, const libra_module *m, l
     case LIBRA_ROTATE:
         for (int i = 0; i < 3; i++)
             n->cell[i] += m->dcell[i];
+        libra_lattice_wrap(&r->lat, n->cell);
         n->body = libra_lattice_pose(&r->lat, n->cell);
         for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
             if (n->peg[leg] >= 0 && !reach_peg(r, leg, &n->body, n->peg[leg], n->q[leg], step))
@@ -444,6 +445,12 @@ static void to_start_frame(libra *r)
     l->step = t->body_step = snap(t->body_step, LIBRA_LENGTH_GRID);
     l->rotate_step = t->rotate_step = snap(t->rotate_step, LIBRA_ANGLE_GRID);
     l->theta0 = snap(t->start.theta, LIBRA_ANGLE_GRID);
+    /* A whole turn in whole steps (5 deg: 72) keeps the turn count in one turn. */
+    const double turns = l->rotate_step > 0 ? 2 * M_PI / l->rotate_step : 0;
+    const long whole = lround(turns);
+    l->turn = whole > 0 && whole < INT32_MAX && fabs((double)whole * l->rotate_step - 2 * M_PI) <= 1e-9
+                  ? (int32_t)whole
+                  : 0;
     for (size_t p = 0; p < t->n_pegs; p++)
         for (int k = 0; k < 2; k++)
             t->peg[p].at[k] = snap(t->peg[p].at[k] - l->origin[k], LIBRA_LENGTH_GRID);

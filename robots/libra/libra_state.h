@@ -34,7 +34,24 @@ typedef struct libra_state {
 typedef struct libra_lattice {
     double origin[2];
     double step, rotate_step, theta0;
+    int32_t turn; /* rotate steps in a whole turn, or 0 if a turn is no whole number of them */
 } libra_lattice;
+
+/* Keep a cell's turn count within one turn, (-turn/2, turn/2], when a whole
+ * turn is a whole number of steps: turning round once is the same pose, so
+ * it must be the same cell and key, or the lattice (and a search that keeps
+ * exploring states of equal cost, such as a least-peak search) never ends. */
+static inline void libra_lattice_wrap(const libra_lattice *l, int32_t c[3])
+{
+    if (l->turn <= 0)
+        return;
+    int32_t t = c[2] % l->turn;
+    if (t > l->turn / 2)
+        t -= l->turn;
+    else if (t <= -(l->turn - l->turn / 2))
+        t += l->turn;
+    c[2] = t;
+}
 
 /* The pose of lattice cell c, in the start frame: computed from the cell
  * each time, never by adding steps up, so a pose has one value. */
