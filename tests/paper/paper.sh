@@ -121,7 +121,7 @@ w3=$(field modified_ladder-ga-s1 wall_s)
 l3b=$(field modified_ladder-bfs-s1 length)
 h3=no
 [ "$r3" = true ] && h3=yes
-raw3=$(grep '^simplify:' "$f" | sed -n 's/.*[{ ]from: \([^,}]*\).*/\1/p')
+raw3=$(grep '^simplify:' "$S/runs/modified_ladder-ga-s1.plan.yaml" | sed -n 's/.*[{ ]from: \([^,}]*\).*/\1/p')
 add "3 modified ladder with 005/006: a plan" "found, 60 steps (Table 2)" \
     "GA seed 1: reached $r3, $l3 modules after the simplifier ($raw3 before), $g3 generations, $e3 evaluations, $(printf '%.1f' "$w3") s, peak $(ozin "$p3") oz-in; shortest (bfs) $l3b" "$h3"
 
