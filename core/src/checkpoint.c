@@ -163,28 +163,16 @@ am_status am_checkpoint_text(const char *identity, const am_checkpoint_counters 
     return AM_OK;
 }
 
-typedef struct text_body {
-    const char *text;
-    size_t len;
-} text_body;
-
-static void write_text_body(FILE *f, void *vctx)
-{
-    const text_body *b = vctx;
-    fwrite(b->text, 1, b->len, f);
-}
-
 am_status am_checkpoint_write(const char *path, const char *identity,
                               const am_checkpoint_counters *c, const void *blob, size_t size,
                               am_error *err)
 {
-    text_body b;
     char *text;
-    am_status st = am_checkpoint_text(identity, c, blob, size, &text, &b.len, err);
+    size_t len;
+    am_status st = am_checkpoint_text(identity, c, blob, size, &text, &len, err);
     if (st != AM_OK)
         return st;
-    b.text = text;
-    st = am_write_atomic(path, "checkpoint", write_text_body, &b, err);
+    st = am_write_atomic_bytes(path, "checkpoint", text, len, err);
     free(text);
     return st;
 }
