@@ -222,6 +222,19 @@ static void log_free(log_read *lr)
         amplan_state_t_destroy(lr->states[i]);
 }
 
+/* The log's last plan_t lists the modules of the plan file text plan; returns
+ * how many. */
+static size_t last_plan_is_file(const log_read *lr, const char *plan)
+{
+    static char ids[4096][AM_MODULE_ID_MAX];
+    size_t n = plan_file_modules(plan, ids, 4096);
+    assert_non_null(lr->last_plan);
+    assert_int_equal(lr->last_plan->n_modules, (int32_t)n);
+    for (size_t i = 0; i < n; i++)
+        assert_string_equal(lr->last_plan->module[i], ids[i]);
+    return n;
+}
+
 /* What the run printed about the inventory and filters equals summary_t "start". */
 static void check_start_summary(const amplan_summary_t *s, const char *out)
 {
@@ -305,11 +318,7 @@ static void test_file_log_matches_the_run(void **state)
 
     /* The last plan message is the plan file's plan. */
     char *plan = slurp(planf);
-    static char ids[4096][AM_MODULE_ID_MAX];
-    size_t n = plan_file_modules(plan, ids, 4096);
-    assert_int_equal(lr.last_plan->n_modules, (int32_t)n);
-    for (size_t i = 0; i < n; i++)
-        assert_string_equal(lr.last_plan->module[i], ids[i]);
+    last_plan_is_file(&lr, plan);
     assert_true(fabs(lr.last_plan->fitness - lr.end->fitness) <= 1e-12 * fabs(lr.end->fitness));
     /* The plan file prints 9 significant digits. */
     assert_true(fabs(lr.last_plan->fitness - printed(strstr(plan, "\nresult: {"), ", fitness: ")) <=
@@ -457,12 +466,8 @@ static void test_bfs_plan_reaches_lcm(void **state)
     assert_non_null(lr.last_plan);
     assert_true(lr.n_plan >= 2); /* a path per depth, then the plan */
     char *plan = slurp(planf);
-    static char ids[4096][AM_MODULE_ID_MAX];
-    size_t n = plan_file_modules(plan, ids, 4096);
+    size_t n = last_plan_is_file(&lr, plan);
     assert_true(n > 0);
-    assert_int_equal(lr.last_plan->n_modules, (int32_t)n);
-    for (size_t i = 0; i < n; i++)
-        assert_string_equal(lr.last_plan->module[i], ids[i]);
     assert_int_equal(lr.last_plan->reached, 1);
     assert_int_equal(lr.last_prog.best_reached, 1);
     assert_int_equal(lr.last_prog.best_length, (int32_t)n);
