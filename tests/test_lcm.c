@@ -594,16 +594,19 @@ static void got_free(got *g)
         amplan_summary_t_destroy(g->summary[i]);
 }
 
-/* A one-thread search on ses whose reports go to broadcaster b. */
-static am_search *memq_search(am_session *ses, am_broadcast *b, const char *planner)
+/* A one-thread search on ses whose reports go to broadcaster b (the one
+ * consumer of ev). */
+static am_search *memq_search(am_session *ses, am_broadcast *b, const char *planner,
+                              am_events *ev)
 {
     am_search_config cfg = {0};
     cfg.jobs = 1;
     cfg.seed = 1;
-    cfg.on_report = am_broadcast_report;
-    cfg.on_report_ctx = b;
-    am_search *s = NULL;
     am_error err = {0};
+    am_events_init(ev);
+    assert_int_equal(am_events_add(ev, am_broadcast_consumer(b), &err), AM_OK);
+    cfg.events = ev;
+    am_search *s = NULL;
     assert_int_equal(am_search_new(ses, &cfg, &s, NULL, &err), AM_OK);
     am_broadcast_bind(b, ses, s, planner);
     return s;
@@ -630,7 +633,8 @@ static void memq_run(double rate, got *g)
     amplan_summary_t_subscription_t *ss =
         amplan_summary_t_subscribe(l, "T_SUMMARY", on_summary, g);
 
-    am_search *s = memq_search(&ses, b, "test");
+    am_events ev;
+    am_search *s = memq_search(&ses, b, "test", &ev);
     am_broadcast_start(b, 1, 1, 0);
 
     const am_search_api *api = am_search_table();
@@ -709,6 +713,7 @@ static void memq_run(double rate, got *g)
     amplan_summary_t_unsubscribe(l, ss);
     am_trace_free(&t);
     am_search_free(s);
+    am_events_free(&ev);
     am_broadcast_free(b);
     am_session_close(&ses);
 }
@@ -757,7 +762,8 @@ static void test_memq_astar_plans_in_order(void **state)
     assert_int_equal(am_broadcast_open("memq://", "T_", 0, &b, &err), AM_OK);
     lcm_t *l = am_broadcast_lcm(b);
     amplan_plan_t_subscription_t *spl = amplan_plan_t_subscribe(l, "T_PLAN", on_plan, &g);
-    am_search *s = memq_search(&ses, b, "astar");
+    am_events ev;
+    am_search *s = memq_search(&ses, b, "astar", &ev);
 
     const am_planner_def *pd = (const am_planner_def *)ses.planner_plugin->header;
     am_params pp = am_plugin_params(ses.planner_plugin);
@@ -783,6 +789,7 @@ static void test_memq_astar_plans_in_order(void **state)
     amplan_plan_t_unsubscribe(l, spl);
     got_free(&g);
     am_search_free(s);
+    am_events_free(&ev);
     am_broadcast_free(b);
     am_session_close(&ses);
 }

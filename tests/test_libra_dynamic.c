@@ -714,8 +714,8 @@ static void test_command(void **state)
     char line[1024];
     size_t dyn = 0, held = 0;
     while (fgets(line, sizeof line, tf)) {
-        dyn += strncmp(line, "    dynamic: {peak_torque: ", 27) == 0;
-        held += strstr(line, "    dynamic: ") && strstr(line, ", held: true, why: [], ");
+        dyn += strncmp(line, "  dynamic: {peak_torque: ", 25) == 0;
+        held += strstr(line, "  dynamic: ") && strstr(line, ", held: true, why: [], ");
     }
     fclose(tf);
     assert_int_equal(dyn, 47);

@@ -17,6 +17,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "macros.h"
 #include "plan_file.h"
 #include "search.h"
 #include "session.h"
@@ -97,17 +98,25 @@ static void same_state(checker *c, const am_node *step, const am_state_desc *d)
     same_number(c, t->get(step, "peak_torque"), d->peak_torque, "peak_torque");
 }
 
-/* Trace plan (a plan file) on task, write it, read it back, compare. */
-static void check_plan(const char *task, const char *plan, size_t *numbers, size_t *fine)
+/* A one-thread search on a session opened on task. */
+static am_search *open_search(am_session *ses, const char *task)
 {
-    am_session ses;
-    am_test_open_session(&ses, task, 1);
+    am_test_open_session(ses, task, 1);
     am_search_config cfg = {0};
     cfg.jobs = 1;
     cfg.seed = 1;
     am_search *s = NULL;
     am_error err = {0};
-    assert_int_equal(am_search_new(&ses, &cfg, &s, NULL, &err), AM_OK);
+    assert_int_equal(am_search_new(ses, &cfg, &s, NULL, &err), AM_OK);
+    return s;
+}
+
+/* Trace plan (a plan file) on task, write it, read it back, compare. */
+static void check_plan(const char *task, const char *plan, size_t *numbers, size_t *fine)
+{
+    am_session ses;
+    am_search *s = open_search(&ses, task);
+    am_error err = {0};
     am_plan_in in;
     assert_int_equal(am_plan_read(plan, &ses, &in, &err), AM_OK);
     am_trace tr;
@@ -182,10 +191,92 @@ static void test_numbers_read_back(void **state)
     assert_true(numbers > 0);
 }
 
+/* Names with every kind of awkward byte come back as they were written:
+ * DEL (0x7F, which the hand-written quoting let through raw), C0 controls,
+ * quotes, backslashes, a line break, UTF-8; a byte that is not UTF-8 comes
+ * back as U+FFFD (libyaml writes only UTF-8), never as a file the reader
+ * refuses. Plan file and macro-module library alike. */
+static void test_strings_round_trip(void **state)
+{
+    (void)state;
+    static const char nasty[] = "a\x7f" "b\x01\x1b[2J\t\"q\" \\ n\nx \xc3\xa9 \x7f";
+    static const char bad_utf8[] = "ok \xff\xfe end";
+    am_session ses;
+    am_search *s = open_search(&ses, "tasks/ladder.yaml");
+    am_error err = {0};
+    uint32_t mods[3] = {0, 1, 2};
+    am_trace tr;
+    assert_int_equal(am_search_trace(s, mods, NULL, 3, &tr, &err), AM_OK);
+    const char *task_name = ses.task->name;
+    ses.task->name = nasty;
+    am_plan_meta meta = {0};
+    meta.replay = 1;
+    meta.replayed_from = nasty;
+    meta.outcome = bad_utf8;
+    char *text = NULL;
+    size_t len = 0;
+    assert_int_equal(am_plan_text(&ses, s, &meta, &tr, &text, &len, &err), AM_OK);
+    for (size_t i = 0; i < len; i++) /* every control byte is escaped */
+        assert_true(text[i] == '\n' || ((unsigned char)text[i] >= 0x20 && text[i] != 0x7f));
+    am_doc *doc = NULL;
+    assert_int_equal(am_doc_parse("nasty.plan.yaml", text, len, &doc, &err), AM_OK);
+    const am_tree *t = am_tree_reader();
+    const am_node *root = am_doc_root(doc);
+    assert_string_equal(t->text(t->get(root, "task")), nasty);
+    assert_string_equal(t->text(t->get(root, "replay_of")), nasty);
+    assert_string_equal(t->text(t->get(root, "outcome")), "ok \xef\xbf\xbd\xef\xbf\xbd end");
+    am_doc_free(doc);
+    am_plan_in in;
+    assert_int_equal(am_plan_parse("nasty.plan.yaml", text, len, &ses, &in, &err), AM_OK);
+    assert_int_equal(in.n, tr.n);
+    assert_string_equal(in.task, nasty);
+    am_plan_in_free(&in);
+    free(text);
+
+    /* The macro library: learned_from is the task's name. */
+    char lib[256];
+    am_test_tmp_path(lib, sizeof lib, "nasty.modules.yaml");
+    unlink(lib);
+    uint32_t rep[4] = {0, 1, 0, 1};
+    size_t added = 0;
+    assert_int_equal(am_macro_learn(lib, &ses, rep, 4, &added, &err), AM_OK);
+    assert_int_equal(added, 1);
+    assert_int_equal(am_doc_load(lib, &doc, &err), AM_OK);
+    root = am_doc_root(doc);
+    const am_node *m = t->item(t->get(root, "modules"), 0);
+    assert_string_equal(t->text(t->get(m, "learned_from")), nasty);
+    am_doc_free(doc);
+    am_macro_lib ml;
+    assert_int_equal(am_macro_lib_load(&ml, &ses, (const char *const[]){lib}, 1, &err), AM_OK);
+    assert_int_equal(ml.n, 1);
+    assert_int_equal(ml.macro[0].n, 2);
+    am_macro_lib_free(&ml);
+    unlink(lib);
+
+    /* am_yaml_quote (the sweep records) writes what libyaml reads back. */
+    char *q = NULL;
+    size_t qn = 0;
+    FILE *f = open_memstream(&q, &qn);
+    fputs("k: ", f);
+    am_yaml_quote(f, nasty);
+    fclose(f);
+    assert_null(strchr(q, 0x7f));
+    assert_int_equal(am_doc_parse("quoted", q, qn, &doc, &err), AM_OK);
+    assert_string_equal(t->text(t->get(am_doc_root(doc), "k")), nasty);
+    am_doc_free(doc);
+    free(q);
+
+    ses.task->name = task_name;
+    am_trace_free(&tr);
+    am_search_free(s);
+    am_session_close(&ses);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_numbers_read_back),
+        cmocka_unit_test(test_strings_round_trip),
     };
     return cmocka_run_group_tests_name("plan_file", tests, NULL, NULL);
 }

@@ -402,11 +402,11 @@ static void read_library(const char *path, library *lib)
     char *text = slurp(path);
     assert_non_null(strstr(text, "format: amplan-modules/1\n"));
     memset(lib, 0, sizeof *lib);
-    for (const char *at = strstr(text, "\n  - id: \""); at && lib->n < MAX_MACROS;
-         at = strstr(at + 1, "\n  - id: \"")) {
-        const char *id = at + strlen("\n  - id: \"");
+    for (const char *at = strstr(text, "\n- id: \""); at && lib->n < MAX_MACROS;
+         at = strstr(at + 1, "\n- id: \"")) {
+        const char *id = at + strlen("\n- id: \"");
         snprintf(lib->id[lib->n], sizeof lib->id[0], "%.*s", (int)strcspn(id, "\""), id);
-        const char *mods = strstr(id, "\n    modules: [");
+        const char *mods = strstr(id, "\n  modules: [");
         assert_non_null(mods);
         lib->len[lib->n] = quoted_ids(mods, lib->module[lib->n], MAX_MACRO_LEN);
         lib->n++;
@@ -424,16 +424,16 @@ static size_t macro_steps_whole(const char *path, const library *lib)
     const char *cur = NULL; /* the macro of the run in progress */
     size_t cur_len = 0, pos = 0;
     size_t cur_i = 0;
-    for (const char *at = strstr(text, "\n  - step: "); at; at = strstr(at + 1, "\n  - step: ")) {
+    for (const char *at = strstr(text, "\n- step: "); at; at = strstr(at + 1, "\n- step: ")) {
         n_steps++;
-        const char *next = strstr(at + 1, "\n  - step: ");
-        const char *mod = strstr(at, "\n    module: ");
+        const char *next = strstr(at + 1, "\n- step: ");
+        const char *mod = strstr(at, "\n  module: ");
         assert_non_null(mod);
-        mod += strlen("\n    module: ");
+        mod += strlen("\n  module: ");
         char id[8] = "";
         if (*mod == '"')
             snprintf(id, sizeof id, "%.*s", (int)strcspn(mod + 1, "\""), mod + 1);
-        const char *mac = strstr(at, "\n    macro: \"");
+        const char *mac = strstr(at, "\n  macro: \"");
         if (mac && next && mac > next)
             mac = NULL;
         if (!mac) {
@@ -443,7 +443,7 @@ static size_t macro_steps_whole(const char *path, const library *lib)
             cur = NULL;
             continue;
         }
-        mac += strlen("\n    macro: \"");
+        mac += strlen("\n  macro: \"");
         char mid[8];
         snprintf(mid, sizeof mid, "%.*s", (int)strcspn(mac, "\""), mac);
         if (!cur || pos == cur_len || strcmp(mid, lib->id[cur_i]) != 0) {

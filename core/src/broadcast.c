@@ -34,12 +34,6 @@ struct am_broadcast {
     double last_progress;
     int pending;
     amplan_progress_t held;
-    /* The plan of the last plan_t: a planner's best plan reaches LCM each
-     * time it changes, whatever the planner's notion of better (a complete
-     * search reports no fitness). */
-    uint32_t *sent;
-    size_t sent_length, sent_cap;
-    int sent_any;
     /* What summary_t "start" said, for "end" too. */
     uint64_t seed;
     unsigned jobs;
@@ -156,7 +150,6 @@ void am_broadcast_free(am_broadcast *b)
         return;
     if (b->lcm)
         lcm_destroy(b->lcm);
-    free(b->sent);
     free(b);
 }
 
@@ -295,34 +288,11 @@ out:
     free(slot_of);
 }
 
-/* Whether r's best plan differs from the last one sent; if so it becomes
- * the last one sent (a plan that cannot be remembered is sent every time). */
-static int broadcast_plan_changed(am_broadcast *b, const am_progress_report *r)
+/* progress_t for report r, at most rate_hz a second (the newest held back
+ * goes out at the end). */
+static void broadcast_progress(am_broadcast *b, const am_search *s, const am_progress_report *r)
 {
-    if (b->sent_any && r->best_length == b->sent_length &&
-        (r->best_length == 0 ||
-         memcmp(r->best_plan, b->sent, r->best_length * sizeof *b->sent) == 0))
-        return 0;
-    if (r->best_length > b->sent_cap) {
-        uint32_t *p = realloc(b->sent, r->best_length * sizeof *p);
-        if (!p) {
-            b->sent_any = 0;
-            return 1;
-        }
-        b->sent = p;
-        b->sent_cap = r->best_length;
-    }
-    if (r->best_length)
-        memcpy(b->sent, r->best_plan, r->best_length * sizeof *b->sent);
-    b->sent_length = r->best_length;
-    b->sent_any = 1;
-    return 1;
-}
-
-void am_broadcast_report(void *ctx, const am_search *s, const am_progress_report *r)
-{
-    am_broadcast *b = ctx;
-    if (!b || !b->lcm || !b->ses)
+    if (!b->lcm || !b->ses)
         return;
     double elapsed = am_search_elapsed(s);
     uint64_t evals = am_search_evaluations(s);
@@ -350,8 +320,6 @@ void am_broadcast_report(void *ctx, const am_search *s, const am_progress_report
         b->pending = 0;
         broadcast_check(b, amplan_progress_t_publish(b->lcm, b->ch_progress, m), b->ch_progress);
     }
-    if (b->lcm && r->best_plan && broadcast_plan_changed(b, r))
-        broadcast_plan(b, r);
 }
 
 static void broadcast_filters(const am_session *ses, bc_filters *f)
@@ -502,4 +470,36 @@ void am_broadcast_sweep(am_broadcast *b, const am_sweep_news *n)
     m.elapsed_s = n->elapsed_s;
     m.estimate_s = n->estimate_s;
     broadcast_check(b, amplan_sweep_t_publish(b->lcm, b->ch_sweep, &m), b->ch_sweep);
+}
+
+/* ---- the consumer ----------------------------------------------------------- */
+
+static am_status on_event(void *ctx, const am_event *e, am_error *err)
+{
+    (void)err;
+    am_broadcast *b = ctx;
+    switch (e->kind) {
+    case AM_EVENT_START:
+        am_broadcast_bind(b, e->start->ses, e->search, e->start->planner);
+        am_broadcast_start(b, e->start->seed, e->start->jobs, e->start->n_macros);
+        break;
+    case AM_EVENT_PROGRESS:
+        broadcast_progress(b, e->search, e->report);
+        break;
+    case AM_EVENT_IMPROVED: /* whatever the planner's notion of better: bfs's fitness stays 0 */
+        if (b->lcm && b->ses)
+            broadcast_plan(b, e->report);
+        break;
+    case AM_EVENT_FINISHED:
+        am_broadcast_end(b, e->result->trace, e->result->raw_length);
+        break;
+    default:
+        break;
+    }
+    return AM_OK;
+}
+
+am_consumer am_broadcast_consumer(am_broadcast *b)
+{
+    return (am_consumer){"LCM", on_event, b};
 }

@@ -1,11 +1,12 @@
 /* The core broadcaster: a run's progress, best plan, summaries and replayed
  * states over LCM (channels <prefix>PROGRESS, PLAN, PLAN_STATE, STATE, SUMMARY; types
- * in core/lcm/). Planners know nothing of it: it hangs on the search's
- * on_report hook. A broadcaster that cannot publish stops trying and keeps
+ * in core/lcm/). Planners know nothing of it: it is a consumer of the run's
+ * events (events.h). A broadcaster that cannot publish stops trying and keeps
  * the reason, so a run plans on whatever LCM does. */
 #ifndef AMPLAN_CORE_BROADCAST_H
 #define AMPLAN_CORE_BROADCAST_H
 
+#include "events.h"
 #include "search.h"
 #include "session.h"
 
@@ -28,8 +29,10 @@ void *am_broadcast_lcm(am_broadcast *b);
  * am_search_new, before the planner runs; planner names it in messages. */
 void am_broadcast_bind(am_broadcast *b, am_session *ses, am_search *s, const char *planner);
 
-/* The search's on_report hook (ctx is the broadcaster). */
-void am_broadcast_report(void *ctx, const am_search *s, const am_progress_report *r);
+/* The consumer: START binds and sends summary_t "start", PROGRESS sends
+ * progress_t (rate-limited), IMPROVED the best plan (plan_t and its states),
+ * FINISHED summary_t "end". b is borrowed for the run. */
+am_consumer am_broadcast_consumer(am_broadcast *b);
 
 /* summary_t "start": the inventory and the filters (seed, jobs, macros as
  * the run prints them). */

@@ -12,6 +12,7 @@
 #include "io_limits.h"
 #include "plan_file.h"
 #include "tree.h"
+#include "yaml_out.h"
 
 /* SHA-256 of the files' bytes, in order, as hex into out (65 bytes). */
 static am_status hash_files(const char *const *paths, size_t n, char out[65], am_error *err)
@@ -47,45 +48,47 @@ am_status am_checkpoint_identity(const am_session *ses, uint64_t seed,
         st = hash_files(libraries, n_libraries, lib_hash, err);
     if (st != AM_OK)
         return st;
-    char *text = NULL;
-    size_t len = 0;
-    FILE *f = open_memstream(&text, &len);
-    if (!f)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    fprintf(f, "task_sha256: %s\nseed: %llu\nrobot: ", task_hash, (unsigned long long)seed);
-    am_plan_write_params(f, ses->robot_plugin);
-    fputs("\nsim: ", f);
+    am_yaml_out y;
+    if ((st = am_yaml_out_start(&y, err)) != AM_OK)
+        return st;
+    am_yaml_map(&y, 0);
+    am_yaml_plain(&y, "task_sha256");
+    am_yaml_plain(&y, task_hash);
+    am_yaml_kuint(&y, "seed", seed);
+    am_yaml_plain(&y, "robot");
+    am_plan_emit_params(&y, ses->robot_plugin);
+    am_yaml_plain(&y, "sim");
     if (ses->sim_plugin)
-        am_plan_write_params(f, ses->sim_plugin);
+        am_plan_emit_params(&y, ses->sim_plugin);
     else
-        fputc('~', f);
-    fputs("\nfilters: [", f);
-    for (size_t i = 0; i < ses->n_filters; i++) {
-        fputs(i ? ", " : "", f);
-        am_plan_write_params(f, ses->filter_plugin[i]);
-    }
-    fputs("]\nplanner: ", f);
-    am_plan_write_params(f, ses->planner_plugin);
-    fputs("\nfitness: ", f);
-    am_plan_write_params(f, ses->fitness_plugin);
-    fprintf(f, "\nmodules_sha256: %s\n", n_libraries ? lib_hash : "~");
+        am_yaml_null(&y);
+    am_yaml_plain(&y, "filters");
+    am_yaml_seq(&y, 1);
+    for (size_t i = 0; i < ses->n_filters; i++)
+        am_plan_emit_params(&y, ses->filter_plugin[i]);
+    am_yaml_end(&y);
+    am_yaml_plain(&y, "planner");
+    am_plan_emit_params(&y, ses->planner_plugin);
+    am_yaml_plain(&y, "fitness");
+    am_plan_emit_params(&y, ses->fitness_plugin);
+    am_yaml_plain(&y, "modules_sha256");
+    am_yaml_plain(&y, n_libraries ? lib_hash : "~");
     /* Another build of a plugin may search differently from the same state. */
-    fprintf(f, "versions: amplan %s", AM_VERSION);
+    GString *v = g_string_new("amplan " AM_VERSION);
     const am_plugin *all[] = {ses->robot_plugin, ses->sim_plugin, ses->planner_plugin,
                               ses->fitness_plugin};
     for (size_t i = 0; i < sizeof all / sizeof *all; i++)
         if (all[i])
-            fprintf(f, ", %s %s", all[i]->header->name, all[i]->header->version);
+            g_string_append_printf(v, ", %s %s", all[i]->header->name, all[i]->header->version);
     for (size_t i = 0; i < ses->n_filters; i++)
-        fprintf(f, ", %s %s", ses->filter_plugin[i]->header->name,
-                ses->filter_plugin[i]->header->version);
-    fputc('\n', f);
-    if (fclose(f) != 0) {
-        free(text);
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    }
-    *out = text;
-    return AM_OK;
+        g_string_append_printf(v, ", %s %s", ses->filter_plugin[i]->header->name,
+                               ses->filter_plugin[i]->header->version);
+    am_yaml_plain(&y, "versions");
+    am_yaml_plain(&y, v->str);
+    g_string_free(v, TRUE);
+    am_yaml_end(&y);
+    size_t len;
+    return am_yaml_out_finish(&y, out, &len, err);
 }
 
 static const char *const counter_keys[] = {"generation", "evaluations", "generations",
@@ -105,18 +108,35 @@ typedef struct checkpoint_body {
     size_t size;
 } checkpoint_body;
 
-/* The header lines, from the format to "blob: N", malloc'ed into *out. */
-static int header_text(const checkpoint_body *b, char **out, size_t *len)
+/* The header lines, from the format to "blob: N", malloc'ed into *out: the
+ * format line, the identity, then the counters and the blob's size. */
+static am_status header_text(const checkpoint_body *b, char **out, size_t *len, am_error *err)
 {
-    FILE *f = open_memstream(out, len);
-    if (!f)
-        return -1;
     am_checkpoint_counters copy = *b->counters;
-    fprintf(f, "%s\n%s", AM_CHECKPOINT_FORMAT, b->identity);
+    am_yaml_out y;
+    char *counters = NULL;
+    size_t n = 0;
+    am_status st = am_yaml_out_start(&y, err);
+    if (st != AM_OK)
+        return st;
+    am_yaml_map(&y, 0);
     for (size_t i = 0; i < sizeof counter_keys / sizeof *counter_keys; i++)
-        fprintf(f, "%s: %llu\n", counter_keys[i], (unsigned long long)*counter_field(&copy, i));
-    fprintf(f, "blob: %zu\n", b->size);
-    return fclose(f) == 0 ? 0 : -1;
+        am_yaml_kuint(&y, counter_keys[i], *counter_field(&copy, i));
+    am_yaml_kuint(&y, "blob", b->size);
+    am_yaml_end(&y);
+    if ((st = am_yaml_out_finish(&y, &counters, &n, err)) != AM_OK)
+        return st;
+    size_t nf = strlen(AM_CHECKPOINT_FORMAT "\n"), ni = strlen(b->identity);
+    if (!(*out = malloc(nf + ni + n + 1))) {
+        free(counters);
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    }
+    memcpy(*out, AM_CHECKPOINT_FORMAT "\n", nf);
+    memcpy(*out + nf, b->identity, ni);
+    memcpy(*out + nf + ni, counters, n + 1);
+    free(counters);
+    *len = nf + ni + n;
+    return AM_OK;
 }
 
 /* SHA-256 (hex) of the header bytes and the blob, into out. */
@@ -140,10 +160,9 @@ am_status am_checkpoint_text(const char *identity, const am_checkpoint_counters 
     size_t head_len = 0;
     *out = NULL;
     *len = 0;
-    if (header_text(&b, &head, &head_len) != 0) {
-        free(head);
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    }
+    am_status st = header_text(&b, &head, &head_len, err);
+    if (st != AM_OK)
+        return st;
     checksum(head, head_len, blob, size, sum);
     size_t n = head_len + 8 + 64 + 1 + size;
     char *text = malloc(n);
@@ -325,4 +344,28 @@ void am_checkpoint_free(am_checkpoint *c)
 {
     free(c->blob);
     memset(c, 0, sizeof *c);
+}
+
+/* ---- the consumer ----------------------------------------------------------- */
+
+static am_status on_checkpoint(void *ctx, const am_event *e, am_error *err)
+{
+    (void)err;
+    am_checkpoint_writer *w = ctx;
+    if (e->kind != AM_EVENT_CHECKPOINT)
+        return AM_OK;
+    am_error werr = {0};
+    if (am_checkpoint_write(w->path, w->identity, e->counters, e->blob, e->size, &werr) !=
+            AM_OK &&
+        !w->warned) {
+        fprintf(stderr, "%samplan: warning: %s; the run goes on\n", w->progress_line ? "\n" : "",
+                werr.msg);
+        w->warned = 1;
+    }
+    return AM_OK;
+}
+
+am_consumer am_checkpoint_consumer(am_checkpoint_writer *w)
+{
+    return (am_consumer){"checkpoint", on_checkpoint, w};
 }

@@ -35,15 +35,15 @@
 #include <amplan/plugin.h>
 #include <stdint.h>
 
+#include "events.h"
+#include "search.h"
 #include "session.h"
 
 #define AM_CHECKPOINT_FORMAT "amplan-checkpoint/2"
 #define AM_CHECKPOINT_FORMAT_1 "amplan-checkpoint/1" /* older: refused, named */
 
-typedef struct am_checkpoint_counters {
-    uint64_t generation; /* the planner's, when it saved */
-    uint64_t evaluations, generations, goal_generation, goal_evaluations; /* the core's */
-} am_checkpoint_counters;
+/* The counters a checkpoint holds: the search's (events.h). */
+typedef am_search_counters am_checkpoint_counters;
 
 /* The identity lines of this run (newline-terminated) into *out, malloc'ed,
  * the caller's to free. Fails with AM_ERR_IO if the task file or a library
@@ -63,12 +63,9 @@ am_status am_checkpoint_write(const char *path, const char *identity,
                               const am_checkpoint_counters *c, const void *blob, size_t size,
                               am_error *err);
 
-/* A checkpoint read back. */
-typedef struct am_checkpoint {
-    am_checkpoint_counters counters;
-    unsigned char *blob; /* owned; free with am_checkpoint_free */
-    size_t size;
-} am_checkpoint;
+/* A checkpoint read back: what a search resumes from (search.h); its blob
+ * is owned, freed with am_checkpoint_free. */
+typedef am_search_resume am_checkpoint;
 
 /* Read path and check it against this run's identity. Fails (AM_ERR_INPUT,
  * "file:line:1: ...") on another format, a line of the identity that
@@ -81,5 +78,17 @@ am_status am_checkpoint_read(const char *path, const char *identity, am_checkpoi
 am_status am_checkpoint_parse(const char *name, const char *text, size_t len,
                               const char *identity, am_checkpoint *out, am_error *err);
 void am_checkpoint_free(am_checkpoint *c); /* an empty one is a no-op */
+
+/* --checkpoint: the consumer that writes each CHECKPOINT event to path
+ * atomically. A checkpoint helps a run, so failing to write one does not end
+ * it: the first failure is one warning on stderr (after a newline if a
+ * progress line is showing). path and identity are borrowed. */
+typedef struct am_checkpoint_writer {
+    const char *path;
+    const char *identity;
+    int progress_line; /* a progress line may be on stderr */
+    int warned;
+} am_checkpoint_writer;
+am_consumer am_checkpoint_consumer(am_checkpoint_writer *w);
 
 #endif /* AMPLAN_CORE_CHECKPOINT_H */

@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "simplify.h"
 #include "tree.h"
 
 enum {

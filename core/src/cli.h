@@ -7,6 +7,10 @@
 
 #define AM_CLI_MAX_PARAMS 64
 #define AM_CLI_MAX_LIBRARIES 16
+/* The plan simplifier's defaults (--simplify-window, --simplify-budget),
+ * chosen on held-out seeds 101..120 (README, "The plan simplifier"). */
+#define AM_SIMPLIFY_WINDOW 10
+#define AM_SIMPLIFY_BUDGET 60000
 
 typedef struct am_options {
     const char *robot;       /* -r: a name, or a path to a .so (contains '/') */

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "atomic_file.h"
-#include "plan_file.h"
 #include "tree.h"
+#include "yaml_out.h"
 
 /* One library entry as written: ids as text, so a library made on one task
  * can be rewritten on another. */
@@ -232,41 +232,39 @@ size_t am_macro_find(const uint32_t *plan, size_t n, size_t max, size_t *starts,
 
 /* ---- learning ---------------------------------------------------------------------- */
 
-static void write_lib(FILE *f, const char *robot, const raw_macro *r, size_t n)
+/* The library's text, malloc'ed into *text (*len bytes). */
+static am_status lib_text(const char *robot, const raw_macro *r, size_t n, char **text,
+                          size_t *len, am_error *err)
 {
-    fprintf(f, "# amplan macro-module library; the format is documented in tasks/README.md.\n");
-    fprintf(f, "format: %s\nrobot: ", AM_MACRO_FORMAT);
-    am_yaml_quote(f, robot);
+    am_yaml_out y;
+    am_status st = am_yaml_out_start(&y, err);
+    if (st != AM_OK)
+        return st;
+    am_yaml_comment(&y, "amplan macro-module library; the format is documented in "
+                        "tasks/README.md.");
+    am_yaml_map(&y, 0);
+    am_yaml_plain(&y, "format");
+    am_yaml_plain(&y, AM_MACRO_FORMAT);
+    am_yaml_kstr(&y, "robot", robot);
+    am_yaml_plain(&y, "modules");
     /* An empty library is an empty sequence, not a null the reader refuses. */
-    fprintf(f, "\nmodules:%s\n", n ? "" : " []");
+    am_yaml_seq(&y, n == 0);
     for (size_t i = 0; i < n; i++) {
-        fprintf(f, "  - id: ");
-        am_yaml_quote(f, r[i].id);
-        fprintf(f, "\n    name: ");
-        am_yaml_quote(f, r[i].name);
-        if (r[i].from[0]) {
-            fprintf(f, "\n    learned_from: ");
-            am_yaml_quote(f, r[i].from);
-        }
-        fprintf(f, "\n    modules: [");
-        for (size_t k = 0; k < r[i].n; k++) {
-            fputs(k ? ", " : "", f);
-            am_yaml_quote(f, r[i].mod[k]);
-        }
-        fprintf(f, "]\n");
+        am_yaml_map(&y, 0);
+        am_yaml_kstr(&y, "id", r[i].id);
+        am_yaml_kstr(&y, "name", r[i].name);
+        if (r[i].from[0])
+            am_yaml_kstr(&y, "learned_from", r[i].from);
+        am_yaml_plain(&y, "modules");
+        am_yaml_seq(&y, 1);
+        for (size_t k = 0; k < r[i].n; k++)
+            am_yaml_str(&y, r[i].mod[k]);
+        am_yaml_end(&y);
+        am_yaml_end(&y);
     }
-}
-
-typedef struct lib_body {
-    const char *robot;
-    const raw_macro *r;
-    size_t n;
-} lib_body;
-
-static void write_lib_body(FILE *f, void *ctx)
-{
-    const lib_body *b = ctx;
-    write_lib(f, b->robot, b->r, b->n);
+    am_yaml_end(&y);
+    am_yaml_end(&y);
+    return am_yaml_out_finish(&y, text, len, err);
 }
 
 am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t *plan, size_t n,
@@ -327,8 +325,39 @@ am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t
     free(old);
     am_doc_free(doc);
 
-    lib_body b = {ses->robot_def->header.name, all, total};
-    st = am_write_atomic(path, "module library", write_lib_body, &b, err);
+    char *text = NULL;
+    size_t len = 0;
+    st = lib_text(ses->robot_def->header.name, all, total, &text, &len, err);
     free(all);
+    if (st == AM_OK)
+        st = am_write_atomic_bytes(path, "module library", text, len, err);
+    free(text);
     return st;
+}
+
+/* ---- the consumer ---------------------------------------------------------------- */
+
+static am_status on_event(void *ctx, const am_event *e, am_error *err)
+{
+    am_macro_learner *l = ctx;
+    if (e->kind != AM_EVENT_FINISHED || e->result->meta->replay)
+        return AM_OK;
+    const am_trace *t = e->result->trace;
+    size_t n = t->failed ? t->n - 1 : t->n, added = 0;
+    uint32_t *plan = calloc(n ? n : 1, sizeof *plan);
+    if (!plan)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    for (size_t i = 0; i < n; i++)
+        plan[i] = t->step[i].module;
+    am_status st = am_macro_learn(l->path, e->result->ses, plan, n, &added, err);
+    free(plan);
+    if (st == AM_OK)
+        fprintf(l->out, "learned: %zu macro module%s appended to %s\n", added,
+                added == 1 ? "" : "s", l->path);
+    return st;
+}
+
+am_consumer am_macro_learn_consumer(am_macro_learner *l)
+{
+    return (am_consumer){"learned macros", on_event, l};
 }

@@ -6,11 +6,13 @@
 #ifndef AMPLAN_CORE_MACROS_H
 #define AMPLAN_CORE_MACROS_H
 
+#include <stdio.h>
+
+#include "events.h"
 #include "search.h"
 #include "session.h"
 
 #define AM_MACRO_FORMAT "amplan-modules/1"
-#define AM_MACRO_MAX_LENGTH 64
 
 typedef struct am_macro_lib {
     size_t n;
@@ -37,5 +39,15 @@ size_t am_macro_find(const uint32_t *plan, size_t n, size_t max, size_t *starts,
  * does not hold yet (creating it), atomically. *added says how many. */
 am_status am_macro_learn(const char *path, const am_session *ses, const uint32_t *plan, size_t n,
                          size_t *added, am_error *err);
+
+/* --learn FILE as a consumer of the run's events (events.h): at the
+ * FINISHED of a search (not a replay), learn from the plan's feasible
+ * modules into path and say "learned: N macro modules appended to PATH" on
+ * out. Its failure ends the run. path and out are borrowed. */
+typedef struct am_macro_learner {
+    const char *path;
+    FILE *out;
+} am_macro_learner;
+am_consumer am_macro_learn_consumer(am_macro_learner *l);
 
 #endif /* AMPLAN_CORE_MACROS_H */

@@ -11,304 +11,314 @@
 
 #define RAD2DEG (180.0 / 3.14159265358979323846)
 
-void am_yaml_quote(FILE *f, const char *s)
-{
-    fputc('"', f);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(f, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(f, "\\x%02x", c);
-        else
-            fputc(c, f);
-    }
-    fputc('"', f);
-}
-
-/* Numbers: enough digits to be exact for what we compare, no more. */
-static void num(FILE *f, double v)
-{
-    if (fabs(v) < 1e-12)
-        v = 0; /* no "-0", no rounding dust like 6.1e-18 */
-    fprintf(f, "%.9g", v);
-}
-
-void am_plan_write_params(FILE *f, const am_plugin *p)
+void am_plan_emit_params(am_yaml_out *y, const am_plugin *p)
 {
     const am_plugin_header *h = p->header;
-    fprintf(f, "{name: ");
-    am_yaml_quote(f, h->name);
+    am_yaml_map(y, 1);
+    am_yaml_kstr(y, "name", h->name);
     for (uint32_t i = 0; i < h->n_params; i++) {
-        fprintf(f, ", %s: ", h->params[i].name);
+        am_yaml_plain(y, h->params[i].name);
         if (h->params[i].type == AM_PARAM_STRING)
-            am_yaml_quote(f, p->values[i].str ? p->values[i].str : "");
+            am_yaml_str(y, p->values[i].str ? p->values[i].str : "");
         else if (h->params[i].type == AM_PARAM_BOOL)
-            fputs(p->values[i].num != 0 ? "true" : "false", f);
+            am_yaml_bool(y, p->values[i].num != 0);
         else
-            num(f, p->values[i].num);
+            am_yaml_num(y, p->values[i].num);
     }
-    fputc('}', f);
+    am_yaml_end(y);
 }
 
-static void point(FILE *f, const double p[2])
+static void point(am_yaml_out *y, const char *key, const double p[2])
 {
-    fputc('[', f);
-    num(f, p[0]);
-    fputs(", ", f);
-    num(f, p[1]);
-    fputc(']', f);
+    am_yaml_plain(y, key);
+    am_yaml_seq(y, 1);
+    am_yaml_num(y, p[0]);
+    am_yaml_num(y, p[1]);
+    am_yaml_end(y);
 }
 
-static void state(FILE *f, const am_state_desc *d)
+static void state(am_yaml_out *y, const am_state_desc *d)
 {
-    fprintf(f, "    body: {x: ");
-    num(f, d->body.x);
-    fprintf(f, ", y: ");
-    num(f, d->body.y);
-    fprintf(f, ", theta: ");
-    num(f, d->body.theta * RAD2DEG);
-    fprintf(f, "}\n    legs:\n");
+    am_yaml_plain(y, "body");
+    am_yaml_map(y, 1);
+    am_yaml_knum(y, "x", d->body.x);
+    am_yaml_knum(y, "y", d->body.y);
+    am_yaml_knum(y, "theta", d->body.theta * RAD2DEG);
+    am_yaml_end(y);
+    am_yaml_plain(y, "legs");
+    am_yaml_seq(y, 0);
     for (uint32_t l = 0; l < d->n_limbs; l++) {
         const am_limb_desc *ld = &d->limb[l];
-        fprintf(f, "      - {leg: %u, peg: ", l + 1);
+        am_yaml_map(y, 1);
+        am_yaml_kuint(y, "leg", l + 1);
+        am_yaml_plain(y, "peg");
         if (ld->contact >= 0)
-            fprintf(f, "%d", ld->contact_id);
+            am_yaml_int(y, ld->contact_id);
         else
-            fputc('~', f);
+            am_yaml_null(y);
         static const char *const names[] = {"hip", "knee", "foot"};
         for (uint32_t k = 0; k < ld->n_points; k++) {
-            if (k < 3)
-                fprintf(f, ", %s: ", names[k]);
-            else
-                fprintf(f, ", p%u: ", k);
-            point(f, ld->point[k]);
+            char pk[16];
+            snprintf(pk, sizeof pk, "p%u", k);
+            point(y, k < 3 ? names[k] : pk, ld->point[k]);
         }
-        fprintf(f, ", q: [");
-        for (uint32_t j = 0; j < ld->n_joints; j++) {
-            if (j)
-                fputs(", ", f);
-            num(f, ld->q[j] * RAD2DEG);
-        }
-        fprintf(f, "], torque: [");
-        for (uint32_t j = 0; j < ld->n_joints; j++) {
-            if (j)
-                fputs(", ", f);
-            num(f, ld->torque[j]);
-        }
-        fprintf(f, "]}\n");
+        am_yaml_plain(y, "q");
+        am_yaml_seq(y, 1);
+        for (uint32_t j = 0; j < ld->n_joints; j++)
+            am_yaml_num(y, ld->q[j] * RAD2DEG);
+        am_yaml_end(y);
+        am_yaml_plain(y, "torque");
+        am_yaml_seq(y, 1);
+        for (uint32_t j = 0; j < ld->n_joints; j++)
+            am_yaml_num(y, ld->torque[j]);
+        am_yaml_end(y);
+        am_yaml_end(y);
     }
-    fprintf(f, "    peak_torque: ");
-    num(f, d->peak_torque);
-    fputc('\n', f);
+    am_yaml_end(y);
+    am_yaml_knum(y, "peak_torque", d->peak_torque);
 }
 
 /* State k's dynamic figures, if the replay measured them: angles in deg,
  * as the file's units say. */
-static void dynamic_entry(FILE *f, const am_plan_meta *m, size_t k)
+static void dynamic_entry(am_yaml_out *y, const am_plan_meta *m, size_t k)
 {
     if (!m->dynamic || k >= m->n_dynamic)
         return;
     static const char *const why[] = {"grasp", "unsettled", "place", "angle", "saturated"};
     const am_dynamic_state *d = &m->dynamic[k];
-    fprintf(f, "    dynamic: {peak_torque: ");
-    num(f, d->peak);
-    fprintf(f, ", held: %s, why: [", d->held ? "true" : "false");
-    for (unsigned b = 0, n = 0; b < sizeof why / sizeof why[0]; b++)
+    am_yaml_plain(y, "dynamic");
+    am_yaml_map(y, 1);
+    am_yaml_knum(y, "peak_torque", d->peak);
+    am_yaml_kbool(y, "held", d->held);
+    am_yaml_plain(y, "why");
+    am_yaml_seq(y, 1);
+    for (unsigned b = 0; b < sizeof why / sizeof why[0]; b++)
         if (d->fails >> b & 1u)
-            fprintf(f, "%s%s", n++ ? ", " : "", why[b]);
-    fprintf(f, "], grasp_drift: ");
-    num(f, d->grasp_drift);
-    fprintf(f, ", settle_motion: ");
-    num(f, d->settle_motion);
-    fprintf(f, ", place_error: ");
-    num(f, d->place_error);
-    fprintf(f, ", angle_error: ");
-    num(f, d->angle_error * 180.0 / M_PI);
-    fprintf(f, ", saturated_time: ");
-    num(f, d->saturated_time);
-    fprintf(f, "}\n");
+            am_yaml_plain(y, why[b]);
+    am_yaml_end(y);
+    am_yaml_knum(y, "grasp_drift", d->grasp_drift);
+    am_yaml_knum(y, "settle_motion", d->settle_motion);
+    am_yaml_knum(y, "place_error", d->place_error);
+    am_yaml_knum(y, "angle_error", d->angle_error * 180.0 / M_PI);
+    am_yaml_knum(y, "saturated_time", d->saturated_time);
+    am_yaml_end(y);
 }
 
 /* simplify: what the simplifier made of the search's plan (tasks/README.md). */
-static void write_simplify(FILE *f, const am_simplify_result *r)
+static void write_simplify(am_yaml_out *y, const am_simplify_result *r)
 {
+    am_yaml_plain(y, "simplify");
+    am_yaml_map(y, 1);
     if (!r->done) {
-        fprintf(f, "simplify: {done: false, why: ");
-        am_yaml_quote(f, r->why);
-        fprintf(f, "}\n");
+        am_yaml_kbool(y, "done", 0);
+        am_yaml_kstr(y, "why", r->why);
+        am_yaml_end(y);
         return;
     }
-    fprintf(f, "simplify: {from: %zu, to: %zu, loops: %zu, loop_modules: %zu, shortcuts: %zu, "
-               "shortcut_modules: %zu, canonical_grabs: %zu, refused: %zu, budget_spent: %s, "
-               "robot_steps: %llu, peak_torque_from: ",
-            r->from, r->to, r->loops, r->loop_modules, r->shortcuts, r->shortcut_modules,
-            r->canonical, r->refused, r->budget_spent ? "true" : "false",
-            (unsigned long long)r->steps);
-    num(f, r->peak_from);
-    fprintf(f, ", power_from: ");
-    num(f, r->power_from);
-    fprintf(f, "}\n");
+    am_yaml_kuint(y, "from", r->from);
+    am_yaml_kuint(y, "to", r->to);
+    am_yaml_kuint(y, "loops", r->loops);
+    am_yaml_kuint(y, "loop_modules", r->loop_modules);
+    am_yaml_kuint(y, "shortcuts", r->shortcuts);
+    am_yaml_kuint(y, "shortcut_modules", r->shortcut_modules);
+    am_yaml_kuint(y, "canonical_grabs", r->canonical);
+    am_yaml_kuint(y, "refused", r->refused);
+    am_yaml_kbool(y, "budget_spent", r->budget_spent);
+    am_yaml_kuint(y, "robot_steps", r->steps);
+    am_yaml_knum(y, "peak_torque_from", r->peak_from);
+    am_yaml_knum(y, "power_from", r->power_from);
+    am_yaml_end(y);
 }
 
-static void write_body(FILE *f, const am_session *ses, const am_search *s,
-                       const am_plan_meta *m, const am_trace *t)
+static void plugin_entry(am_yaml_out *y, const char *key, const am_plugin *p)
 {
-    fprintf(f, "# amplan plan file; the format is documented in tasks/README.md.\n");
-    fprintf(f, "format: %s\nrobot: ", AM_PLAN_FORMAT);
-    am_yaml_quote(f, ses->robot_def->header.name);
-    fprintf(f, "\ntask: ");
-    am_yaml_quote(f, ses->task->name);
-    fprintf(f, "\ntask_file: ");
-    am_yaml_quote(f, ses->task->path);
-    fputc('\n', f);
-    if (m->replay) {
-        fprintf(f, "replay_of: ");
-        am_yaml_quote(f, m->replayed_from ? m->replayed_from : "");
-        fputc('\n', f);
-    } else {
-        fprintf(f, "planner: ");
-        am_plan_write_params(f, ses->planner_plugin);
-        fprintf(f, "\nseed: %llu\n", (unsigned long long)m->seed);
-    }
-    if (ses->fitness_plugin) {
-        fprintf(f, "fitness: ");
-        am_plan_write_params(f, ses->fitness_plugin);
-        fputc('\n', f);
-    }
-    fprintf(f, "filters: [");
-    for (size_t i = 0; i < ses->n_filters; i++) {
-        if (i)
-            fputs(", ", f);
-        am_plan_write_params(f, ses->filter_plugin[i]);
-    }
-    fprintf(f, "]\n");
-    if (ses->sim_plugin) {
-        fprintf(f, "sim: ");
-        am_plan_write_params(f, ses->sim_plugin);
-        fputc('\n', f);
-    }
-    fprintf(f, "robot_params: ");
-    am_plan_write_params(f, ses->robot_plugin);
-    fprintf(f, "\nunits: {length: m, angle: deg, torque: N*m, power: W}\n");
+    am_yaml_plain(y, key);
+    am_plan_emit_params(y, p);
+}
 
-    const am_trace_step *last = t->n ? &t->step[t->n - 1] : NULL;
-    fprintf(f, "result: {reached: %s, failed_step: ", t->reached ? "true" : "false");
+static void write_result(am_yaml_out *y, const am_plan_meta *m, const am_trace *t)
+{
+    am_yaml_plain(y, "result");
+    am_yaml_map(y, 1);
+    am_yaml_kbool(y, "reached", t->reached);
+    am_yaml_plain(y, "failed_step");
     if (t->failed)
-        fprintf(f, "%zu, failure: ", t->n);
+        am_yaml_uint(y, t->n);
     else
-        fprintf(f, "~, failure: ~");
+        am_yaml_null(y);
+    am_yaml_plain(y, "failure");
     if (t->failed)
-        am_yaml_quote(f, last->step.reason);
-    fprintf(f, ", length: %zu, fitness: ", t->failed ? t->n - 1 : t->n);
-    num(f, t->fitness);
-    fprintf(f, ", peak_torque: ");
-    num(f, t->peak_torque);
-    fprintf(f, ", power: ");
-    num(f, t->power);
-    fprintf(f, ", stages_reached: %zu, stages: %zu", t->terms.stage, t->terms.n_stages);
-    if (!m->replay)
-        fprintf(f, ", evaluations: %llu, generations: %llu, goal_generation: %llu, "
-                   "goal_evaluations: %llu",
-                (unsigned long long)m->evaluations, (unsigned long long)m->generations,
-                (unsigned long long)m->goal_generation, (unsigned long long)m->goal_evaluations);
-    fprintf(f, "}\n");
-    if (m->outcome) {
-        fprintf(f, "outcome: ");
-        am_yaml_quote(f, m->outcome);
-        fputc('\n', f);
+        am_yaml_str(y, t->step[t->n - 1].step.reason);
+    else
+        am_yaml_null(y);
+    am_yaml_kuint(y, "length", t->failed ? t->n - 1 : t->n);
+    am_yaml_knum(y, "fitness", t->fitness);
+    am_yaml_knum(y, "peak_torque", t->peak_torque);
+    am_yaml_knum(y, "power", t->power);
+    am_yaml_kuint(y, "stages_reached", t->terms.stage);
+    am_yaml_kuint(y, "stages", t->terms.n_stages);
+    if (!m->replay) {
+        am_yaml_kuint(y, "evaluations", m->evaluations);
+        am_yaml_kuint(y, "generations", m->generations);
+        am_yaml_kuint(y, "goal_generation", m->goal_generation);
+        am_yaml_kuint(y, "goal_evaluations", m->goal_evaluations);
     }
-    if (m->simplify)
-        write_simplify(f, m->simplify);
-    fprintf(f, "terms: {d_body: ");
-    num(f, t->terms.d_body);
-    fprintf(f, ", d_limbs: ");
-    num(f, t->terms.d_limbs);
-    fprintf(f, ", power: ");
-    num(f, t->terms.power);
-    fprintf(f, ", reached: ");
-    num(f, t->terms.reached);
-    fprintf(f, ", length: ");
-    num(f, t->terms.length);
-    fprintf(f, ", stability: ");
-    num(f, t->terms.stability);
-    fprintf(f, "}\n");
+    am_yaml_end(y);
+}
 
-    fprintf(f, "modules: [");
-    for (size_t i = 0; i < t->n; i++) {
-        fputs(i ? ", " : "", f);
-        am_yaml_quote(f, ses->modules[t->step[i].module].id);
-    }
-    fprintf(f, "]\n");
-
-    fprintf(f, "trace:\n  - step: 0\n    module: ~\n");
-    state(f, &t->start);
-    dynamic_entry(f, m, 0);
+static void write_trace(am_yaml_out *y, const am_session *ses, const am_search *s,
+                        const am_plan_meta *m, const am_trace *t)
+{
+    am_yaml_plain(y, "trace");
+    am_yaml_seq(y, 0);
+    am_yaml_map(y, 0);
+    am_yaml_kuint(y, "step", 0);
+    am_yaml_plain(y, "module");
+    am_yaml_null(y);
+    state(y, &t->start);
+    dynamic_entry(y, m, 0);
+    am_yaml_end(y);
     for (size_t i = 0; i < t->n; i++) {
         const am_trace_step *ts = &t->step[i];
-        fprintf(f, "  - step: %zu\n    module: ", i + 1);
-        am_yaml_quote(f, ses->modules[ts->module].id);
-        fprintf(f, "\n    name: ");
-        am_yaml_quote(f, ses->modules[ts->module].name);
-        fputc('\n', f);
+        am_yaml_map(y, 0);
+        am_yaml_kuint(y, "step", i + 1);
+        am_yaml_kstr(y, "module", ses->modules[ts->module].id);
+        am_yaml_kstr(y, "name", ses->modules[ts->module].name);
         const am_macro *mac = ts->macro >= 0 ? am_search_slot_macro(s, (uint32_t)ts->macro) : NULL;
-        if (mac) {
-            fprintf(f, "    macro: ");
-            am_yaml_quote(f, mac->id);
-            fputc('\n', f);
-        }
+        if (mac)
+            am_yaml_kstr(y, "macro", mac->id);
         if (!ts->step.ok) {
-            fprintf(f, "    ok: false\n    failure: ");
-            am_yaml_quote(f, ts->step.reason);
-            fputc('\n', f);
-            continue;
+            am_yaml_kbool(y, "ok", 0);
+            am_yaml_kstr(y, "failure", ts->step.reason);
+        } else {
+            state(y, &ts->desc);
+            am_yaml_knum(y, "torque_ratio", ts->step.torque_ratio);
+            am_yaml_knum(y, "power", ts->step.power);
+            am_yaml_knum(y, "stability", ts->step.stability);
+            am_yaml_kuint(y, "stage", ts->stage);
+            dynamic_entry(y, m, i + 1);
         }
-        state(f, &ts->desc);
-        fprintf(f, "    torque_ratio: ");
-        num(f, ts->step.torque_ratio);
-        fprintf(f, "\n    power: ");
-        num(f, ts->step.power);
-        fprintf(f, "\n    stability: ");
-        num(f, ts->step.stability);
-        fprintf(f, "\n    stage: %zu\n", ts->stage);
-        dynamic_entry(f, m, i + 1);
+        am_yaml_end(y);
     }
-    fprintf(f, "# What measures the machine, not the plan: leave it out of comparisons.\n");
-    fprintf(f, "run: {amplan: \"%s\", jobs: %u, wall_s: ", AM_VERSION, m->jobs);
-    num(f, m->wall_s);
-    if (m->goal_wall_s > 0) {
-        fprintf(f, ", goal_wall_s: ");
-        num(f, m->goal_wall_s);
-    }
-    fprintf(f, ", robot_steps: %llu, cached_steps: %llu", (unsigned long long)m->steps,
-            (unsigned long long)m->cached_steps);
-    if (m->simplify && m->simplify->done) {
-        fprintf(f, ", simplify_s: ");
-        num(f, m->simplify->seconds);
-    }
-    if (m->peak_rss_kib > 0)
-        fprintf(f, ", peak_rss_kib: %ld", m->peak_rss_kib);
-    fprintf(f, "}\n");
+    am_yaml_end(y);
 }
 
-typedef struct plan_body {
-    const am_session *ses;
-    const am_search *s;
-    const am_plan_meta *meta;
-    const am_trace *t;
-} plan_body;
-
-static void write_plan_body(FILE *f, void *ctx)
+static void write_body(am_yaml_out *y, const am_session *ses, const am_search *s,
+                       const am_plan_meta *m, const am_trace *t)
 {
-    const plan_body *b = ctx;
-    write_body(f, b->ses, b->s, b->meta, b->t);
+    am_yaml_comment(y, "amplan plan file; the format is documented in tasks/README.md.");
+    am_yaml_map(y, 0);
+    am_yaml_plain(y, "format");
+    am_yaml_plain(y, AM_PLAN_FORMAT);
+    am_yaml_kstr(y, "robot", ses->robot_def->header.name);
+    am_yaml_kstr(y, "task", ses->task->name);
+    am_yaml_kstr(y, "task_file", ses->task->path);
+    if (m->replay) {
+        am_yaml_kstr(y, "replay_of", m->replayed_from ? m->replayed_from : "");
+    } else {
+        plugin_entry(y, "planner", ses->planner_plugin);
+        am_yaml_kuint(y, "seed", m->seed);
+    }
+    if (ses->fitness_plugin)
+        plugin_entry(y, "fitness", ses->fitness_plugin);
+    am_yaml_plain(y, "filters");
+    am_yaml_seq(y, 1);
+    for (size_t i = 0; i < ses->n_filters; i++)
+        am_plan_emit_params(y, ses->filter_plugin[i]);
+    am_yaml_end(y);
+    if (ses->sim_plugin)
+        plugin_entry(y, "sim", ses->sim_plugin);
+    plugin_entry(y, "robot_params", ses->robot_plugin);
+    am_yaml_plain(y, "units");
+    am_yaml_map(y, 1);
+    static const char *const units[][2] = {
+        {"length", "m"}, {"angle", "deg"}, {"torque", "N*m"}, {"power", "W"}};
+    for (size_t i = 0; i < sizeof units / sizeof *units; i++) {
+        am_yaml_plain(y, units[i][0]);
+        am_yaml_plain(y, units[i][1]);
+    }
+    am_yaml_end(y);
+    write_result(y, m, t);
+    if (m->outcome)
+        am_yaml_kstr(y, "outcome", m->outcome);
+    if (m->simplify)
+        write_simplify(y, m->simplify);
+    am_yaml_plain(y, "terms");
+    am_yaml_map(y, 1);
+    am_yaml_knum(y, "d_body", t->terms.d_body);
+    am_yaml_knum(y, "d_limbs", t->terms.d_limbs);
+    am_yaml_knum(y, "power", t->terms.power);
+    am_yaml_knum(y, "reached", t->terms.reached);
+    am_yaml_knum(y, "length", t->terms.length);
+    am_yaml_knum(y, "stability", t->terms.stability);
+    am_yaml_end(y);
+
+    am_yaml_plain(y, "modules");
+    am_yaml_seq(y, 1);
+    for (size_t i = 0; i < t->n; i++)
+        am_yaml_str(y, ses->modules[t->step[i].module].id);
+    am_yaml_end(y);
+    write_trace(y, ses, s, m, t);
+
+    am_yaml_comment(y, "What measures the machine, not the plan: leave it out of comparisons.");
+    am_yaml_plain(y, "run");
+    am_yaml_map(y, 1);
+    am_yaml_kstr(y, "amplan", AM_VERSION);
+    am_yaml_kuint(y, "jobs", m->jobs);
+    am_yaml_knum(y, "wall_s", m->wall_s);
+    if (m->goal_wall_s > 0)
+        am_yaml_knum(y, "goal_wall_s", m->goal_wall_s);
+    am_yaml_kuint(y, "robot_steps", m->steps);
+    am_yaml_kuint(y, "cached_steps", m->cached_steps);
+    if (m->simplify && m->simplify->done)
+        am_yaml_knum(y, "simplify_s", m->simplify->seconds);
+    if (m->peak_rss_kib > 0) {
+        am_yaml_plain(y, "peak_rss_kib");
+        am_yaml_int(y, m->peak_rss_kib);
+    }
+    am_yaml_end(y);
+    am_yaml_end(y);
+}
+
+am_status am_plan_text(const am_session *ses, const am_search *s, const am_plan_meta *meta,
+                       const am_trace *t, char **text, size_t *len, am_error *err)
+{
+    am_yaml_out y;
+    am_status st = am_yaml_out_start(&y, err);
+    if (st != AM_OK)
+        return st;
+    write_body(&y, ses, s, meta, t);
+    return am_yaml_out_finish(&y, text, len, err);
 }
 
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
                         const am_plan_meta *meta, const am_trace *t, am_error *err)
 {
-    plan_body b = {ses, s, meta, t};
-    return am_write_atomic(path, "plan file", write_plan_body, &b, err);
+    char *text;
+    size_t len;
+    am_status st = am_plan_text(ses, s, meta, t, &text, &len, err);
+    if (st != AM_OK)
+        return st;
+    st = am_write_atomic_bytes(path, "plan file", text, len, err);
+    free(text);
+    return st;
+}
+
+static am_status plan_file_event(void *ctx, const am_event *e, am_error *err)
+{
+    FILE *out = ctx;
+    if (e->kind != AM_EVENT_FINISHED)
+        return AM_OK;
+    const am_run_result *r = e->result;
+    am_status st = am_plan_write(r->plan_path, r->ses, r->search, r->meta, r->trace, err);
+    if (st == AM_OK)
+        fprintf(out, "%s file: %s\n", r->meta->replay ? "trace" : "plan", r->plan_path);
+    return st;
+}
+
+am_consumer am_plan_file_consumer(FILE *out)
+{
+    return (am_consumer){"plan file", plan_file_event, out};
 }
 
 /* ---- reading ------------------------------------------------------------------ */

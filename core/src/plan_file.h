@@ -10,35 +10,20 @@
 
 #include "search.h"
 #include "session.h"
+#include "yaml_out.h"
 
 #define AM_PLAN_FORMAT "amplan-plan/1"
 
-/* What the run says about how the plan was made. */
-typedef struct am_plan_meta {
-    const char *planner;   /* NULL for a replay */
-    uint64_t seed;
-    int replay;            /* the plan was replayed, not searched for */
-    const char *replayed_from; /* the plan file replayed, or NULL */
-    uint64_t evaluations, generations;
-    uint64_t goal_generation, goal_evaluations; /* when the goal was first reached; 0: never */
-    const char *outcome;   /* the planner's one line, or NULL */
-    const struct am_simplify_result *simplify; /* what the simplifier did, or NULL */
-    /* run: */
-    double wall_s;
-    double goal_wall_s;    /* wall_s when the goal was first reached; 0: never */
-    long peak_rss_kib;     /* the process's peak resident memory; 0: unknown */
-    unsigned jobs;
-    uint64_t steps, cached_steps;
-    /* --dynamic: state i's dynamic figures (n_dynamic of them, the trace's
-     * states in order), written with its trace entry; NULL: none. Borrowed. */
-    const am_dynamic_state *dynamic;
-    size_t n_dynamic;
-} am_plan_meta;
+/* am_plan_meta, what the run says about how the plan was made, is events.h's. */
 
 /* Write the plan file for trace t to path, atomically (a temporary file in
  * the same folder, renamed over path). AM_ERR_IO with the path on failure. */
 am_status am_plan_write(const char *path, const am_session *ses, const am_search *s,
                         const am_plan_meta *meta, const am_trace *t, am_error *err);
+/* The same file's text, malloc'ed into *text (*len bytes, NUL-terminated),
+ * the caller's to free. AM_ERR_NOMEM only. */
+am_status am_plan_text(const am_session *ses, const am_search *s, const am_plan_meta *meta,
+                       const am_trace *t, char **text, size_t *len, am_error *err);
 
 /* A plan file read back: its modules as inventory indices of ses's task. */
 typedef struct am_plan_in {
@@ -56,11 +41,13 @@ am_status am_plan_parse(const char *name, const char *text, size_t len, const am
                         am_plan_in *out, am_error *err);
 void am_plan_in_free(am_plan_in *p);
 
-/* Write plugin p's name and parameter values as a YAML flow map, as the
+/* Emit plugin p's name and parameter values as a YAML flow map, as the
  * plan file records them: {name: "ga", population: 100, ...}. */
-void am_plan_write_params(FILE *f, const am_plugin *p);
+void am_plan_emit_params(am_yaml_out *y, const am_plugin *p);
 
-/* Write a YAML double-quoted scalar. */
-void am_yaml_quote(FILE *f, const char *s);
+/* The consumer that writes the plan (or, for a replay, trace) file at
+ * FINISHED to the result's plan_path, then says "plan file: PATH" (or
+ * "trace file: PATH") on out. Its failure ends the run. */
+am_consumer am_plan_file_consumer(FILE *out);
 
 #endif /* AMPLAN_CORE_PLAN_FILE_H */

@@ -30,9 +30,8 @@
 
 /* ---- the fitness log ------------------------------------------------------------ */
 
-void am_fitness_log_add(void *ctx, const am_search *s, const am_progress_report *r)
+void am_fitness_log_add(am_fitness_log *log, const am_progress_report *r)
 {
-    am_fitness_log *log = ctx;
     if (log->n == log->cap && !log->nomem) {
         size_t cap = log->cap ? 2 * log->cap : 256;
         am_fitness_point *p = realloc(log->point, cap * sizeof *p);
@@ -45,8 +44,6 @@ void am_fitness_log_add(void *ctx, const am_search *s, const am_progress_report 
     }
     if (log->n < log->cap)
         log->point[log->n++] = (am_fitness_point){r->generation, r->best, r->mean};
-    if (log->next)
-        log->next(log->next_ctx, s, r);
 }
 
 void am_fitness_log_free(am_fitness_log *log)
@@ -874,3 +871,40 @@ out:
     am_scene_free(&r.scene);
     return st;
 }
+
+/* ---- the consumer ----------------------------------------------------------------- */
+
+/* FINISHED: write the report and say where; on a failure to write, say what
+ * did succeed (the plan file is written before the report). */
+static am_status report_finished(am_report_writer *w, const am_run_result *r, am_error *err)
+{
+    am_report_in in = {r->ses,       r->search, r->trace, r->meta, r->meta->replay ? NULL : &w->log,
+                       r->plan_path, w->compare};
+    am_status st = am_report_write(w->dir, &in, err);
+    if (st == AM_OK)
+        fprintf(w->out, "report: %s/index.html\n", w->dir);
+    else if (st == AM_ERR_IO) {
+        char why[AM_ERROR_MSG_MAX];
+        snprintf(why, sizeof why, "%s", err->msg);
+        am_fail(err, st, "%s; the plan file %s was written, and %s keeps its earlier report",
+                why, r->plan_path, w->dir);
+    }
+    return st;
+}
+
+static am_status on_event(void *ctx, const am_event *e, am_error *err)
+{
+    am_report_writer *w = ctx;
+    if (e->kind == AM_EVENT_PROGRESS)
+        am_fitness_log_add(&w->log, e->report);
+    else if (e->kind == AM_EVENT_FINISHED)
+        return report_finished(w, e->result, err);
+    return AM_OK;
+}
+
+am_consumer am_report_consumer(am_report_writer *w)
+{
+    return (am_consumer){"report", on_event, w};
+}
+
+void am_report_writer_free(am_report_writer *w) { am_fitness_log_free(&w->log); }

@@ -7,6 +7,7 @@
 
 #include <amplan/planner.h>
 
+#include "events.h"
 #include "plan_file.h"
 #include "search.h"
 #include "session.h"
@@ -17,18 +18,15 @@ typedef struct am_fitness_point {
     double best, mean;
 } am_fitness_point;
 
-/* Records progress reports and passes each on to next (e.g. the LCM
- * broadcaster), so it can sit in am_search_config.on_report. */
+/* The progress reports of a run, for the fitness curve. */
 typedef struct am_fitness_log {
     size_t n, cap;
     am_fitness_point *point; /* owned */
     int nomem;               /* a report could not be recorded */
-    void (*next)(void *ctx, const am_search *s, const am_progress_report *r);
-    void *next_ctx;
 } am_fitness_log;
 
-/* The on_report callback; ctx is an am_fitness_log. */
-void am_fitness_log_add(void *ctx, const am_search *s, const am_progress_report *r);
+/* Record r (a point lost to a full memory sets nomem). */
+void am_fitness_log_add(am_fitness_log *log, const am_progress_report *r);
 void am_fitness_log_free(am_fitness_log *log);
 
 /* What a report shows. */
@@ -51,5 +49,20 @@ am_status am_report_check_compare(const am_session *ses, const char *path, am_er
  * written; AM_ERR_INPUT for a --compare plan that does not fit the task;
  * AM_ERR_PLUGIN if the robot cannot draw its states. */
 am_status am_report_write(const char *dir, const am_report_in *in, am_error *err);
+
+/* --report DIR as a consumer of the run's events (events.h): it records
+ * every PROGRESS for the fitness curve and writes the report at FINISHED
+ * (after the plan file), then says "report: DIR/index.html" on out. Its
+ * failure ends the run with am_report_write's error (an AM_ERR_IO one also
+ * saying that the plan file was written). dir, compare and out are borrowed;
+ * start it zeroed but for those, free it with am_report_writer_free. */
+typedef struct am_report_writer {
+    const char *dir;
+    const char *compare; /* --compare PLAN, or NULL */
+    FILE *out;
+    am_fitness_log log;
+} am_report_writer;
+am_consumer am_report_consumer(am_report_writer *w);
+void am_report_writer_free(am_report_writer *w);
 
 #endif /* AMPLAN_CORE_REPORT_H */

@@ -1,4 +1,5 @@
-/* Searching and replaying: the planner run, the plan table and summary. */
+/* Searching and replaying: a run as stages (prepare, subscribe the outputs,
+ * search, finish), the outputs as consumers of the run's events (events.h). */
 #include "run.h"
 
 #include <amplan/planner.h>
@@ -12,84 +13,19 @@
 
 #include "broadcast.h"
 #include "checkpoint.h"
+#include "events.h"
 #include "loader.h"
 #include "macros.h"
 #include "output_check.h"
 #include "plan_file.h"
+#include "progress_csv.h"
 #include "report.h"
 #include "search.h"
 #include "simplify.h"
+#include "terminal.h"
 #include "tree.h"
 
 #define AM_PLAN_CAP 4096
-
-/* A torque in the task's unit (the paper's tasks say oz-in), and N*m. */
-static void torque(FILE *f, const am_session *ses, double nm)
-{
-    const am_units *u = &ses->task->units;
-    const char *name = u->name[AM_Q_TORQUE];
-    if (name && strcmp(name, "N*m") != 0 && u->factor[AM_Q_TORQUE] > 0)
-        fprintf(f, "%.0f %s (%.3f N*m)", nm / u->factor[AM_Q_TORQUE], name, nm);
-    else
-        fprintf(f, "%.3f N*m", nm);
-}
-
-static void print_filters(const am_session *ses, FILE *f)
-{
-    fprintf(f, "inventory: %zu modules for task '%s' (robot %s)\n", ses->n_modules,
-            ses->task->name, ses->robot_def->header.name);
-    fprintf(f, "  task filter %-10s removes %3zu, leaves %zu\n", "exclude",
-            ses->n_modules - ses->kept_after_excludes, ses->kept_after_excludes);
-    size_t before = ses->kept_after_excludes;
-    for (size_t i = 0; i < ses->n_filters; i++)
-        if (ses->filter_def[i]->stage == AM_FILTER_TASK) {
-            fprintf(f, "  task filter %-10s removes %3zu, leaves %zu\n",
-                    ses->filter_def[i]->header.name, before - ses->kept_after[i],
-                    ses->kept_after[i]);
-            before = ses->kept_after[i];
-        }
-    fprintf(f, "  configuration filters (per state):");
-    int any = 0;
-    for (size_t i = 0; i < ses->n_filters; i++)
-        if (ses->filter_def[i]->stage == AM_FILTER_CONFIG) {
-            fprintf(f, " %s", ses->filter_def[i]->header.name);
-            any = 1;
-        }
-    fprintf(f, "%s\n", any ? "" : " none");
-}
-
-static void print_trace(const am_session *ses, const am_search *s, const am_trace *t, FILE *f)
-{
-    fprintf(f, "\n step  module  name                              peak torque\n");
-    for (size_t i = 0; i < t->n; i++) {
-        const am_trace_step *ts = &t->step[i];
-        const am_module_info *mi = &ses->modules[ts->module];
-        const am_macro *mac = ts->macro >= 0 ? am_search_slot_macro(s, (uint32_t)ts->macro) : NULL;
-        fprintf(f, "%5zu  %-6s  %-32s  ", i + 1, mi->id, mi->name);
-        if (ts->step.ok)
-            torque(f, ses, ts->step.peak_torque);
-        else
-            fprintf(f, "FAILS: %s", ts->step.reason);
-        if (mac)
-            fprintf(f, "  [%s]", mac->id);
-        fputc('\n', f);
-    }
-}
-
-static void print_summary(const am_session *ses, const am_trace *t, FILE *f)
-{
-    size_t length = t->failed ? t->n - 1 : t->n;
-    fprintf(f, "\n%s: %zu module%s", t->reached ? "plan reaches the goal" : "plan does not reach the goal",
-            length, length == 1 ? "" : "s");
-    if (t->terms.n_stages > 1)
-        fprintf(f, ", %zu of %zu stages reached", t->terms.stage, t->terms.n_stages);
-    if (t->failed)
-        fprintf(f, "; step %zu (%s) fails: %s", t->n, ses->modules[t->step[t->n - 1].module].id,
-                t->step[t->n - 1].step.reason);
-    fprintf(f, "\npeak joint torque: ");
-    torque(f, ses, t->peak_torque);
-    fprintf(f, "; power: %.2f W*step; fitness: %.6g\n", t->power, t->fitness);
-}
 
 /* Expand a plan of search slots into inventory modules. */
 static am_status expand(const am_search *s, const uint32_t *plan, size_t len, uint32_t **mods,
@@ -111,26 +47,6 @@ static am_status expand(const am_search *s, const uint32_t *plan, size_t len, ui
         *n += k;
     }
     return AM_OK;
-}
-
-/* The mean number of modules the configuration filters admit in the
- * states a trace passes through (0 if it has none). */
-static double mean_admitted(am_search *s, const am_trace *t)
-{
-    const am_search_api *api = am_search_table();
-    size_t ss = api->state_size(s);
-    uint32_t *adm = malloc(api->n_modules(s) * sizeof *adm + 1);
-    unsigned char *state = calloc(1, ss);
-    double sum = 0;
-    size_t n = t->n_states;
-    if (adm && state)
-        for (size_t i = 0; i < n; i++) {
-            memcpy(state, t->states + i * t->state_size, t->state_size);
-            sum += (double)api->admitted(s, state, adm);
-        }
-    free(adm);
-    free(state);
-    return n && sum > 0 ? sum / (double)n : 0;
 }
 
 static const char *default_out(const am_session *ses, const char *suffix, char *buf, size_t size)
@@ -163,52 +79,261 @@ static void close_broadcast(am_broadcast *b)
     am_broadcast_free(b);
 }
 
+/* What the stages of a search run share; run_free frees what they made. */
+typedef struct run {
+    am_session *ses;
+    const am_options *o;
+    const am_planner_def *pd;
+    am_search_config cfg;
+    am_macro_lib lib;
+    size_t dropped;
+    /* The outputs, and the run's events they subscribe to. */
+    am_events events;
+    am_terminal term;
+    am_broadcast *bc;
+    am_progress_csv csv;
+    am_checkpoint_writer ckpt;
+    am_report_writer report;
+    am_macro_learner learn;
+    char *identity;
+    am_checkpoint resume;
+    /* The search and its plan. */
+    am_search *s;
+    void *planner;
+    uint32_t *plan, *mods;
+    long *slot_of;
+    size_t len;
+    am_status planner_st;
+    am_error perr; /* the planner's word */
+    uint64_t planner_evals;
+    am_simplify_result simp;
+    am_trace t;
+    char path_buf[1024];
+    const char *path;
+} run;
+
 /* --checkpoint and --resume: the run's identity, and the checkpoint read
  * back and checked against it, into cfg. */
-static am_status setup_checkpoints(const am_session *ses, const am_options *o,
-                                   am_search_config *cfg, char **identity, am_checkpoint *resume,
-                                   am_error *err)
+static am_status setup_checkpoints(run *r, am_error *err)
 {
+    const am_options *o = r->o;
     if (!o->checkpoint && !o->resume)
         return AM_OK;
-    const char *planner = ses->planner_plugin->header->name;
-    if (!(am_planner_caps(ses->planner_plugin) & AM_PLANNER_CHECKPOINTS))
+    const char *planner = r->ses->planner_plugin->header->name;
+    if (!(am_planner_caps(r->ses->planner_plugin) & AM_PLANNER_CHECKPOINTS))
         return am_fail(err, AM_ERR_INPUT, "%s: planner '%s' cannot save or resume checkpoints",
                        o->resume ? "--resume" : "--checkpoint", planner);
-    am_status st = am_checkpoint_identity(ses, cfg->seed, o->libraries, o->n_libraries,
-                                          identity, err);
-    if (st == AM_OK && o->resume && (st = am_checkpoint_read(o->resume, *identity, resume, err)) == AM_OK)
-        cfg->resume = resume;
-    cfg->checkpoint_path = o->checkpoint;
-    cfg->checkpoint_every = (uint64_t)o->checkpoint_every;
-    cfg->checkpoint_identity = *identity;
+    am_status st = am_checkpoint_identity(r->ses, r->cfg.seed, o->libraries, o->n_libraries,
+                                          &r->identity, err);
+    if (st == AM_OK && o->resume &&
+        (st = am_checkpoint_read(o->resume, r->identity, &r->resume, err)) == AM_OK)
+        r->cfg.resume = &r->resume;
+    if (o->checkpoint)
+        r->cfg.checkpoint_every = (uint64_t)o->checkpoint_every;
     return st;
 }
 
-/* --report: write it and say where. */
-static am_status report(const am_options *o, am_session *ses, am_search *s, const am_trace *t,
-                        const am_plan_meta *meta, const am_fitness_log *log, const char *path,
-                        FILE *f, am_error *err)
+/* Check every output and load the macro libraries, before a long search. */
+static am_status prepare(run *r, am_error *err)
 {
-    if (!o->report)
-        return AM_OK;
-    am_report_in in = {ses, s, t, meta, log, path, o->compare};
-    am_status st = am_report_write(o->report, &in, err);
+    const am_options *o = r->o;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    r->cfg.jobs = o->jobs > 0 ? (unsigned)o->jobs : cores > 0 ? (unsigned)cores : 1;
+    r->cfg.seed = o->seed >= 0                ? (uint64_t)o->seed
+                  : r->ses->task->seed >= 0 ? (uint64_t)r->ses->task->seed
+                                              : 1;
+    r->cfg.time_limit = o->time_limit;
+    r->path = o->out ? o->out : default_out(r->ses, ".plan.yaml", r->path_buf, sizeof r->path_buf);
+    am_status st = am_outputs_check(r->ses, o, r->path, err);
+    if (st == AM_OK && o->compare)
+        st = am_report_check_compare(r->ses, o->compare, err);
     if (st == AM_OK)
-        fprintf(f, "report: %s/index.html\n", o->report);
-    else if (st == AM_ERR_IO) { /* say what did succeed */
-        char why[AM_ERROR_MSG_MAX];
-        snprintf(why, sizeof why, "%s", err->msg);
-        am_fail(err, st, "%s; the plan file %s was written, and %s keeps its earlier report",
-                why, path, o->report);
+        st = am_macro_lib_load(&r->lib, r->ses, o->libraries, o->n_libraries, err);
+    r->cfg.n_macros = r->lib.n;
+    r->cfg.macros = r->lib.macro;
+    return st;
+}
+
+/* The outputs, in the order they hear each event: the terminal, LCM, the
+ * progress CSV, the checkpoint file, the plan file, the report (after the
+ * plan file it links to), the learned macros. */
+static am_status subscribe(run *r, am_error *err)
+{
+    const am_options *o = r->o;
+    am_status st = AM_OK;
+    am_events *ev = &r->events;
+    r->term.out = stdout;
+    r->term.progress_line = !o->quiet && isatty(STDERR_FILENO);
+    if (o->progress_csv && (st = am_progress_csv_open(&r->csv, o->progress_csv, err)) != AM_OK)
+        return st;
+    r->bc = open_broadcast(o, "planning");
+    if ((st = setup_checkpoints(r, err)) != AM_OK)
+        return st;
+    r->ckpt = (am_checkpoint_writer){o->checkpoint, r->identity, r->term.progress_line, 0};
+    r->report.dir = o->report;
+    r->report.compare = o->compare;
+    r->report.out = stdout;
+    r->learn = (am_macro_learner){o->learn, stdout};
+    if ((st = am_events_add(ev, am_terminal_consumer(&r->term), err)) != AM_OK ||
+        (r->bc && (st = am_events_add(ev, am_broadcast_consumer(r->bc), err)) != AM_OK) ||
+        (r->csv.f && (st = am_events_add(ev, am_progress_csv_consumer(&r->csv), err)) != AM_OK) ||
+        (o->checkpoint && (st = am_events_add(ev, am_checkpoint_consumer(&r->ckpt), err)) != AM_OK) ||
+        (st = am_events_add(ev, am_plan_file_consumer(stdout), err)) != AM_OK ||
+        (o->report && (st = am_events_add(ev, am_report_consumer(&r->report), err)) != AM_OK) ||
+        (o->learn && (st = am_events_add(ev, am_macro_learn_consumer(&r->learn), err)) != AM_OK))
+        return st;
+    r->cfg.events = ev;
+    return AM_OK;
+}
+
+/* Build the search, say so (START), run the planner (STOPPED), simplify. */
+static am_status search(run *r, am_error *err)
+{
+    const am_options *o = r->o;
+    const char *name = r->pd->header.name;
+    am_status st = am_search_new(r->ses, &r->cfg, &r->s, &r->dropped, err);
+    if (st != AM_OK)
+        return st;
+    am_run_start start = {r->ses,         name,
+                          r->cfg.seed,    r->cfg.jobs,
+                          r->cfg.time_limit, r->lib.n - r->dropped,
+                          r->dropped,     o->n_libraries,
+                          r->cfg.resume ? o->resume : NULL,
+                          r->resume.counters.generation,
+                          am_search_start_is_goal(r->s)};
+    am_event e = {.kind = AM_EVENT_START, .search = r->s, .start = &start};
+    if ((st = am_events_emit(&r->events, &e, err)) != AM_OK)
+        return st;
+
+    am_host host = r->ses->robot_host;
+    am_host_ctx hctx = {name, o->quiet};
+    host.ctx = &hctx;
+    host.sim = NULL;
+    am_params pp = am_plugin_params(r->ses->planner_plugin);
+    if ((st = r->pd->create(&host, &pp, &r->planner, &r->perr)) != AM_OK) {
+        r->planner = NULL;
+        return am_fail(err, AM_ERR_PLUGIN, "planner '%s' could not start: %s", name, r->perr.msg);
     }
+    if (!(r->plan = calloc(AM_PLAN_CAP, sizeof *r->plan)))
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    r->planner_st = AM_OK;
+    if (!start.start_is_goal)
+        r->planner_st = r->pd->run(r->planner, am_search_table(), r->s, r->plan, AM_PLAN_CAP,
+                                   &r->len, &r->perr);
+    e = (am_event){.kind = AM_EVENT_STOPPED, .search = r->s};
+    am_events_emit(&r->events, &e, err);
+    if (r->planner_st != AM_OK && r->planner_st != AM_NO_PLAN)
+        return am_fail(err, r->planner_st, "planner '%s' failed: %s", name, r->perr.msg);
+    if (r->len > AM_PLAN_CAP)
+        r->len = AM_PLAN_CAP;
+    /* The planner's own count: the simplifier's evaluations come after. */
+    r->planner_evals = am_search_evaluations(r->s);
+    if (!o->no_simplify && r->planner_st == AM_OK)
+        st = am_simplify_run(o, r->s, r->plan, &r->len, AM_PLAN_CAP, &r->simp, stdout, err);
+    return st;
+}
+
+/* Trace the plan found and hand it to the outputs (FINISHED). */
+static am_status finish(run *r, am_error *err)
+{
+    size_t n = 0;
+    am_status st;
+    if ((st = expand(r->s, r->plan, r->len, &r->mods, &r->slot_of, &n, err)) != AM_OK ||
+        (st = am_search_trace(r->s, r->mods, r->slot_of, n, &r->t, err)) != AM_OK)
+        return st;
+    if (r->planner_st == AM_OK && !r->t.reached)
+        return am_fail(err, AM_ERR_PLUGIN,
+                       "planner '%s' says its plan reaches the goal, but replaying it does not",
+                       r->pd->header.name);
+    am_search *s = r->s;
+    am_plan_meta meta = {0};
+    meta.planner = r->pd->header.name;
+    meta.seed = r->cfg.seed;
+    meta.evaluations = am_search_evaluations(s);
+    meta.generations = am_search_generations(s);
+    meta.goal_generation = am_search_goal_generation(s);
+    meta.goal_evaluations = am_search_goal_evaluations(s);
+    meta.outcome = r->perr.msg[0] ? r->perr.msg : NULL;
+    meta.simplify = r->simp.done || r->simp.why[0] ? &r->simp : NULL;
+    meta.wall_s = am_search_elapsed(s);
+    meta.goal_wall_s = am_search_goal_elapsed(s);
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) == 0)
+        meta.peak_rss_kib = ru.ru_maxrss; /* KiB on Linux */
+    meta.jobs = r->cfg.jobs;
+    meta.steps = am_search_steps(s);
+    meta.cached_steps = am_search_cached_steps(s);
+    am_run_result res = {r->ses, s, &r->t, &meta, r->path, r->len, r->planner_evals,
+                         r->simp.done ? r->simp.from : 0};
+    am_event e = {.kind = AM_EVENT_FINISHED, .search = s, .result = &res};
+    if ((st = am_events_emit(&r->events, &e, err)) != AM_OK)
+        return st;
+    if (!r->t.reached)
+        return am_fail(err, AM_NO_PLAN,
+                       "no plan reaching the goal was found; the best plan is in %s", r->path);
+    return AM_OK;
+}
+
+/* Free what the stages made; a progress CSV that lost a row is an error
+ * even if the last flush worked, and even for a run without a plan. */
+static am_status run_free(run *r, am_status st, am_error *err)
+{
+    if (r->planner)
+        r->pd->destroy(r->planner);
+    am_trace_free(&r->t);
+    free(r->plan);
+    free(r->mods);
+    free(r->slot_of);
+    am_search_free(r->s);
+    free(r->identity);
+    am_checkpoint_free(&r->resume);
+    am_macro_lib_free(&r->lib);
+    am_report_writer_free(&r->report);
+    am_events_free(&r->events);
+    close_broadcast(r->bc);
+    am_error cerr = {0};
+    if (am_progress_csv_close(&r->csv, &cerr) != AM_OK && (st == AM_OK || st == AM_NO_PLAN)) {
+        *err = cerr;
+        st = cerr.code;
+    }
+    return st;
+}
+
+/* A search run: its stages, with extra consumers after the outputs. */
+static am_status run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                            size_t (*migrate)(void *ctx, uint64_t generation,
+                                              const uint32_t *best, size_t best_len,
+                                              uint32_t *in, size_t cap),
+                            void *ctx, const am_consumer *extra, size_t n_extra, am_error *err)
+{
+    run *r = calloc(1, sizeof *r);
+    if (!r)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    r->ses = ses;
+    r->o = o;
+    r->pd = (const am_planner_def *)ses->planner_plugin->header;
+    r->cfg.stop = stop;
+    r->cfg.migrate = migrate;
+    r->cfg.migrate_ctx = ctx;
+    am_events_init(&r->events);
+    am_status st = prepare(r, err);
+    if (st == AM_OK)
+        st = subscribe(r, err);
+    for (size_t i = 0; i < n_extra && st == AM_OK; i++)
+        st = am_events_add(&r->events, extra[i], err);
+    if (st == AM_OK)
+        st = search(r, err);
+    if (st == AM_OK)
+        st = finish(r, err);
+    st = run_free(r, st, err);
+    free(r);
     return st;
 }
 
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
                         am_error *err)
 {
-    return am_run_search_island(ses, o, stop, NULL, NULL, err);
+    return run_search(ses, o, stop, NULL, NULL, NULL, 0, err);
 }
 
 am_status am_run_search_island(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
@@ -217,231 +342,13 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
                                                  uint32_t *in, size_t cap),
                                void *ctx, am_error *err)
 {
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    am_search_config cfg = {0};
-    cfg.migrate = migrate;
-    cfg.migrate_ctx = ctx;
-    cfg.jobs = o->jobs > 0 ? (unsigned)o->jobs : cores > 0 ? (unsigned)cores : 1;
-    cfg.seed = o->seed >= 0 ? (uint64_t)o->seed : ses->task->seed >= 0 ? (uint64_t)ses->task->seed : 1;
-    cfg.time_limit = o->time_limit;
-    cfg.stop = stop;
-    cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
+    return run_search(ses, o, stop, migrate, ctx, NULL, 0, err);
+}
 
-    char out_buf[1024]; /* every output checked before the search, not after */
-    am_status cst = am_outputs_check(
-        ses, o, o->out ? o->out : default_out(ses, ".plan.yaml", out_buf, sizeof out_buf), err);
-    if (cst != AM_OK)
-        return cst;
-    if (o->compare) {
-        am_status st = am_report_check_compare(ses, o->compare, err);
-        if (st != AM_OK)
-            return st;
-    }
-    am_macro_lib lib;
-    am_status st = am_macro_lib_load(&lib, ses, o->libraries, o->n_libraries, err);
-    if (st != AM_OK)
-        return st;
-    if (o->progress_csv) {
-        if (!(cfg.progress_csv = fopen(o->progress_csv, "w"))) {
-            am_macro_lib_free(&lib);
-            return am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV: %s",
-                           o->progress_csv, strerror(errno));
-        }
-        fprintf(cfg.progress_csv,
-                "generation,evaluations,best,mean,worst,best_length,best_reached,elapsed_s\n");
-    }
-    am_broadcast *bc = open_broadcast(o, "planning");
-    if (bc) {
-        cfg.on_report = am_broadcast_report;
-        cfg.on_report_ctx = bc;
-    }
-    /* The report's fitness curve records every progress report first. */
-    am_fitness_log log = {0};
-    if (o->report) {
-        log.next = cfg.on_report;
-        log.next_ctx = cfg.on_report_ctx;
-        cfg.on_report = am_fitness_log_add;
-        cfg.on_report_ctx = &log;
-    }
-    cfg.n_macros = lib.n;
-    cfg.macros = lib.macro;
-
-    am_search *s = NULL;
-    size_t dropped = 0;
-    uint32_t *plan = NULL, *mods = NULL;
-    long *slot_of = NULL;
-    void *planner = NULL;
-    am_trace t = {0};
-    const am_planner_def *pd = (const am_planner_def *)ses->planner_plugin->header;
-    char *identity = NULL;
-    am_checkpoint resume = {0};
-    if ((st = setup_checkpoints(ses, o, &cfg, &identity, &resume, err)) != AM_OK ||
-        (st = am_search_new(ses, &cfg, &s, &dropped, err)) != AM_OK)
-        goto out;
-    if (bc)
-        am_broadcast_bind(bc, ses, s, pd->header.name);
-
-    FILE *f = stdout;
-    print_filters(ses, f);
-    if (lib.n)
-        fprintf(f, "  macro modules: %zu from %zu librar%s%s\n", lib.n - dropped,
-                o->n_libraries, o->n_libraries == 1 ? "y" : "ies",
-                dropped ? " (some dropped: they use modules this task removes)" : "");
-    fprintf(f, "planner %s, fitness %s, seed %llu, %u evaluation thread%s\n",
-            pd->header.name, ses->fitness_plugin->header->name, (unsigned long long)cfg.seed,
-            cfg.jobs, cfg.jobs == 1 ? "" : "s");
-    if (cfg.resume)
-        fprintf(f, "resuming %s from generation %llu\n", o->resume,
-                (unsigned long long)resume.counters.generation);
-    fflush(f);
-    am_broadcast_start(bc, cfg.seed, cfg.jobs, lib.n - dropped);
-
-    am_host host = ses->robot_host;
-    am_host_ctx hctx = {pd->header.name, o->quiet};
-    host.ctx = &hctx;
-    host.sim = NULL;
-    am_params pp = am_plugin_params(ses->planner_plugin);
-    am_error perr = {0};
-    if ((st = pd->create(&host, &pp, &planner, &perr)) != AM_OK) {
-        planner = NULL;
-        st = am_fail(err, AM_ERR_PLUGIN, "planner '%s' could not start: %s", pd->header.name,
-                     perr.msg);
-        goto out;
-    }
-    plan = calloc(AM_PLAN_CAP, sizeof *plan);
-    if (!plan) {
-        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
-        goto out;
-    }
-    size_t len = 0;
-    am_status pst = AM_OK;
-    if (am_search_start_is_goal(s))
-        fprintf(f, "the start state already reaches the goal: the plan is empty\n");
-    else
-        pst = pd->run(planner, am_search_table(), s, plan, AM_PLAN_CAP, &len, &perr);
-    if (cfg.show_progress)
-        fputc('\n', stderr);
-    if (pst != AM_OK && pst != AM_NO_PLAN) {
-        st = am_fail(err, pst, "planner '%s' failed: %s", pd->header.name, perr.msg);
-        goto out;
-    }
-    if (len > AM_PLAN_CAP)
-        len = AM_PLAN_CAP;
-    /* The planner's own count: the simplifier's evaluations come after. */
-    const uint64_t planner_evals = am_search_evaluations(s);
-    am_simplify_result simp = {0};
-    if (!o->no_simplify && pst == AM_OK && (st = am_simplify_run(o, s, plan, &len, AM_PLAN_CAP, &simp, f, err)) != AM_OK)
-        goto out;
-    size_t n = 0;
-    if ((st = expand(s, plan, len, &mods, &slot_of, &n, err)) != AM_OK ||
-        (st = am_search_trace(s, mods, slot_of, n, &t, err)) != AM_OK)
-        goto out;
-    if (pst == AM_OK && !t.reached) {
-        st = am_fail(err, AM_ERR_PLUGIN,
-                     "planner '%s' says its plan reaches the goal, but replaying it does not",
-                     pd->header.name);
-        goto out;
-    }
-
-    print_trace(ses, s, &t, f);
-    print_summary(ses, &t, f);
-    am_broadcast_end(bc, &t, simp.done ? simp.from : 0);
-    double wall = am_search_elapsed(s);
-    uint64_t evals = am_search_evaluations(s);
-    const char *why_stopped =
-        am_search_interrupted(s) ? "; interrupted" : am_search_timed_out(s) ? "; time limit" : "";
-    if (planner_evals > 0) {
-        fprintf(f, "search: %llu evaluations, %llu generations, %.2f s (%.0f evaluations/s); "
-                   "%llu robot steps simulated, %llu reused from the cache%s\n",
-                (unsigned long long)evals, (unsigned long long)am_search_generations(s), wall,
-                wall > 0 ? (double)evals / wall : 0.0, (unsigned long long)am_search_steps(s),
-                (unsigned long long)am_search_cached_steps(s), why_stopped);
-        if (am_search_goal_generation(s))
-            fprintf(f, "goal first reached: generation %llu, after %llu evaluations\n",
-                    (unsigned long long)am_search_goal_generation(s),
-                    (unsigned long long)am_search_goal_evaluations(s));
-    } else {
-        /* A planner that steps states (bfs) evaluates no plans and has no
-         * generations: its progress counter is the depth searched (the
-         * simplifier's few evaluations of the plan found do not count). */
-        fprintf(f, "search: %llu robot steps simulated, %.2f s (%.0f steps/s), depth %llu%s\n",
-                (unsigned long long)am_search_steps(s), wall,
-                wall > 0 ? (double)am_search_steps(s) / wall : 0.0,
-                (unsigned long long)am_search_generations(s), why_stopped);
-        if (am_search_goal_generation(s))
-            fprintf(f, "goal first reached: at depth %llu\n",
-                    (unsigned long long)am_search_goal_generation(s));
-    }
-    if (perr.msg[0])
-        fprintf(f, "planner: %s\n", perr.msg);
-    size_t kept = am_search_n_primitive(s);
-    if (len > 0 && kept > 1) {
-        fprintf(f, "search space for this plan: D = N^m = %zu^%zu = 10^%.1f", kept, len,
-                (double)len * log10((double)kept));
-        double mean = mean_admitted(s, &t);
-        if (mean > 0)
-            fprintf(f, "; the configuration filters admit %.1f modules per state along it "
-                       "(mean), so N^m = 10^%.1f",
-                    mean, (double)len * log10(mean));
-        fputc('\n', f);
-    }
-
-    char buf[1024];
-    const char *path = o->out ? o->out : default_out(ses, ".plan.yaml", buf, sizeof buf);
-    am_plan_meta meta = {0};
-    meta.planner = pd->header.name;
-    meta.seed = cfg.seed;
-    meta.evaluations = evals;
-    meta.generations = am_search_generations(s);
-    meta.goal_generation = am_search_goal_generation(s);
-    meta.goal_evaluations = am_search_goal_evaluations(s);
-    meta.outcome = perr.msg[0] ? perr.msg : NULL;
-    meta.simplify = simp.done || simp.why[0] ? &simp : NULL;
-    meta.wall_s = wall;
-    meta.goal_wall_s = am_search_goal_elapsed(s);
-    struct rusage ru;
-    if (getrusage(RUSAGE_SELF, &ru) == 0)
-        meta.peak_rss_kib = ru.ru_maxrss; /* KiB on Linux */
-    meta.jobs = cfg.jobs;
-    meta.steps = am_search_steps(s);
-    meta.cached_steps = am_search_cached_steps(s);
-    if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
-        goto out;
-    fprintf(f, "plan file: %s\n", path);
-    if ((st = report(o, ses, s, &t, &meta, &log, path, f, err)) != AM_OK)
-        goto out;
-    if (o->learn) {
-        size_t added = 0;
-        if ((st = am_macro_learn(o->learn, ses, mods, t.failed ? t.n - 1 : t.n, &added, err)) !=
-            AM_OK)
-            goto out;
-        fprintf(f, "learned: %zu macro module%s appended to %s\n", added, added == 1 ? "" : "s",
-                o->learn);
-    }
-    st = t.reached ? AM_OK : AM_NO_PLAN;
-    if (!t.reached)
-        am_fail(err, AM_NO_PLAN, "no plan reaching the goal was found; the best plan is in %s",
-                path);
-out:
-    if (planner)
-        pd->destroy(planner);
-    am_trace_free(&t);
-    free(plan);
-    free(mods);
-    free(slot_of);
-    am_search_free(s);
-    free(identity);
-    am_checkpoint_free(&resume);
-    am_macro_lib_free(&lib);
-    am_fitness_log_free(&log);
-    close_broadcast(bc);
-    /* A row lost part way (a full disk) is an error even if the last flush
-     * worked, and even for a run without a plan. */
-    if (cfg.progress_csv && (ferror(cfg.progress_csv) | (fclose(cfg.progress_csv) != 0)) &&
-        (st == AM_OK || st == AM_NO_PLAN))
-        st = am_fail(err, AM_ERR_IO, "%s: cannot write the progress CSV in full: rows were lost",
-                     o->progress_csv);
-    return st;
+am_status am_run_search_with(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                             const am_consumer *extra, size_t n_extra, am_error *err)
+{
+    return run_search(ses, o, stop, NULL, NULL, extra, n_extra, err);
 }
 
 /* The reasons a state did not hold, with their figures: "angle 3.1 deg". */
@@ -562,6 +469,9 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     am_broadcast *bc = NULL;
     am_dynamic_state *dyn = NULL;
     am_simplify_result simp = {0};
+    am_events ev;
+    am_events_init(&ev);
+    am_report_writer report = {0};
     FILE *f = stdout;
     if ((st = am_search_new(ses, &cfg, &s, NULL, err)) != AM_OK ||
         (o->simplify && (st = am_simplify_replayed(o, s, in.module, &in.n, AM_PLAN_CAP, &simp, f, err)) != AM_OK) ||
@@ -571,8 +481,8 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
             ses->task->name, ses->robot_def->header.name);
     if (in.task[0] && strcmp(in.task, ses->task->name) != 0)
         fprintf(f, "note: the plan was made for task '%s'\n", in.task);
-    print_trace(ses, s, &t, f);
-    print_summary(ses, &t, f);
+    am_terminal_trace(f, ses, s, &t);
+    am_terminal_summary(f, ses, &t);
     if (t.n < in.n && !t.failed)
         fprintf(f, "the goal is reached at step %zu; the plan's %zu later modules are not run\n",
                 t.n, in.n - t.n);
@@ -600,15 +510,22 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     meta.steps = am_search_steps(s);
     meta.dynamic = dyn;
     meta.n_dynamic = dyn ? t.n_states : 0;
-    if ((st = am_plan_write(path, ses, s, &meta, &t, err)) != AM_OK)
-        goto out;
-    fprintf(f, "trace file: %s\n", path);
-    if ((st = report(o, ses, s, &t, &meta, NULL, path, f, err)) != AM_OK)
+    /* The outputs of a replay: the trace file, then the report. */
+    report.dir = o->report;
+    report.compare = o->compare;
+    report.out = f;
+    am_run_result res = {ses, s, &t, &meta, path, 0, 0, 0};
+    am_event e = {.kind = AM_EVENT_FINISHED, .search = s, .result = &res};
+    if ((st = am_events_add(&ev, am_plan_file_consumer(f), err)) != AM_OK ||
+        (o->report && (st = am_events_add(&ev, am_report_consumer(&report), err)) != AM_OK) ||
+        (st = am_events_emit(&ev, &e, err)) != AM_OK)
         goto out;
     st = t.reached ? AM_OK : AM_NO_PLAN;
     if (!t.reached)
         am_fail(err, AM_NO_PLAN, "the replayed plan does not reach the goal");
 out:
+    am_events_free(&ev);
+    am_report_writer_free(&report);
     close_broadcast(bc);
     free(dyn);
     am_trace_free(&t);

@@ -6,11 +6,12 @@
 #include <signal.h>
 
 #include "cli.h"
+#include "events.h"
 #include "session.h"
 
 /* Search with the session's planner (am_session_planner done), print the
  * plan table and summary, write the plan file (and the learned macros with
- * --learn). Returns AM_OK if the plan reaches the goal, AM_NO_PLAN if not
+ * --learn): the outputs o asks for, each a consumer of the run's events. Returns AM_OK if the plan reaches the goal, AM_NO_PLAN if not
  * (the best plan is still written), another status on an error. stop is
  * the flag SIGINT/SIGTERM set. */
 am_status am_run_search(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
@@ -23,6 +24,11 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
                                                  const uint32_t *best, size_t best_len,
                                                  uint32_t *in, size_t cap),
                                void *ctx, am_error *err);
+
+/* The same with more outputs: consumers extra[0..n_extra) hear every event
+ * of the run (events.h) after the command's own outputs, in order. */
+am_status am_run_search_with(am_session *ses, const am_options *o, volatile sig_atomic_t *stop,
+                             const am_consumer *extra, size_t n_extra, am_error *err);
 
 /* --replay: evaluate the plan file o->replay on the session's task, print
  * its trace and write it (to --out, else <task>.replay.plan.yaml). Returns

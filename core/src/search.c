@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "macros.h"
 #include "tree.h"
 
 static double now_since(const struct timespec *t0)
@@ -221,36 +220,6 @@ static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
     return n;
 }
 
-static void print_progress(am_search *s, const am_progress_report *r, int final)
-{
-    double t = am_search_elapsed(s);
-    if (!final && t - s->last_print < 0.2)
-        return;
-    s->last_print = t;
-    const uint64_t evals = am_search_evaluations(s);
-    char left[32] = "", stages[48] = "", speed[48];
-    if (s->cfg.time_limit > 0)
-        snprintf(left, sizeof left, ", %.0f s left",
-                 s->cfg.time_limit > t ? s->cfg.time_limit - t : 0.0);
-    if (r->best_eval.terms.n_stages > 1)
-        snprintf(stages, sizeof stages, " (%zu of %zu stages)",
-                 r->best_eval.reached ? r->best_eval.terms.n_stages : r->best_eval.terms.stage,
-                 r->best_eval.terms.n_stages);
-    /* A planner that steps states evaluates no plans: show its step rate. */
-    if (evals > 0)
-        snprintf(speed, sizeof speed, "%.0f evaluations/s", t > 0 ? (double)evals / t : 0);
-    else
-        snprintf(speed, sizeof speed, "%.0f robot steps/s",
-                 t > 0 ? (double)am_search_steps(s) / t : 0);
-    fprintf(stderr, "\r\033[K%.1f s, %s %llu: best %.4g, length %zu, %s%s, %s%s", t,
-            evals > 0 ? "generation" : "depth", (unsigned long long)r->generation, r->best,
-            r->best_length, r->best_eval.reached ? "reaches the goal" : "short of the goal",
-            stages, speed, left);
-    if (final)
-        fputc('\n', stderr);
-    fflush(stderr);
-}
-
 static void api_report(am_search *s, const am_progress_report *r)
 {
     s->generations = r->generation;
@@ -259,18 +228,7 @@ static void api_report(am_search *s, const am_progress_report *r)
         s->goal_evaluations = am_search_evaluations(s);
         s->goal_s = am_search_elapsed(s);
     }
-    if (s->cfg.show_progress)
-        print_progress(s, r, 0);
-    if (s->cfg.on_report)
-        s->cfg.on_report(s->cfg.on_report_ctx, s, r);
-    if (s->cfg.progress_csv)
-        fprintf(s->cfg.progress_csv, "%llu,%llu,%.9g,%.9g,%.9g,%zu,%d,%.6f\n",
-                (unsigned long long)r->generation,
-                (unsigned long long)am_search_evaluations(s), r->best, r->mean, r->worst,
-                r->best_length, r->best_eval.reached ? 1 : 0, am_search_elapsed(s));
-    /* A row at a time, so a watcher (or a test) sees the run's progress. */
-    if (s->cfg.progress_csv)
-        fflush(s->cfg.progress_csv);
+    am_events_report(s->cfg.events, s, r); /* the outputs: terminal, LCM, CSV, report */
 }
 
 static int api_should_stop(am_search *s)
@@ -284,31 +242,20 @@ static int api_should_stop(am_search *s)
 
 static uint64_t api_evaluations(am_search *s) { return am_search_evaluations(s); }
 
-/* ---- checkpoints (checkpoint.h) ---- */
+/* ---- checkpoints (a CHECKPOINT event; checkpoint.h writes it) ---- */
 
 static int api_checkpoint_due(am_search *s, uint64_t generation)
 {
-    return s->cfg.checkpoint_path && s->cfg.checkpoint_every &&
-           generation % s->cfg.checkpoint_every == 0;
+    return s->cfg.checkpoint_every && generation % s->cfg.checkpoint_every == 0;
 }
 
 static am_status api_checkpoint(am_search *s, uint64_t generation, const void *blob, size_t size,
                                 am_error *err)
 {
     (void)err;
-    if (!s->cfg.checkpoint_path)
-        return AM_OK;
-    am_checkpoint_counters c = {generation, am_search_evaluations(s), s->generations,
-                                s->goal_generation, s->goal_evaluations};
-    am_error werr = {0};
-    /* A checkpoint helps a run; failing to write one must not end it. */
-    if (am_checkpoint_write(s->cfg.checkpoint_path, s->cfg.checkpoint_identity, &c, blob, size,
-                            &werr) != AM_OK &&
-        !s->checkpoint_warned) {
-        fprintf(stderr, "%samplan: warning: %s; the run goes on\n",
-                s->cfg.show_progress ? "\n" : "", werr.msg);
-        s->checkpoint_warned = 1;
-    }
+    am_search_counters c = {generation, am_search_evaluations(s), s->generations,
+                            s->goal_generation, s->goal_evaluations};
+    am_events_checkpoint(s->cfg.events, s, &c, blob, size);
     return AM_OK;
 }
 

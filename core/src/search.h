@@ -14,10 +14,13 @@
 #include <signal.h>
 #include <stdio.h>
 
-#include "checkpoint.h"
+#include "events.h"
 #include "session.h"
 
-/* A macro module: a named sequence of inventory modules. */
+#define AM_MACRO_MAX_LENGTH 64
+
+/* A macro module: a named sequence of inventory modules (at most
+ * AM_MACRO_MAX_LENGTH of them). */
 typedef struct am_macro {
     char id[AM_MODULE_ID_MAX];
     char name[AM_MODULE_NAME_MAX];
@@ -25,29 +28,30 @@ typedef struct am_macro {
     uint32_t *module; /* inventory indices, n of them; owned by whoever made it */
 } am_macro;
 
+/* A run resumed (--resume): the counters to count on from and the
+ * planner's saved state (checkpoint.h reads them from a file). */
+typedef struct am_search_resume {
+    am_search_counters counters;
+    unsigned char *blob; /* size bytes; owned by whoever read it */
+    size_t size;
+} am_search_resume;
+
 typedef struct am_search_config {
     unsigned jobs;                       /* evaluation threads, >= 1 */
     uint64_t seed;
     double time_limit;                   /* s; 0: none */
     volatile sig_atomic_t *stop;         /* set by a signal handler, or NULL */
-    int show_progress;                   /* print a progress line on stderr */
     size_t n_macros;
     const am_macro *macros;              /* borrowed for the search's life */
-    /* Called with every progress report (after the core's own use), e.g.
-     * by the LCM broadcaster; may be NULL. */
-    void (*on_report)(void *ctx, const am_search *s, const am_progress_report *r);
-    void *on_report_ctx;
-    /* If set, one CSV row per progress report (generation, evaluations,
-     * best, mean, worst, best_length, best_reached); borrowed. */
-    FILE *progress_csv;
-    /* --checkpoint: the file, every how many generations, and the run's
-     * identity lines (am_checkpoint_identity); path NULL: none. Borrowed. */
-    const char *checkpoint_path;
+    /* The run's consumers (events.h): every progress report and checkpoint
+     * goes to them; NULL: none. Borrowed. */
+    am_events *events;
+    /* --checkpoint: ask the planner for its state every how many
+     * generations (0: never); the CHECKPOINT event carries it. */
     uint64_t checkpoint_every;
-    const char *checkpoint_identity;
-    /* --resume: the checkpoint read back (its counters are restored by
+    /* --resume: the state read back (its counters are restored by
      * am_search_new; the planner gets its blob), or NULL. Borrowed. */
-    const am_checkpoint *resume;
+    const am_search_resume *resume;
     /* --islands (amplan-mpi): the planner's migrate calls go here (the
      * search API's migrate, planner.h); NULL: no islands. */
     size_t (*migrate)(void *ctx, uint64_t generation, const uint32_t *best, size_t best_len,

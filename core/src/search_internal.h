@@ -65,8 +65,6 @@ struct am_search {
     uint64_t goal_generation, goal_evaluations; /* first report reaching the goal; 0: none */
     double goal_s;                              /* elapsed then */
     int interrupted, timed_out;
-    int checkpoint_warned; /* said once that a checkpoint could not be written */
-    double last_print;
 };
 
 /* Advance acc's stage past every stage reached in robot state rs. */

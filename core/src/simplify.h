@@ -35,10 +35,7 @@ typedef struct am_simplify_config {
     int canonical;   /* rewrite named grasps as robot-chosen ones */
 } am_simplify_config;
 
-/* The defaults (--simplify-window, --simplify-budget), chosen on held-out
- * seeds 101..120 (README, "The plan simplifier"). */
-#define AM_SIMPLIFY_WINDOW 10
-#define AM_SIMPLIFY_BUDGET 60000
+/* The defaults (--simplify-window, --simplify-budget) are cli.h's. */
 
 /* What a run of the simplifier did; lengths in modules (macros expanded). */
 typedef struct am_simplify_result {
