@@ -27,7 +27,8 @@
 typedef struct seen {
     size_t n;
     am_event_kind kind[MAX_SEEN];
-    uint64_t generation[MAX_SEEN]; /* PROGRESS, IMPROVED, STAGE: the report's; CHECKPOINT: the planner's */
+    /* PROGRESS, IMPROVED, STAGE: the report's generation; CHECKPOINT: the planner's */
+    uint64_t generation[MAX_SEEN];
     size_t stage[MAX_SEEN];
     uint32_t first_module[MAX_SEEN]; /* IMPROVED: the best plan's first slot */
     size_t length[MAX_SEEN];

@@ -3,7 +3,6 @@
 #include "run.h"
 
 #include <amplan/planner.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -174,13 +173,23 @@ static am_status subscribe(run *r, am_error *err)
     r->report.compare = o->compare;
     r->report.out = stdout;
     r->learn = (am_macro_learner){o->learn, stdout};
-    if ((st = am_events_add(ev, am_terminal_consumer(&r->term), err)) != AM_OK ||
-        (r->bc && (st = am_events_add(ev, am_broadcast_consumer(r->bc), err)) != AM_OK) ||
-        (r->csv.f && (st = am_events_add(ev, am_progress_csv_consumer(&r->csv), err)) != AM_OK) ||
-        (o->checkpoint && (st = am_events_add(ev, am_checkpoint_consumer(&r->ckpt), err)) != AM_OK) ||
-        (st = am_events_add(ev, am_plan_file_consumer(stdout), err)) != AM_OK ||
-        (o->report && (st = am_events_add(ev, am_report_consumer(&r->report), err)) != AM_OK) ||
-        (o->learn && (st = am_events_add(ev, am_macro_learn_consumer(&r->learn), err)) != AM_OK))
+    am_consumer all[7];
+    size_t n = 0;
+    all[n++] = am_terminal_consumer(&r->term);
+    if (r->bc)
+        all[n++] = am_broadcast_consumer(r->bc);
+    if (r->csv.f)
+        all[n++] = am_progress_csv_consumer(&r->csv);
+    if (o->checkpoint)
+        all[n++] = am_checkpoint_consumer(&r->ckpt);
+    all[n++] = am_plan_file_consumer(stdout);
+    if (o->report)
+        all[n++] = am_report_consumer(&r->report);
+    if (o->learn)
+        all[n++] = am_macro_learn_consumer(&r->learn);
+    for (size_t i = 0; i < n && st == AM_OK; i++)
+        st = am_events_add(ev, all[i], err);
+    if (st != AM_OK)
         return st;
     r->cfg.events = ev;
     return AM_OK;
@@ -194,13 +203,17 @@ static am_status search(run *r, am_error *err)
     am_status st = am_search_new(r->ses, &r->cfg, &r->s, &r->dropped, err);
     if (st != AM_OK)
         return st;
-    am_run_start start = {r->ses,         name,
-                          r->cfg.seed,    r->cfg.jobs,
-                          r->cfg.time_limit, r->lib.n - r->dropped,
-                          r->dropped,     o->n_libraries,
-                          r->cfg.resume ? o->resume : NULL,
-                          r->resume.counters.generation,
-                          am_search_start_is_goal(r->s)};
+    am_run_start start = {.ses = r->ses,
+                          .planner = name,
+                          .seed = r->cfg.seed,
+                          .jobs = r->cfg.jobs,
+                          .time_limit = r->cfg.time_limit,
+                          .n_macros = r->lib.n - r->dropped,
+                          .n_dropped = r->dropped,
+                          .n_libraries = o->n_libraries,
+                          .resumed_from = r->cfg.resume ? o->resume : NULL,
+                          .resume_generation = r->resume.counters.generation,
+                          .start_is_goal = am_search_start_is_goal(r->s)};
     am_event e = {.kind = AM_EVENT_START, .search = r->s, .start = &start};
     if ((st = am_events_emit(&r->events, &e, err)) != AM_OK)
         return st;
@@ -263,8 +276,14 @@ static am_status finish(run *r, am_error *err)
     meta.jobs = r->cfg.jobs;
     meta.steps = am_search_steps(s);
     meta.cached_steps = am_search_cached_steps(s);
-    am_run_result res = {r->ses, s, &r->t, &meta, r->path, r->len, r->planner_evals,
-                         r->simp.done ? r->simp.from : 0};
+    am_run_result res = {.ses = r->ses,
+                         .search = s,
+                         .trace = &r->t,
+                         .meta = &meta,
+                         .plan_path = r->path,
+                         .plan_slots = r->len,
+                         .planner_evaluations = r->planner_evals,
+                         .raw_length = r->simp.done ? r->simp.from : 0};
     am_event e = {.kind = AM_EVENT_FINISHED, .search = s, .result = &res};
     if ((st = am_events_emit(&r->events, &e, err)) != AM_OK)
         return st;
@@ -514,7 +533,7 @@ am_status am_run_replay(am_session *ses, const am_options *o, am_error *err)
     report.dir = o->report;
     report.compare = o->compare;
     report.out = f;
-    am_run_result res = {ses, s, &t, &meta, path, 0, 0, 0};
+    am_run_result res = {.ses = ses, .search = s, .trace = &t, .meta = &meta, .plan_path = path};
     am_event e = {.kind = AM_EVENT_FINISHED, .search = s, .result = &res};
     if ((st = am_events_add(&ev, am_plan_file_consumer(f), err)) != AM_OK ||
         (o->report && (st = am_events_add(&ev, am_report_consumer(&report), err)) != AM_OK) ||
