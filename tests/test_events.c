@@ -14,6 +14,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "checkpoint.h"
 #include "cli.h"
 #include "events.h"
 #include "run.h"
@@ -35,6 +36,7 @@ typedef struct seen {
     int reached;                     /* FINISHED: the trace reached the goal */
     int plan_file_there;             /* FINISHED came after the plan file was written */
     const char *plan_path;
+    int of_a_search;                 /* every event must name its search */
 } seen;
 
 static am_status record(void *ctx, const am_event *e, am_error *err)
@@ -44,7 +46,8 @@ static am_status record(void *ctx, const am_event *e, am_error *err)
     assert_true(s->n < MAX_SEEN);
     size_t i = s->n++;
     s->kind[i] = e->kind;
-    assert_non_null(e->search);
+    if (s->of_a_search)
+        assert_non_null(e->search);
     if (e->report) {
         s->generation[i] = e->report->generation;
         s->length[i] = e->report->best_length;
@@ -86,6 +89,7 @@ static void test_a_run_in_order(void **state)
     assert_int_equal(am_session_planner(&ses, &o, &err), AM_OK);
     seen *s = calloc(1, sizeof *s);
     assert_non_null(s);
+    s->of_a_search = 1;
     am_consumer c = {"test", record, s};
     am_status st = am_run_search_with(&ses, &o, NULL, &c, 1, &err);
     assert_true(st == AM_OK || st == AM_NO_PLAN);
@@ -152,6 +156,7 @@ static void test_improved_and_stage(void **state)
     assert_int_equal(am_session_open(&ses, &o, &err), AM_OK);
     assert_int_equal(am_session_planner(&ses, &o, &err), AM_OK);
     seen *s = calloc(1, sizeof *s);
+    s->of_a_search = 1;
     am_events ev;
     am_events_init(&ev);
     assert_int_equal(am_events_add(&ev, (am_consumer){"test", record, s}, &err), AM_OK);
@@ -190,6 +195,72 @@ static void test_improved_and_stage(void **state)
     am_events_free(&ev);
     free(s);
     am_session_close(&ses);
+}
+
+/* At FINISHED the first consumer that fails ends the run: those after it
+ * hear nothing (the report is not written when the plan file was not). */
+static am_status fail_finished(void *ctx, const am_event *e, am_error *err)
+{
+    (void)ctx;
+    return e->kind == AM_EVENT_FINISHED ? am_fail(err, AM_ERR_IO, "disk full") : AM_OK;
+}
+
+static void test_first_failure_ends(void **state)
+{
+    (void)state;
+    seen *before = calloc(1, sizeof *before), *after = calloc(1, sizeof *after);
+    am_events ev;
+    am_events_init(&ev);
+    am_error err = {0};
+    assert_int_equal(am_events_add(&ev, (am_consumer){"before", record, before}, &err), AM_OK);
+    assert_int_equal(am_events_add(&ev, (am_consumer){"fails", fail_finished, NULL}, &err), AM_OK);
+    assert_int_equal(am_events_add(&ev, (am_consumer){"after", record, after}, &err), AM_OK);
+    am_event e = {.kind = AM_EVENT_STOPPED};
+    assert_int_equal(am_events_emit(&ev, &e, &err), AM_OK);
+    assert_int_equal(after->n, 1);
+    am_trace t = {0};
+    am_plan_meta meta = {0};
+    am_run_result res = {.trace = &t, .meta = &meta, .plan_path = "/nonexistent/x.plan.yaml"};
+    e = (am_event){.kind = AM_EVENT_FINISHED, .result = &res};
+    assert_int_equal(am_events_emit(&ev, &e, &err), AM_ERR_IO);
+    assert_string_equal(err.msg, "disk full");
+    assert_int_equal(before->n, 2);
+    assert_int_equal(after->n, 1);
+    /* Full: an error, not a consumer lost in silence. */
+    for (size_t i = ev.n; i < AM_EVENTS_MAX; i++)
+        assert_int_equal(am_events_add(&ev, (am_consumer){"x", record, after}, &err), AM_OK);
+    assert_int_equal(am_events_add(&ev, (am_consumer){"x", record, after}, &err), AM_ERR_INTERNAL);
+    am_events_free(&ev);
+    free(before);
+    free(after);
+}
+
+/* A checkpoint that cannot be written is one warning, and the run goes on
+ * (the consumer never fails the search). */
+static void test_checkpoint_failure_warns_once(void **state)
+{
+    (void)state;
+    am_checkpoint_writer w = {"/nonexistent/folder/run.ckpt", "seed: 1\n", 0, 0};
+    am_consumer c = am_checkpoint_consumer(&w);
+    am_search_counters k = {2, 10, 2, 0, 0};
+    unsigned char blob[4] = {1, 2, 3, 4};
+    am_event e = {.kind = AM_EVENT_CHECKPOINT, .counters = &k, .blob = blob, .size = 4};
+    am_error err = {0};
+    for (int i = 0; i < 3; i++)
+        assert_int_equal(c.on_event(c.ctx, &e, &err), AM_OK);
+    assert_int_equal(w.warned, 1);
+    /* And one it can write is there, whole, readable. */
+    char path[256];
+    am_test_tmp_path(path, sizeof path, "events.ckpt");
+    w = (am_checkpoint_writer){path, "seed: 1\n", 0, 0};
+    assert_int_equal(c.on_event(&w, &e, &err), AM_OK);
+    assert_int_equal(w.warned, 0);
+    am_checkpoint back;
+    assert_int_equal(am_checkpoint_read(path, "seed: 1\n", &back, &err), AM_OK);
+    assert_int_equal(back.size, 4);
+    assert_int_equal(back.counters.evaluations, 10);
+    am_checkpoint_free(&back);
+    unlink(path);
 }
 
 /* ---- the include rule ----------------------------------------------------------- */
@@ -310,6 +381,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_include_rule),
         cmocka_unit_test(test_improved_and_stage),
+        cmocka_unit_test(test_first_failure_ends),
+        cmocka_unit_test(test_checkpoint_failure_warns_once),
         cmocka_unit_test(test_a_run_in_order),
     };
     return cmocka_run_group_tests_name("events", tests, NULL, NULL);
