@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "ga_blob.h"
+#include "ga_extend.h"
 #include "ga_restore.h"
 #include "ga_fail.h"
 #include "ga_ops.h"
@@ -37,6 +38,10 @@ enum {
     P_RESTART,
     P_DELETION,
     P_POLISH,
+    P_FLOORS,
+    P_EXTEND_AFTER,
+    P_EXTEND_BUDGET,
+    P_EXTEND_WEIGHT,
     GA_N_PARAMS
 };
 
@@ -48,8 +53,9 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
      "most generations evaluated, the initial population being the first"},
     {"evaluations", AM_PARAM_INT, 0, NULL, 0, 1e15, "",
      "stop once the core has counted this many plan evaluations (0: no limit)"},
-    {"max_length", AM_PARAM_INT, 300, NULL, 1, 100000, "",
-     "most modules in a plan; longer children are truncated"},
+    {"max_length", AM_PARAM_INT, 0, NULL, 0, 100000, "",
+     "most modules in a plan, longer children being truncated (0: as many as the core's "
+     "plan buffer holds, so taller tasks never run into a cap)"},
     {"init_length", AM_PARAM_INT, 60, NULL, 1, 100000, "",
      "initial plans aim for a length drawn in [1, init_length] modules (at most max_length)"},
     {"init_tries", AM_PARAM_INT, 8, NULL, 1, 1000, "",
@@ -80,6 +86,17 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"polish", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
      "once the search stops with a plan that reaches the goal, drop single modules while "
      "that keeps the goal and raises the fitness (hill climbing on deletions)"},
+    {"floors", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
+     "once the best plan reaches a sub-goal, its prefix to the sub-goal becomes a floor: "
+     "every plan starts with it and only the tails after it evolve"},
+    {"extend_after", AM_PARAM_INT, 20, NULL, 0, 1e9, "",
+     "while no plan reaches the goal, after this many generations without a better plan "
+     "run the extension search from where the best plan stops (0: never)"},
+    {"extend_budget", AM_PARAM_INT, 4000, NULL, 1, 1e8, "",
+     "states the first extension search at a stage expands; doubled after each one that "
+     "brings no better plan, up to 64 times"},
+    {"extend_weight", AM_PARAM_REAL, 3, NULL, 1, 100, "",
+     "the extension search's heuristic weight w: it expands states by g + w*h"},
 };
 
 typedef struct ga_config {
@@ -90,6 +107,10 @@ typedef struct ga_config {
     uint64_t restart;
     double deletion;
     int polish;
+    int floors;
+    uint64_t extend_after;
+    size_t extend_budget;
+    double extend_weight;
 } ga_config;
 
 typedef struct planner_ga {
@@ -102,6 +123,9 @@ typedef struct ga_plan {
     size_t len;
     am_eval eval;
 } ga_plan;
+
+/* The extension search's budget doubles at most this many times a stage. */
+#define GA_EXTEND_DOUBLINGS 6
 
 typedef struct ga_rank {
     double f;
@@ -125,6 +149,12 @@ typedef struct ga_work {
     int has_best;
     void *state, *state_next;
     uint32_t *admitted;
+    /* Sub-goal floor: floor[0..floor_len) starts every plan once the best
+     * plan has reached floor_stage stages (0: no floor yet). */
+    uint32_t *floor;
+    size_t floor_len;
+    uint64_t floor_stage;
+    uint32_t *ext; /* the extension search's result, max_len entries */
 } ga_work;
 
 static am_status ga_create(const am_host *host, const am_params *params, void **out,
@@ -153,6 +183,10 @@ static am_status ga_create(const am_host *host, const am_params *params, void **
     c.restart = (uint64_t)v[P_RESTART].num;
     c.deletion = v[P_DELETION].num;
     c.polish = v[P_POLISH].num != 0;
+    c.floors = v[P_FLOORS].num != 0;
+    c.extend_after = (uint64_t)v[P_EXTEND_AFTER].num;
+    c.extend_budget = (size_t)v[P_EXTEND_BUDGET].num;
+    c.extend_weight = v[P_EXTEND_WEIGHT].num;
     if (c.population < 2)
         return ga_fail(err, AM_ERR_INPUT, "planner ga: population must be at least 2, got %zu",
                        c.population);
@@ -160,17 +194,13 @@ static am_status ga_create(const am_host *host, const am_params *params, void **
         return ga_fail(err, AM_ERR_INPUT,
                        "planner ga: elite (%zu) must be less than population (%zu)", c.elite,
                        c.population);
-    if (c.max_length < 1 || c.init_tries < 1 || c.window < 1 || c.generations < 1 ||
-        c.patience < 1)
+    if (c.init_tries < 1 || c.window < 1 || c.generations < 1 || c.patience < 1)
         return ga_fail(err, AM_ERR_INPUT,
-                       "planner ga: max_length, init_tries, window, generations and patience "
-                       "must be at least 1");
+                       "planner ga: init_tries, window, generations and patience must be at "
+                       "least 1");
     if (!(c.mutation >= 0 && c.mutation <= 1 && c.p_anywhere >= 0 && c.p_anywhere <= 1))
         return ga_fail(err, AM_ERR_INPUT,
                        "planner ga: mutation and p_anywhere must be in [0, 1]");
-    /* An initial plan cannot be longer than any plan. */
-    if (c.init_length > c.max_length)
-        c.init_length = c.max_length;
     planner_ga *g = calloc(1, sizeof *g);
     if (!g)
         return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
@@ -197,6 +227,8 @@ static void ga_work_free(ga_work *w)
     free(w->state);
     free(w->state_next);
     free(w->admitted);
+    free(w->floor);
+    free(w->ext);
 }
 
 static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t n_modules,
@@ -224,9 +256,11 @@ static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t 
     w->state = calloc(state_size ? state_size : 1, 1);
     w->state_next = calloc(state_size ? state_size : 1, 1);
     w->admitted = calloc(n_modules, sizeof *w->admitted);
+    w->floor = calloc(max_len, sizeof *w->floor);
+    w->ext = calloc(max_len, sizeof *w->ext);
     if (!w->genes || !w->pop || !w->next || !w->ptrs || !w->mut_plans || !w->lens ||
         !w->evals || !w->rank || !w->fit || !w->cum || !w->best || !w->state ||
-        !w->state_next || !w->admitted) {
+        !w->state_next || !w->admitted || !w->floor || !w->ext) {
         ga_work_free(w);
         return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
     }
@@ -322,49 +356,62 @@ static void ga_report(ga_work *w, const am_search_api *api, am_search *s, uint64
     api->report(s, &r);
 }
 
+/* Single-module deletions are evaluated this many at a time, so polish
+ * needs memory in the plan's length, not its square. */
+#define GA_POLISH_CHUNK 64
+
 /* Polish a plan that reaches the goal: evaluate every single-module
- * deletion at once, keep the best one that still reaches the goal with a
- * higher fitness, and repeat until none does. Each round is reported as a
- * generation after gen. */
+ * deletion, keep the best one that still reaches the goal with a higher
+ * fitness (the first of equals), and repeat until none does. Each round is
+ * reported as a generation after gen. */
 static am_status ga_polish(ga_work *w, const am_search_api *api, am_search *s, uint64_t *gen,
                            am_error *err)
 {
     size_t cap = w->best_len;
-    uint32_t *cand = malloc(cap * cap * sizeof *cand + 1);
-    const uint32_t **ptrs = malloc(cap * sizeof *ptrs + 1);
-    size_t *lens = malloc(cap * sizeof *lens + 1);
-    am_eval *ev = malloc(cap * sizeof *ev + 1);
+    uint32_t *cand = malloc(GA_POLISH_CHUNK * cap * sizeof *cand + 1);
+    uint32_t *pick_plan = malloc(cap * sizeof *pick_plan + 1);
+    const uint32_t *ptrs[GA_POLISH_CHUNK];
+    size_t lens[GA_POLISH_CHUNK];
+    am_eval ev[GA_POLISH_CHUNK];
     am_status st = AM_OK;
-    if (!cand || !ptrs || !lens || !ev) {
+    if (!cand || !pick_plan) {
         st = ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
         goto out;
     }
     while (w->best_len >= 2 && !api->should_stop(s)) {
-        size_t n = w->best_len;
-        for (size_t i = 0; i < n; i++) {
-            uint32_t *c = cand + i * cap;
-            memcpy(c, w->best, i * sizeof *c);
-            memcpy(c + i, w->best + i + 1, (n - i - 1) * sizeof *c);
-            ptrs[i] = c;
-            lens[i] = n - 1;
-        }
-        if ((st = api->evaluate(s, n, ptrs, lens, ev, err)) != AM_OK)
-            goto out;
-        size_t pick = n;
+        size_t n = w->best_len, pick_len = 0;
+        am_eval pick = {0};
+        int found = 0;
         double sum = 0, worst = INFINITY;
-        for (size_t i = 0; i < n; i++) {
-            sum += ev[i].fitness;
-            worst = ev[i].fitness < worst ? ev[i].fitness : worst;
-            if (ev[i].reached && ev[i].fitness > w->best_eval.fitness &&
-                (pick == n || ev[i].fitness > ev[pick].fitness))
-                pick = i;
+        for (size_t c0 = 0; c0 < n; c0 += GA_POLISH_CHUNK) {
+            size_t m = n - c0 < GA_POLISH_CHUNK ? n - c0 : GA_POLISH_CHUNK;
+            for (size_t j = 0; j < m; j++) {
+                size_t i = c0 + j;
+                uint32_t *c = cand + j * cap;
+                memcpy(c, w->best, i * sizeof *c);
+                memcpy(c + i, w->best + i + 1, (n - i - 1) * sizeof *c);
+                ptrs[j] = c;
+                lens[j] = n - 1;
+            }
+            if ((st = api->evaluate(s, m, ptrs, lens, ev, err)) != AM_OK)
+                goto out;
+            for (size_t j = 0; j < m; j++) {
+                sum += ev[j].fitness;
+                worst = ev[j].fitness < worst ? ev[j].fitness : worst;
+                if (ev[j].reached && ev[j].fitness > w->best_eval.fitness &&
+                    (!found || ev[j].fitness > pick.fitness)) {
+                    found = 1;
+                    pick = ev[j];
+                    pick_len = pick.used >= 1 && pick.used < lens[j] ? pick.used : lens[j];
+                    memcpy(pick_plan, ptrs[j], pick_len * sizeof *pick_plan);
+                }
+            }
         }
-        if (pick == n)
+        if (!found)
             break;
-        size_t len = ev[pick].used >= 1 && ev[pick].used < lens[pick] ? ev[pick].used : lens[pick];
-        memcpy(w->best, ptrs[pick], len * sizeof *w->best);
-        w->best_len = len;
-        w->best_eval = ev[pick];
+        memcpy(w->best, pick_plan, pick_len * sizeof *w->best);
+        w->best_len = pick_len;
+        w->best_eval = pick;
         am_progress_report r;
         memset(&r, 0, sizeof r);
         r.generation = ++*gen;
@@ -378,20 +425,29 @@ static am_status ga_polish(ga_work *w, const am_search_api *api, am_search *s, u
     }
 out:
     free(cand);
-    free(ptrs);
-    free(lens);
-    free(ev);
+    free(pick_plan);
     return st;
+}
+
+/* A plan's evaluation seen from its tail after the floor's f entries. */
+static am_eval ga_tail_eval(const am_eval *e, size_t f)
+{
+    am_eval t = *e;
+    t.used = t.used > f ? t.used - f : 0;
+    return t;
 }
 
 /* Breed the next generation from the n ranked plans of pop: the elite
  * unchanged, the rest children of roulette-selected parents, then mutated.
- * Returns how many elites lead the new generation. */
+ * Every plan starts with the floor; the operators see only the tails after
+ * it, so the floor is kept. Returns how many elites lead the new
+ * generation. */
 static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
                           const am_search_api *api, am_search *s, size_t *n_elite,
                           am_error *err)
 {
     size_t elite = c->elite < n ? c->elite : n;
+    const size_t f = w->floor_len;
     for (size_t k = 0; k < elite; k++) {
         const ga_plan *src = &w->pop[w->rank[k].i];
         ga_plan *dst = &w->next[k];
@@ -405,33 +461,115 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     for (size_t k = elite; k < w->pop_n; k++) {
         const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
+        const am_eval ea = ga_tail_eval(&a->eval, f), eb = ga_tail_eval(&b->eval, f);
         ga_plan *child = &w->next[k];
         if (ga_rng_unit(rng) < c->p_grow) {
             size_t c1, c2;
-            ga_cut_points(rng, a->len, &a->eval, b->len, &b->eval, c->window, c->p_anywhere,
+            ga_cut_points(rng, a->len - f, &ea, b->len - f, &eb, c->window, c->p_anywhere,
                           &c1, &c2);
             ga_init_buffers buf = {w->state, w->state_next, w->admitted};
-            am_status st = ga_grow_child(rng, api, s, a->m, c1, c->grow_length, c->init_tries,
-                                         w->max_len, &buf, child->m, &child->len, err);
+            am_status st = ga_grow_child(rng, api, s, a->m, f + c1, c->grow_length,
+                                         c->init_tries, w->max_len, &buf, child->m,
+                                         &child->len, err);
             if (st != AM_OK)
                 return st;
         } else {
-            child->len = ga_crossover(rng, a->m, a->len, &a->eval, b->m, b->len, &b->eval,
-                                      c->window, c->p_anywhere, w->n_modules, w->max_len,
-                                      child->m);
+            memcpy(child->m, w->floor, f * sizeof *child->m);
+            child->len = f + ga_crossover(rng, a->m + f, a->len - f, &ea, b->m + f, b->len - f,
+                                          &eb, c->window, c->p_anywhere, w->n_modules,
+                                          w->max_len - f, child->m + f);
         }
         memset(&child->eval, 0, sizeof child->eval);
-        w->mut_plans[k - elite] = child->m;
-        w->lens[k - elite] = child->len;
+        w->mut_plans[k - elite] = child->m + f;
+        w->lens[k - elite] = child->len - f;
     }
     ga_mutate(rng, w->mut_plans, w->lens, w->pop_n - elite, c->mutation, w->n_modules);
     ga_delete(rng, w->mut_plans, w->lens, w->pop_n - elite, c->deletion);
     for (size_t k = elite; k < w->pop_n; k++)
-        w->next[k].len = w->lens[k - elite];
+        w->next[k].len = f + w->lens[k - elite];
     ga_plan *t = w->pop;
     w->pop = w->next;
     w->next = t;
     *n_elite = elite;
+    return AM_OK;
+}
+
+/* New plans for pop[from, pop_n): initial plans, or once there is a floor,
+ * the floor and a feasible random walk of 1..init_length modules after it. */
+static am_status ga_refill(ga_work *w, const ga_config *c, ga_rng *rng, size_t from,
+                           size_t init_len, const am_search_api *api, am_search *s,
+                           am_error *err)
+{
+    ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+    for (size_t k = from; k < w->pop_n; k++) {
+        ga_plan *p = &w->pop[k];
+        am_status st = w->floor_len
+                           ? ga_grow_child(rng, api, s, w->floor, w->floor_len, init_len,
+                                           c->init_tries, w->max_len, &buf, p->m, &p->len, err)
+                           : ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, p->m,
+                                          &p->len, err);
+        if (st != AM_OK)
+            return st;
+        memset(&p->eval, 0, sizeof p->eval);
+    }
+    return AM_OK;
+}
+
+/* The best plan has reached more stages than the floor: its shortest prefix
+ * reaching them becomes the floor (found by bisection on evaluations of its
+ * prefixes, which the core's cache answers without simulating). The next
+ * generation is the best plan and new plans grown from the floor. */
+static am_status ga_raise_floor(ga_work *w, const ga_config *c, ga_rng *rng, size_t init_len,
+                                const am_search_api *api, am_search *s, size_t *from,
+                                am_error *err)
+{
+    uint64_t want = (uint64_t)w->best_eval.terms.reached;
+    size_t lo = w->floor_len + 1, hi = ga_failure_point(w->best_len, &w->best_eval);
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        const uint32_t *plans[1] = {w->best};
+        size_t lens[1] = {mid};
+        am_eval e;
+        am_status st = api->evaluate(s, 1, plans, lens, &e, err);
+        if (st != AM_OK)
+            return st;
+        if ((uint64_t)e.terms.reached >= want)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    memcpy(w->floor, w->best, hi * sizeof *w->floor);
+    w->floor_len = hi;
+    w->floor_stage = want;
+    ga_plan *top = &w->pop[0];
+    memcpy(top->m, w->best, w->best_len * sizeof *top->m);
+    top->len = w->best_len;
+    top->eval = w->best_eval;
+    *from = 1;
+    return ga_refill(w, c, rng, 1, init_len, api, s, err);
+}
+
+/* The extension search from where the best plan stops; its plan (the best
+ * plan's useful prefix and the modules found) takes the place of pop[at], a
+ * bred child, and is evaluated with the next generation. */
+static am_status ga_extend_best(ga_work *w, const ga_config *c, unsigned level, size_t at,
+                                const am_search_api *api, am_search *s, am_error *err)
+{
+    size_t keep = ga_failure_point(w->best_len, &w->best_eval);
+    int ok = 1;
+    am_status st = api->state_after(s, w->best, keep, w->state, &ok, err);
+    if (st != AM_OK || !ok)
+        return st;
+    ga_extend_result r;
+    if ((st = ga_extend(api, s, w->state, c->extend_budget << level, c->extend_weight, w->ext,
+                        w->max_len - keep, &r, err)) != AM_OK ||
+        r.len == 0)
+        return st;
+    ga_plan *p = &w->pop[at];
+    memcpy(p->m, w->best, keep * sizeof *p->m);
+    memcpy(p->m + keep, w->ext, r.len * sizeof *p->m);
+    p->len = keep + r.len;
+    memset(&p->eval, 0, sizeof p->eval);
     return AM_OK;
 }
 
@@ -489,10 +627,10 @@ static void ga_write_plan(const ga_work *w, uint32_t *plan, size_t cap, size_t *
  * counters and the best plan. Binary, for the same build of amplan: the
  * magic and sizeof(am_eval) refuse anything else. */
 
-#define GA_BLOB_MAGIC "amplan-ga/1"
+#define GA_BLOB_MAGIC "amplan-ga/2"
 
 typedef struct ga_counters {
-    uint64_t gen, stale, from;
+    uint64_t gen, stale, from, ext_stale, ext_level;
 } ga_counters;
 
 static void ga_put_u64(ga_blob *b, uint64_t v) { ga_blob_put(b, &v, sizeof v); }
@@ -539,6 +677,11 @@ static am_status ga_save(const ga_work *w, const ga_rng *rng, const ga_counters 
     ga_put_u64(&b, k->gen);
     ga_put_u64(&b, k->stale);
     ga_put_u64(&b, k->from);
+    ga_put_u64(&b, k->ext_stale);
+    ga_put_u64(&b, k->ext_level);
+    ga_put_u64(&b, w->floor_stage);
+    ga_put_u64(&b, w->floor_len);
+    ga_blob_put(&b, w->floor, w->floor_len * sizeof *w->floor);
     ga_blob_put(&b, rng->s, sizeof rng->s);
     ga_put_u64(&b, (uint64_t)w->has_best);
     ga_put_plan(&b, w->best, w->has_best ? w->best_len : 0, &w->best_eval);
@@ -573,6 +716,18 @@ static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void 
     k->gen = ga_get_u64(&c);
     k->stale = ga_get_u64(&c);
     k->from = ga_get_u64(&c);
+    k->ext_stale = ga_get_u64(&c);
+    k->ext_level = ga_get_u64(&c);
+    w->floor_stage = ga_get_u64(&c);
+    uint64_t floor_len = ga_get_u64(&c);
+    if (c.failed || floor_len > w->max_len || k->ext_level > GA_EXTEND_DOUBLINGS)
+        return ga_fail(err, AM_ERR_INPUT,
+                       "planner ga: the checkpoint's floor or counters are out of range");
+    w->floor_len = (size_t)floor_len;
+    ga_cursor_get(&c, w->floor, w->floor_len * sizeof *w->floor);
+    for (size_t i = 0; i < w->floor_len; i++)
+        if (w->floor[i] >= w->n_modules)
+            c.failed = 1;
     ga_cursor_get(&c, rng->s, sizeof rng->s);
     w->has_best = ga_get_u64(&c) != 0;
     int ok = !c.failed && k->from <= w->pop_n &&
@@ -598,6 +753,13 @@ am_status ga_restore_blob(const void *blob, size_t size, size_t pop_n, size_t ma
     st = ga_restore(&w, &rng, &k, blob, size, err);
     ga_work_free(&w);
     return st;
+}
+
+/* The search API has the ABI 1.3 heuristic (the extension search's). */
+static int ga_api_heuristic(const am_search_api *api)
+{
+    return api->size >= offsetof(am_search_api, step_peak) + sizeof api->step_peak &&
+           api->heuristic;
 }
 
 /* The search API has the ABI 1.5 island migration. */
@@ -628,7 +790,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     if (n_modules == 0)
         return ga_fail(err, AM_NO_PLAN, "no plan: there are no search modules");
     /* Plans never outgrow the caller's buffer. */
-    size_t max_len = c->max_length < cap ? c->max_length : cap;
+    size_t max_len = c->max_length && c->max_length < cap ? c->max_length : cap;
     size_t init_len = c->init_length < max_len ? c->init_length : max_len;
 
     ga_work w;
@@ -645,7 +807,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     int islands = ga_api_islands(api);
     size_t blob_size = 0;
     const void *blob = checkpoints ? api->resume_blob(s, &blob_size) : NULL;
-    ga_counters k = {0, 0, 0};
+    ga_counters k = {0, 0, 0, 0, 0};
     if (blob) {
         /* Resumed: the population saved between two generations. */
         if ((st = ga_restore(&w, &rng, &k, blob, blob_size, err)) != AM_OK)
@@ -664,7 +826,9 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     }
 
     size_t n = built, from = (size_t)k.from;
-    uint64_t gen = k.gen, stale = k.stale;
+    uint64_t gen = k.gen, stale = k.stale, ext_stale = k.ext_stale;
+    unsigned ext_level = (unsigned)k.ext_level;
+    int extend = c->extend_after > 0 && ga_api_heuristic(api);
     for (;;) {
         st = ga_evaluate(&w, api, s, from, n - from, err);
         if (st != AM_OK)
@@ -687,13 +851,29 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             break;
         if ((st = ga_breed(&w, c, &rng, n, api, s, &from, err)) != AM_OK)
             goto out;
-        /* Stuck short of the goal: keep the elite, start the rest afresh. */
-        if (c->restart && !w.best_eval.reached && stale >= c->restart) {
-            for (size_t k = from; k < w.pop_n; k++)
-                if ((st = ga_init_plan(&rng, api, s, init_len, c->init_tries, &buf, w.pop[k].m,
-                                       &w.pop[k].len, err)) != AM_OK)
-                    goto out;
+        if (c->floors && !w.best_eval.reached && (uint64_t)w.best_eval.terms.reached > w.floor_stage) {
+            /* A new sub-goal reached: it becomes the floor. */
+            if ((st = ga_raise_floor(&w, c, &rng, init_len, api, s, &from, err)) != AM_OK)
+                goto out;
             stale = 0;
+            ext_stale = 0;
+            ext_level = 0;
+        } else if (c->restart && !w.best_eval.reached && stale >= c->restart) {
+            /* Stuck short of the goal: keep the elite, start the rest afresh
+             * (from the floor). */
+            if ((st = ga_refill(&w, c, &rng, from, init_len, api, s, err)) != AM_OK)
+                goto out;
+            stale = 0;
+        }
+        ext_stale = stale ? ext_stale + 1 : 0;
+        if (extend && !w.best_eval.reached && ext_stale >= c->extend_after &&
+            from < w.pop_n) {
+            /* On a plateau: the extension search takes the best plan on. */
+            size_t at = islands && w.pop_n - 2 >= from ? w.pop_n - 2 : w.pop_n - 1;
+            if ((st = ga_extend_best(&w, c, ext_level, at, api, s, err)) != AM_OK)
+                goto out;
+            ext_level = ext_level < GA_EXTEND_DOUBLINGS ? ext_level + 1 : ext_level;
+            ext_stale = 0;
         }
         n = w.pop_n;
         /* Islands: the best plan goes to the next island; the previous
@@ -707,7 +887,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
         }
         /* Between two generations: all the next one needs is saved. */
         if (checkpoints && api->checkpoint_due(s, gen)) {
-            ga_counters now = {gen, stale, from};
+            ga_counters now = {gen, stale, from, ext_stale, ext_level};
             if ((st = ga_save(&w, &rng, &now, api, s, err)) != AM_OK)
                 goto out;
         }
