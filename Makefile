@@ -313,7 +313,7 @@ FUZZ_CC ?= clang
 FUZZ_TIME ?= 60
 FUZZ_DIR := $(BUILD)/fuzz
 FUZZ_SAN := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
-FUZZ_CFLAGS = -std=c17 -O1 -g $(WARN) $(FUZZ_SAN) -Icore/include -Icore/src $(DEFS) \
+FUZZ_CFLAGS = -std=c17 -O1 -g $(WARN) $(FUZZ_SAN) -Icore/include -Icore/src -Iplugins/shared $(DEFS) \
               $(YAML_CFLAGS) $(LCM_INC)
 FUZZ_HARNESSES := $(patsubst tests/fuzz/%.c,%,$(wildcard tests/fuzz/fuzz_*.c))
 FUZZ_BINS := $(FUZZ_HARNESSES:%=$(FUZZ_DIR)/%)

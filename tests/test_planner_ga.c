@@ -14,6 +14,7 @@
 
 #include <amplan/planner.h>
 
+#include "../plugins/planner_ga/ga_extend.h"
 #include "../plugins/planner_ga/ga_ops.h"
 #include "../plugins/planner_ga/ga_rng.h"
 
@@ -38,6 +39,15 @@ struct am_search {
     size_t max_length;     /* plans longer than this are a planner bug */
     int admit_none;        /* admitted() returns nothing */
     int reward_failure;    /* fitness +1 for a plan that fails */
+    int subgoal;           /* > 0: a sub-goal at this position (terms.reached counts it) */
+    int plateau;           /* > 0: progress past this position earns nothing */
+    double length_cost;    /* fitness per module (0: the default 0.01) */
+    /* every plan of the evaluate batches of two or more plans, in order,
+     * with the number of reports made before its batch (record_plans) */
+    int record_plans;
+    uint32_t *rec;
+    size_t *rec_off, *rec_len, *rec_reports, n_rec, rec_cap, rec_mod;
+    size_t heuristic_calls;
     /* counted by the mock */
     size_t eval_calls, evaluated, stop_calls, reports, state_after_calls;
     size_t batch[W_MAX_CALLS];
@@ -80,11 +90,12 @@ static int w_apply(int pos, uint32_t m, int *out)
     return 1;
 }
 
-/* Fitness = progress - 0.01 * length + 10 * reached. */
+/* Fitness = progress - 0.01 * length + 10 * (stages reached). Progress is
+ * capped at the plateau's position when there is one. */
 static void w_eval(const am_search *s, const uint32_t *plan, size_t len, am_eval *e)
 {
     memset(e, 0, sizeof *e);
-    int pos = 0;
+    int pos = 0, sub = 0;
     size_t i = 0;
     for (; i < len; i++) {
         if (!w_apply(pos, plan[i], &pos)) {
@@ -92,6 +103,7 @@ static void w_eval(const am_search *s, const uint32_t *plan, size_t len, am_eval
             i++;
             break;
         }
+        sub = sub || (s->subgoal > 0 && pos == s->subgoal);
         if (pos == s->goal) {
             e->reached = 1;
             i++;
@@ -99,11 +111,37 @@ static void w_eval(const am_search *s, const uint32_t *plan, size_t len, am_eval
         }
     }
     e->used = i;
-    e->fitness = pos - 0.01 * (double)i + 10.0 * e->reached + s->reward_failure * e->failed;
+    e->terms.reached = sub + e->reached;
+    double progress = s->plateau > 0 && pos > s->plateau ? s->plateau : pos;
+    double per = s->length_cost > 0 ? s->length_cost : 0.01;
+    e->fitness = progress - per * (double)i + 10.0 * (sub + e->reached) +
+                 s->reward_failure * e->failed;
     e->terms.d_body = pos;
     e->terms.length = (double)i;
     e->terms.failed = e->failed;
     e->terms.goal = e->reached;
+}
+
+static void record_plan(am_search *s, const uint32_t *plan, size_t len)
+{
+    if (s->n_rec == s->rec_cap) {
+        s->rec_cap = s->rec_cap ? 2 * s->rec_cap : 1024;
+        s->rec_off = realloc(s->rec_off, s->rec_cap * sizeof *s->rec_off);
+        s->rec_len = realloc(s->rec_len, s->rec_cap * sizeof *s->rec_len);
+        s->rec_reports = realloc(s->rec_reports, s->rec_cap * sizeof *s->rec_reports);
+        assert_true(s->rec_off && s->rec_len && s->rec_reports);
+    }
+    size_t off = s->n_rec ? s->rec_off[s->n_rec - 1] + s->rec_len[s->n_rec - 1] : 0;
+    if (off + len > s->rec_mod) {
+        s->rec_mod = 2 * (off + len);
+        s->rec = realloc(s->rec, s->rec_mod * sizeof *s->rec);
+        assert_non_null(s->rec);
+    }
+    memcpy(s->rec + off, plan, len * sizeof *plan);
+    s->rec_off[s->n_rec] = off;
+    s->rec_len[s->n_rec] = len;
+    s->rec_reports[s->n_rec] = s->reports;
+    s->n_rec++;
 }
 
 static size_t m_n_modules(am_search *s) { (void)s; return W_N_MODULES; }
@@ -133,6 +171,8 @@ static am_status m_evaluate(am_search *s, size_t n, const uint32_t *const *plans
         }
         s->hash = (s->hash ^ 0xff) * 0x100000001b3ULL;
         w_eval(s, plans[i], lengths[i], &out[i]);
+        if (s->record_plans && n > 1)
+            record_plan(s, plans[i], lengths[i]);
     }
     s->evaluated += n;
     return AM_OK;
@@ -256,6 +296,15 @@ static size_t m_migrate(am_search *s, uint64_t generation, const uint32_t *best,
     return s->migrant_len;
 }
 
+/* Half the way left, rounded up: +2 is the longest step. */
+static double m_heuristic(am_search *s, const void *state)
+{
+    walker w;
+    memcpy(&w, state, sizeof w);
+    s->heuristic_calls++;
+    return w.reached || w.pos >= s->goal ? 0 : ceil((s->goal - w.pos) / 2.0);
+}
+
 static const am_search_api mock_api = {
     sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
     m_state_size,          m_key_size,  m_start,       m_step,        m_key,
@@ -263,6 +312,18 @@ static const am_search_api mock_api = {
     m_checkpoint_due,      m_checkpoint, m_resume_blob,
     NULL,                  NULL, /* ABI 1.3's heuristic and step_peak: the GA uses neither */
     m_migrate,
+    NULL, /* ABI 1.6's simplify: the memetic step is off without it */
+};
+
+/* The same with the ABI 1.3 heuristic: the GA's extension search runs. */
+static const am_search_api informed_api = {
+    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
+    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
+    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
+    m_checkpoint_due,      m_checkpoint, m_resume_blob,
+    m_heuristic,           NULL,
+    m_migrate,
+    NULL,
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
@@ -293,7 +354,7 @@ static size_t replay(const uint32_t *plan, size_t len, int goal, int *pos, size_
 
 /* ---- the plugin through its descriptor --------------------------------- */
 
-#define MAX_PARAMS 16
+#define MAX_PARAMS 24
 
 typedef struct ga_setup {
     const am_planner_def *def;
@@ -333,17 +394,19 @@ typedef struct ga_result {
     am_error err;
 } ga_result;
 
-static void run_ga(ga_setup *g, am_search *s, ga_result *r)
+static void run_ga_on(ga_setup *g, const am_search_api *api, am_search *s, ga_result *r)
 {
     void *inst = NULL;
     am_error err;
     memset(&err, 0, sizeof err);
     assert_int_equal(g->def->create(NULL, &g->params, &inst, &err), AM_OK);
     memset(r, 0, sizeof *r);
-    r->st = g->def->run(inst, &mock_api, s, r->plan, sizeof r->plan / sizeof r->plan[0],
-                        &r->len, &r->err);
+    r->st = g->def->run(inst, api, s, r->plan, sizeof r->plan / sizeof r->plan[0], &r->len,
+                        &r->err);
     g->def->destroy(inst);
 }
+
+static void run_ga(ga_setup *g, am_search *s, ga_result *r) { run_ga_on(g, &mock_api, s, r); }
 
 /* ---- tests ------------------------------------------------------------- */
 
@@ -391,7 +454,8 @@ static void test_descriptor(void **state)
                                         "elite",      "mutation",    "window",
                                         "p_anywhere", "patience",    "p_grow",
                                         "grow_length", "restart",     "deletion",
-                                        "polish"};
+                                        "polish",     "floors",      "extend_after",
+                                        "extend_budget", "extend_weight", "memetic"};
     assert_int_equal(h->n_params, sizeof names / sizeof names[0]);
     for (uint32_t i = 0; i < h->n_params; i++) {
         const am_param_spec *p = &h->params[i];
@@ -1006,6 +1070,122 @@ static void test_checkpoint_resume(void **state)
     free(c);
 }
 
+
+/* The extension search on the walker: with the budget to finish and weight
+ * 1 it is A* and finds a shortest way (0 -> 12 by +2 in 6 modules); with a
+ * budget of 2 states it stops at the state nearest the goal it found, and
+ * what it returns replays to that state. */
+static void test_extend_search(void **state)
+{
+    (void)state;
+    am_search *s = mock_new(1, 12);
+    walker start = {0, 0};
+    uint32_t out[64];
+    ga_extend_result r;
+    am_error err = {0};
+    assert_int_equal(ga_extend(&informed_api, s, &start, 1000, 1, out, 64, &r, &err), AM_OK);
+    assert_true(r.goal);
+    assert_int_equal(r.len, 6);
+    int pos;
+    size_t goal_at;
+    assert_int_equal(replay(out, r.len, 12, &pos, &goal_at), r.len);
+    assert_int_equal(pos, 12);
+    assert_int_equal(goal_at, 5);
+    assert_true(r.h_from == 6 && r.h_to == 0);
+
+    assert_int_equal(ga_extend(&informed_api, s, &start, 2, 3, out, 64, &r, &err), AM_OK);
+    assert_false(r.goal);
+    assert_int_equal(r.expanded, 2);
+    assert_true(r.len >= 1 && r.h_to < r.h_from);
+    assert_int_equal(replay(out, r.len, 12, &pos, &goal_at), r.len);
+    assert_true(pos > 0 && ceil((12 - pos) / 2.0) == r.h_to);
+    free(s);
+}
+
+/* A plateau: progress past position 2 earns nothing and every module costs
+ * 0.3, so the paper's operators keep short plans near the start and never
+ * reach the goal at 16 in 150 generations. The extension search, run after 5
+ * generations without a better plan, carries the best plan to the goal. */
+static void test_extension_crosses_plateau(void **state)
+{
+    (void)state;
+    for (int with = 0; with <= 1; with++) {
+        ga_setup g;
+        setup_defaults(&g);
+        set_param(&g, "population", 20);
+        set_param(&g, "generations", 150);
+        set_param(&g, "init_length", 2);
+        set_param(&g, "grow_length", 2);
+        set_param(&g, "extend_after", with ? 5 : 0);
+        am_search *s = mock_new(7, 16);
+        s->plateau = 2;
+        s->length_cost = 0.3;
+        ga_result r;
+        run_ga_on(&g, &informed_api, s, &r);
+        int pos;
+        size_t goal_at;
+        if (with) {
+            assert_int_equal(r.st, AM_OK);
+            assert_int_equal(replay(r.plan, r.len, 16, &pos, &goal_at), r.len);
+            assert_int_equal(goal_at, r.len - 1);
+            assert_true(s->heuristic_calls > 0);
+        } else {
+            assert_int_equal(r.st, AM_NO_PLAN);
+            assert_int_equal(s->heuristic_calls, 0);
+        }
+        free(s);
+    }
+}
+
+/* Sub-goal floors: once the best plan reaches the sub-goal at 6, every plan
+ * of every later generation starts with the floor, the shortest prefix of
+ * that plan reaching 6, and the final plan does too. Without floors some
+ * later plan does not. */
+static void test_floor_kept(void **state)
+{
+    (void)state;
+    for (int floors = 1; floors >= 0; floors--) {
+        ga_setup g;
+        setup_defaults(&g);
+        set_param(&g, "population", 30);
+        set_param(&g, "generations", 40);
+        set_param(&g, "polish", 0);
+        set_param(&g, "floors", floors);
+        am_search *s = mock_new(3, 99); /* the goal is out of reach: the floor stays */
+        s->subgoal = 6;
+        s->record_plans = 1;
+        ga_result r;
+        run_ga(&g, s, &r);
+        /* The first report whose best plan reached the sub-goal. */
+        size_t first = SIZE_MAX;
+        for (size_t i = 0; i < s->reports && first == SIZE_MAX; i++)
+            if (s->best[i] >= 10)
+                first = i;
+        assert_true(first != SIZE_MAX && first + 2 < s->reports);
+        /* The floor: the final plan's shortest prefix reaching 6. */
+        int pos = 0;
+        size_t f = 0;
+        while (f < r.len && pos != 6)
+            assert_true(w_apply(pos, r.plan[f++], &pos));
+        assert_int_equal(pos, 6);
+        size_t later = 0, kept = 0;
+        for (size_t k = 0; k < s->n_rec; k++) {
+            if (s->rec_reports[k] <= first)
+                continue;
+            later++;
+            kept += s->rec_len[k] >= f &&
+                    memcmp(s->rec + s->rec_off[k], r.plan, f * sizeof *r.plan) == 0;
+        }
+        assert_true(later > 100);
+        if (floors)
+            assert_int_equal(kept, later);
+        else
+            assert_true(kept < later);
+        free(s->rec), free(s->rec_off), free(s->rec_len), free(s->rec_reports);
+        free(s);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1027,6 +1207,9 @@ int main(void)
         cmocka_unit_test(test_one_evaluate_per_generation),
         cmocka_unit_test(test_evaluation_budget),
         cmocka_unit_test(test_best_plan_ends_at_failure),
+        cmocka_unit_test(test_extend_search),
+        cmocka_unit_test(test_extension_crosses_plateau),
+        cmocka_unit_test(test_floor_kept),
     };
     return cmocka_run_group_tests_name("planner_ga", tests, NULL, NULL);
 }

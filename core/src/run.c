@@ -225,6 +225,10 @@ am_status am_run_search_island(am_session *ses, const am_options *o, volatile si
     cfg.seed = o->seed >= 0 ? (uint64_t)o->seed : ses->task->seed >= 0 ? (uint64_t)ses->task->seed : 1;
     cfg.time_limit = o->time_limit;
     cfg.stop = stop;
+    cfg.simplify_window = (size_t)o->simplify_window;
+    cfg.simplify_budget = (uint64_t)o->simplify_budget;
+    cfg.simplify_canonical = !o->no_canonical;
+    cfg.simplify_off = o->no_simplify;
     cfg.show_progress = !o->quiet && isatty(STDERR_FILENO);
 
     char out_buf[1024]; /* every output checked before the search, not after */

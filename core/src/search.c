@@ -331,7 +331,7 @@ static const am_search_api table = {
     api_state_size,        api_key_size,  api_start,       api_step, api_key,
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
-    api_heuristic,         am_search_step_peak, api_migrate,
+    api_heuristic,         am_search_step_peak, api_migrate, am_search_api_simplify,
 };
 
 const am_search_api *am_search_table(void) { return &table; }

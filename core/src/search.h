@@ -53,6 +53,11 @@ typedef struct am_search_config {
     size_t (*migrate)(void *ctx, uint64_t generation, const uint32_t *best, size_t best_len,
                       uint32_t *in, size_t cap);
     void *migrate_ctx;
+    /* The search API's simplify (ABI 1.6): --simplify-window,
+     * --simplify-budget, canonical grabs, and --no-simplify (off). */
+    size_t simplify_window;
+    uint64_t simplify_budget;
+    int simplify_canonical, simplify_off;
 } am_search_config;
 
 /* Build a search on an open session whose planner and fitness plugins are

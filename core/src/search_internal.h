@@ -101,6 +101,10 @@ static inline uint32_t *am_search_stage_of(const am_search *s, void *state)
 void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
                      int failed, am_fitness_terms *t);
 
+/* simplify.c: the search API's simplify (planner.h, ABI 1.6). */
+am_status am_search_api_simplify(am_search *s, uint32_t *plan, size_t *len, size_t cap,
+                                 int *changed, am_error *err);
+
 /* evaluate.c */
 am_status am_cache_new(am_cache **out);
 void am_cache_free(am_cache *c);

@@ -672,6 +672,24 @@ out:
 
 /* ---- the command's use ---------------------------------------------------------- */
 
+am_status am_search_api_simplify(am_search *s, uint32_t *plan, size_t *len, size_t cap,
+                                 int *changed, am_error *err)
+{
+    *changed = 0;
+    if (s->cfg.simplify_off || s->cfg.simplify_window < 1)
+        return AM_OK;
+    am_simplify_config c;
+    am_simplify_defaults(&c);
+    c.window = s->cfg.simplify_window;
+    c.budget = s->cfg.simplify_budget;
+    c.canonical = s->cfg.simplify_canonical;
+    am_simplify_result r;
+    size_t before = *len;
+    am_status st = am_simplify(s, &c, plan, len, cap, &r, err);
+    *changed = st == AM_OK && r.done && (*len != before || r.canonical > 0);
+    return st;
+}
+
 am_status am_simplify_run(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
                           size_t cap, am_simplify_result *r, FILE *f, am_error *err)
 {

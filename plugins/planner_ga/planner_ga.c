@@ -42,6 +42,7 @@ enum {
     P_EXTEND_AFTER,
     P_EXTEND_BUDGET,
     P_EXTEND_WEIGHT,
+    P_MEMETIC,
     GA_N_PARAMS
 };
 
@@ -97,6 +98,9 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
      "brings no better plan, up to 64 times"},
     {"extend_weight", AM_PARAM_REAL, 3, NULL, 1, 100, "",
      "the extension search's heuristic weight w: it expands states by g + w*h"},
+    {"memetic", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
+     "when the best plan first reaches the goal, the core's plan simplifier shortens it and "
+     "the shorter plan takes its place in the population"},
 };
 
 typedef struct ga_config {
@@ -111,6 +115,7 @@ typedef struct ga_config {
     uint64_t extend_after;
     size_t extend_budget;
     double extend_weight;
+    int memetic;
 } ga_config;
 
 typedef struct planner_ga {
@@ -187,6 +192,7 @@ static am_status ga_create(const am_host *host, const am_params *params, void **
     c.extend_after = (uint64_t)v[P_EXTEND_AFTER].num;
     c.extend_budget = (size_t)v[P_EXTEND_BUDGET].num;
     c.extend_weight = v[P_EXTEND_WEIGHT].num;
+    c.memetic = v[P_MEMETIC].num != 0;
     if (c.population < 2)
         return ga_fail(err, AM_ERR_INPUT, "planner ga: population must be at least 2, got %zu",
                        c.population);
@@ -549,6 +555,34 @@ static am_status ga_raise_floor(ga_work *w, const ga_config *c, ga_rng *rng, siz
     return ga_refill(w, c, rng, 1, init_len, api, s, err);
 }
 
+/* The memetic step: the core's simplifier shortens the best plan, which
+ * reaches the goal, and the result takes the place of the generation's top
+ * plan (pop[rank[0]]), so the elite carries it on. */
+static am_status ga_simplify_best(ga_work *w, const am_search_api *api, am_search *s,
+                                  am_error *err)
+{
+    size_t len = w->best_len;
+    int changed = 0;
+    memcpy(w->ext, w->best, len * sizeof *w->ext);
+    am_status st = api->simplify(s, w->ext, &len, w->max_len, &changed, err);
+    if (st != AM_OK || !changed)
+        return st;
+    const uint32_t *plans[1] = {w->ext};
+    am_eval e;
+    if ((st = api->evaluate(s, 1, plans, &len, &e, err)) != AM_OK)
+        return st;
+    if (!e.reached || !(e.fitness >= w->best_eval.fitness))
+        return AM_OK; /* shorter, but not better by the fitness: keep the plan */
+    memcpy(w->best, w->ext, len * sizeof *w->best);
+    w->best_len = len;
+    w->best_eval = e;
+    ga_plan *top = &w->pop[w->rank[0].i];
+    memcpy(top->m, w->ext, len * sizeof *top->m);
+    top->len = len;
+    top->eval = e;
+    return AM_OK;
+}
+
 /* The extension search from where the best plan stops; its plan (the best
  * plan's useful prefix and the modules found) takes the place of pop[at], a
  * bred child, and is evaluated with the next generation. */
@@ -630,7 +664,7 @@ static void ga_write_plan(const ga_work *w, uint32_t *plan, size_t cap, size_t *
 #define GA_BLOB_MAGIC "amplan-ga/2"
 
 typedef struct ga_counters {
-    uint64_t gen, stale, from, ext_stale, ext_level;
+    uint64_t gen, stale, from, ext_stale, ext_level, simplified;
 } ga_counters;
 
 static void ga_put_u64(ga_blob *b, uint64_t v) { ga_blob_put(b, &v, sizeof v); }
@@ -679,6 +713,7 @@ static am_status ga_save(const ga_work *w, const ga_rng *rng, const ga_counters 
     ga_put_u64(&b, k->from);
     ga_put_u64(&b, k->ext_stale);
     ga_put_u64(&b, k->ext_level);
+    ga_put_u64(&b, k->simplified);
     ga_put_u64(&b, w->floor_stage);
     ga_put_u64(&b, w->floor_len);
     ga_blob_put(&b, w->floor, w->floor_len * sizeof *w->floor);
@@ -718,6 +753,7 @@ static am_status ga_restore(ga_work *w, ga_rng *rng, ga_counters *k, const void 
     k->from = ga_get_u64(&c);
     k->ext_stale = ga_get_u64(&c);
     k->ext_level = ga_get_u64(&c);
+    k->simplified = ga_get_u64(&c);
     w->floor_stage = ga_get_u64(&c);
     uint64_t floor_len = ga_get_u64(&c);
     if (c.failed || floor_len > w->max_len || k->ext_level > GA_EXTEND_DOUBLINGS)
@@ -760,6 +796,13 @@ static int ga_api_heuristic(const am_search_api *api)
 {
     return api->size >= offsetof(am_search_api, step_peak) + sizeof api->step_peak &&
            api->heuristic;
+}
+
+/* The search API has the ABI 1.6 simplifier. */
+static int ga_api_simplify(const am_search_api *api)
+{
+    return api->size >= offsetof(am_search_api, simplify) + sizeof api->simplify &&
+           api->simplify;
 }
 
 /* The search API has the ABI 1.5 island migration. */
@@ -807,7 +850,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     int islands = ga_api_islands(api);
     size_t blob_size = 0;
     const void *blob = checkpoints ? api->resume_blob(s, &blob_size) : NULL;
-    ga_counters k = {0, 0, 0, 0, 0};
+    ga_counters k = {0, 0, 0, 0, 0, 0};
     if (blob) {
         /* Resumed: the population saved between two generations. */
         if ((st = ga_restore(&w, &rng, &k, blob, blob_size, err)) != AM_OK)
@@ -829,6 +872,8 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     uint64_t gen = k.gen, stale = k.stale, ext_stale = k.ext_stale;
     unsigned ext_level = (unsigned)k.ext_level;
     int extend = c->extend_after > 0 && ga_api_heuristic(api);
+    int memetic = c->memetic && ga_api_simplify(api);
+    int simplified = (int)k.simplified;
     for (;;) {
         st = ga_evaluate(&w, api, s, from, n - from, err);
         if (st != AM_OK)
@@ -836,6 +881,11 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
         gen++;
         ga_rank_pop(&w, n);
         stale = ga_update_best(&w, n) ? 0 : stale + 1;
+        if (memetic && !simplified && w.best_eval.reached) {
+            if ((st = ga_simplify_best(&w, api, s, err)) != AM_OK)
+                goto out;
+            simplified = 1;
+        }
         ga_report(&w, api, s, gen, n);
         if (why != GA_STOP_NONE)
             break;
@@ -887,7 +937,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
         }
         /* Between two generations: all the next one needs is saved. */
         if (checkpoints && api->checkpoint_due(s, gen)) {
-            ga_counters now = {gen, stale, from, ext_stale, ext_level};
+            ga_counters now = {gen, stale, from, ext_stale, ext_level, (uint64_t)simplified};
             if ((st = ga_save(&w, &rng, &now, api, s, err)) != AM_OK)
                 goto out;
         }

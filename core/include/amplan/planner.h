@@ -138,6 +138,20 @@ typedef struct am_search_api {
      * the number of islands. */
     size_t (*migrate)(am_search *s, uint64_t generation, const uint32_t *best, size_t best_len,
                       uint32_t *in, size_t cap);
+
+    /* ---- ABI 1.6: the memetic GA's local search (a planner checks size
+     * before using it) ----
+     * The core's plan simplifier (the one that runs on every plan that
+     * reaches the goal, README "The plan simplifier") on plan[0..*len), in
+     * place, cap entries of room, with the run's --simplify-window,
+     * --simplify-budget and canonical-grab settings: loops cut, detours
+     * shortcut, never a longer plan or a higher peak torque or power. A plan
+     * that does not reach the goal, or a run with --no-simplify, is left
+     * alone (*changed 0). On the planner's thread, between evaluate calls.
+     * Fails only when the robot or the memory fails; the plan is then
+     * unchanged. */
+    am_status (*simplify)(am_search *s, uint32_t *plan, size_t *len, size_t cap, int *changed,
+                          am_error *err);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */
