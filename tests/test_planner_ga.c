@@ -47,7 +47,7 @@ struct am_search {
     int record_plans;
     uint32_t *rec;
     size_t *rec_off, *rec_len, *rec_reports, n_rec, rec_cap, rec_mod;
-    size_t heuristic_calls;
+    size_t heuristic_calls, simplify_calls;
     /* counted by the mock */
     size_t eval_calls, evaluated, stop_calls, reports, state_after_calls;
     size_t batch[W_MAX_CALLS];
@@ -315,6 +315,27 @@ static const am_search_api mock_api = {
     NULL, /* ABI 1.6's simplify: the memetic step is off without it */
 };
 
+/* The memetic step's simplifier: drops every no-op of a plan that reaches
+ * the goal (a loop of one module). */
+static am_status m_simplify(am_search *s, uint32_t *plan, size_t *len, size_t cap, int *changed,
+                            am_error *err)
+{
+    (void)cap, (void)err;
+    s->simplify_calls++;
+    am_eval e;
+    w_eval(s, plan, *len, &e);
+    *changed = 0;
+    if (!e.reached)
+        return AM_OK;
+    size_t n = 0;
+    for (size_t i = 0; i < *len; i++)
+        if (plan[i] != W_NOOP)
+            plan[n++] = plan[i];
+    *changed = n != *len;
+    *len = n;
+    return AM_OK;
+}
+
 /* The same with the ABI 1.3 heuristic: the GA's extension search runs. */
 static const am_search_api informed_api = {
     sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
@@ -324,6 +345,17 @@ static const am_search_api informed_api = {
     m_heuristic,           NULL,
     m_migrate,
     NULL,
+};
+
+/* With the simplifier too (ABI 1.6): the memetic step runs. */
+static const am_search_api memetic_api = {
+    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
+    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
+    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
+    m_checkpoint_due,      m_checkpoint, m_resume_blob,
+    m_heuristic,           NULL,
+    m_migrate,
+    m_simplify,
 };
 
 static am_search *mock_new(uint64_t seed, int goal)
@@ -1186,6 +1218,35 @@ static void test_floor_kept(void **state)
     }
 }
 
+/* The memetic step after a floor: the simplified plan (no-ops dropped, some
+ * of them in the floor: no-ops cost next to nothing here) replaces the best,
+ * the run goes on from whole plans and ends with a plan reaching the goal.
+ * Once only, at the first plan that reaches the goal. */
+static void test_memetic_after_floor(void **state)
+{
+    (void)state;
+    ga_setup g;
+    setup_defaults(&g);
+    set_param(&g, "population", 30);
+    set_param(&g, "generations", 200);
+    set_param(&g, "patience", 20);
+    set_param(&g, "init_length", 3);
+    set_param(&g, "grow_length", 3);
+    set_param(&g, "extend_after", 0);
+    am_search *s = mock_new(5, 20);
+    s->subgoal = 6;
+    s->length_cost = 1e-6;
+    ga_result r;
+    run_ga_on(&g, &memetic_api, s, &r);
+    assert_int_equal(r.st, AM_OK);
+    assert_int_equal(s->simplify_calls, 1);
+    int pos;
+    size_t goal_at;
+    assert_int_equal(replay(r.plan, r.len, 20, &pos, &goal_at), r.len);
+    assert_int_equal(goal_at, r.len - 1);
+    free(s);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1210,6 +1271,7 @@ int main(void)
         cmocka_unit_test(test_extend_search),
         cmocka_unit_test(test_extension_crosses_plateau),
         cmocka_unit_test(test_floor_kept),
+        cmocka_unit_test(test_memetic_after_floor),
     };
     return cmocka_run_group_tests_name("planner_ga", tests, NULL, NULL);
 }

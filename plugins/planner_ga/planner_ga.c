@@ -467,6 +467,10 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     for (size_t k = elite; k < w->pop_n; k++) {
         const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
+        /* Cheap next to simulating the child, and what the tails rely on. */
+        if (a->len < f || b->len < f || memcmp(a->m, w->floor, f * sizeof *a->m) != 0 ||
+            memcmp(b->m, w->floor, f * sizeof *b->m) != 0)
+            return ga_fail(err, AM_ERR_INTERNAL, "planner ga: a plan lost the sub-goal floor");
         const am_eval ea = ga_tail_eval(&a->eval, f), eb = ga_tail_eval(&b->eval, f);
         ga_plan *child = &w->next[k];
         if (ga_rng_unit(rng) < c->p_grow) {
@@ -576,6 +580,9 @@ static am_status ga_simplify_best(ga_work *w, const am_search_api *api, am_searc
     memcpy(w->best, w->ext, len * sizeof *w->best);
     w->best_len = len;
     w->best_eval = e;
+    /* The simplified plan may cut into the floor; with the goal reached the
+     * floor has done its work, and from here whole plans evolve. */
+    w->floor_len = 0;
     ga_plan *top = &w->pop[w->rank[0].i];
     memcpy(top->m, w->ext, len * sizeof *top->m);
     top->len = len;
