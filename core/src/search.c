@@ -441,6 +441,7 @@ void am_search_free(am_search *s)
             if (s->robot[j])
                 s->def->destroy(s->robot[j]);
     am_cache_free(s->cache);
+    free(s->simplified);
     free(s->robot);
     free(s->slot_module);
     free(s->module_slot);

@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "search.h"
+#include "simplify_result.h"
 
 /* Sums over a simulated prefix, enough to continue it and to give its terms.
  * Continuing from a cached copy performs the same floating-point operations
@@ -57,6 +58,12 @@ struct am_search {
     am_acc start_acc;
 
     am_cache *cache;
+    /* The last plan the search API's simplify returned, with its result
+     * (simplify.c): the command's simplifier does not search the same plan
+     * again. */
+    uint32_t *simplified;
+    size_t simplified_len;
+    am_simplify_result simplified_res;
     atomic_uint_fast64_t evaluations, steps, cached_steps;
     uint64_t batches;
 

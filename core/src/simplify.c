@@ -687,7 +687,25 @@ am_status am_search_api_simplify(am_search *s, uint32_t *plan, size_t *len, size
     size_t before = *len;
     am_status st = am_simplify(s, &c, plan, len, cap, &r, err);
     *changed = st == AM_OK && r.done && (*len != before || r.canonical > 0);
+    if (st == AM_OK && r.done) {
+        uint32_t *keep = realloc(s->simplified, (*len ? *len : 1) * sizeof *keep);
+        if (keep) {
+            memcpy(keep, plan, *len * sizeof *keep);
+            s->simplified = keep;
+            s->simplified_len = *len;
+            s->simplified_res = r;
+        }
+    }
     return st;
+}
+
+/* The planner's plan is the one the search API's simplify returned last:
+ * that result stands (searching it again finds what the budget allowed
+ * the first time, at the same cost). */
+static int already_simplified(const am_search *s, const uint32_t *plan, size_t len)
+{
+    return s->simplified && s->simplified_len == len &&
+           memcmp(s->simplified, plan, len * sizeof *plan) == 0;
 }
 
 am_status am_simplify_run(const am_options *o, am_search *s, uint32_t *plan, size_t *len,
@@ -698,7 +716,11 @@ am_status am_simplify_run(const am_options *o, am_search *s, uint32_t *plan, siz
     c.window = (size_t)o->simplify_window;
     c.budget = (uint64_t)o->simplify_budget;
     c.canonical = !o->no_canonical;
-    am_status st = am_simplify(s, &c, plan, len, cap, r, err);
+    am_status st = AM_OK;
+    if (already_simplified(s, plan, *len))
+        *r = s->simplified_res;
+    else
+        st = am_simplify(s, &c, plan, len, cap, r, err);
     if (st == AM_OK && r->done)
         fprintf(f, "simplified: %zu -> %zu modules (%zu loop%s, %zu shortcut%s, %zu canonical "
                    "grab%s; %llu robot steps, %.2f s%s)\n",

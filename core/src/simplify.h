@@ -28,6 +28,7 @@
 
 #include "cli.h"
 #include "search.h"
+#include "simplify_result.h"
 
 typedef struct am_simplify_config {
     size_t window;   /* longest detour off the plan searched, in modules (>= 1) */
@@ -39,22 +40,6 @@ typedef struct am_simplify_config {
  * seeds 101..120 (README, "The plan simplifier"). */
 #define AM_SIMPLIFY_WINDOW 10
 #define AM_SIMPLIFY_BUDGET 60000
-
-/* What a run of the simplifier did; lengths in modules (macros expanded). */
-typedef struct am_simplify_result {
-    int done;               /* 0: the plan was left alone (why says why) */
-    char why[128];
-    size_t from, to;
-    size_t loops, loop_modules;         /* stretches cut, modules they held */
-    size_t shortcuts, shortcut_modules; /* segments replaced, modules saved */
-    size_t refused;                     /* candidates refused as worse */
-    size_t canonical;                   /* grasps rewritten */
-    int budget_spent;
-    uint64_t steps;                     /* modules the simplifier applied (its evaluations aside) */
-    double seconds;
-    double peak_from, peak_to;          /* N*m */
-    double power_from, power_to;        /* W*step */
-} am_simplify_result;
 
 void am_simplify_defaults(am_simplify_config *cfg);
 

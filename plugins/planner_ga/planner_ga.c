@@ -71,7 +71,7 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"p_anywhere", AM_PARAM_REAL, 0.1, NULL, 0, 1, "",
      "probability that a crossover cuts anywhere in both plans instead of near the "
      "failure points"},
-    {"patience", AM_PARAM_INT, 200, NULL, 1, 1e9, "",
+    {"patience", AM_PARAM_INT, 20, NULL, 1, 1e9, "",
      "once the best plan reaches the goal, stop after this many generations without a "
      "better one"},
     {"p_grow", AM_PARAM_REAL, 0.5, NULL, 0, 1, "",
@@ -90,7 +90,7 @@ static const am_param_spec ga_params[GA_N_PARAMS] = {
     {"floors", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
      "once the best plan reaches a sub-goal, its prefix to the sub-goal becomes a floor: "
      "every plan starts with it and only the tails after it evolve"},
-    {"extend_after", AM_PARAM_INT, 20, NULL, 0, 1e9, "",
+    {"extend_after", AM_PARAM_INT, 5, NULL, 0, 1e9, "",
      "while no plan reaches the goal, after this many generations without a better plan "
      "run the extension search from where the best plan stops (0: never)"},
     {"extend_budget", AM_PARAM_INT, 4000, NULL, 1, 1e8, "",
@@ -888,12 +888,14 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
         gen++;
         ga_rank_pop(&w, n);
         stale = ga_update_best(&w, n) ? 0 : stale + 1;
+        ga_report(&w, api, s, gen, n);
+        /* After the report, so the time the goal was first reached is the
+         * search's, not the simplifier's. */
         if (memetic && !simplified && w.best_eval.reached) {
             if ((st = ga_simplify_best(&w, api, s, err)) != AM_OK)
                 goto out;
             simplified = 1;
         }
-        ga_report(&w, api, s, gen, n);
         if (why != GA_STOP_NONE)
             break;
         if (w.best_eval.reached && stale >= c->patience)
