@@ -142,6 +142,10 @@ static am_status prepare(run *r, am_error *err)
                   : r->ses->task->seed >= 0 ? (uint64_t)r->ses->task->seed
                                               : 1;
     r->cfg.time_limit = o->time_limit;
+    r->cfg.simplify_window = (size_t)o->simplify_window;
+    r->cfg.simplify_budget = (uint64_t)o->simplify_budget;
+    r->cfg.simplify_canonical = !o->no_canonical;
+    r->cfg.simplify_off = o->no_simplify;
     r->path = o->out ? o->out : default_out(r->ses, ".plan.yaml", r->path_buf, sizeof r->path_buf);
     am_status st = am_outputs_check(r->ses, o, r->path, err);
     if (st == AM_OK && o->compare)

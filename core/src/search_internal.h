@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "search.h"
+#include "simplify_result.h"
 
 /* Sums over a simulated prefix, enough to continue it and to give its terms.
  * Continuing from a cached copy performs the same floating-point operations
@@ -57,6 +58,12 @@ struct am_search {
     am_acc start_acc;
 
     am_cache *cache;
+    /* The last plan the search API's simplify returned, with its result
+     * (simplify.c): the command's simplifier does not search the same plan
+     * again. */
+    uint32_t *simplified;
+    size_t simplified_len;
+    am_simplify_result simplified_res;
     atomic_uint_fast64_t evaluations, steps, cached_steps;
     uint64_t batches;
 
@@ -98,6 +105,10 @@ static inline uint32_t *am_search_stage_of(const am_search *s, void *state)
 /* The terms of a finished prefix ending in robot state rs. */
 void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
                      int failed, am_fitness_terms *t);
+
+/* simplify.c: the search API's simplify (planner.h, ABI 1.6). */
+am_status am_search_api_simplify(am_search *s, uint32_t *plan, size_t *len, size_t cap,
+                                 int *changed, am_error *err);
 
 /* evaluate.c */
 am_status am_cache_new(am_cache **out);
