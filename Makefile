@@ -359,6 +359,8 @@ test-valgrind: deps-valgrind
 LCM_INSTALL_DIR := $(DATA_INSTALL_DIR)/lcm
 PC_INSTALL_DIR := $(pkgconfigdir)
 HEADERS := $(wildcard core/include/amplan/*.h)
+# The plugin SDK's header-only helpers (static inline: they link nothing).
+SDK_HEADERS := $(wildcard core/include/amplan/sdk/*.h)
 MODEL_FILES := $(wildcard robots/*/*.yaml)
 TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
 EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
@@ -373,7 +375,7 @@ $(BUILD)/amplan-conformance: $(BUILD)/tests/test_conformance
 install: all
 	@if [ "$(HAVE_CMOCKA)" = 1 ]; then $(MAKE) --no-print-directory $(BUILD)/amplan-conformance; \
 	else echo "amplan: make install: cmocka is not installed, so amplan-conformance is not (make deps-test)"; fi
-	install -d $(DESTDIR)$(bindir) $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(includedir)/amplan \
+	install -d $(DESTDIR)$(bindir) $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(includedir)/amplan/sdk \
 	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(PC_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
 	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart
 	install -m 755 $(BUILD)/amplan $(DESTDIR)$(bindir)/amplan
@@ -381,6 +383,7 @@ install: all
 	if [ -f $(BUILD)/amplan-conformance ]; then \
 	    install -m 755 $(BUILD)/amplan-conformance $(DESTDIR)$(bindir)/amplan-conformance; fi
 	install -m 644 $(HEADERS) $(DESTDIR)$(includedir)/amplan/
+	install -m 644 $(SDK_HEADERS) $(DESTDIR)$(includedir)/amplan/sdk/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
 	for f in $(MODEL_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
@@ -398,12 +401,13 @@ uninstall:
 	rm -f $(DESTDIR)$(bindir)/amplan $(DESTDIR)$(bindir)/amplan-conformance $(DESTDIR)$(bindir)/amplan-mpi \
 	    $(DESTDIR)$(PC_INSTALL_DIR)/amplan.pc
 	rm -f $(HEADERS:core/include/amplan/%=$(DESTDIR)$(includedir)/amplan/%)
+	rm -f $(SDK_HEADERS:core/include/amplan/%=$(DESTDIR)$(includedir)/amplan/%)
 	rm -f $(foreach so,$(PLUGINS),$(DESTDIR)$(PLUGIN_INSTALL_DIR)/$(notdir $(so)))
 	rm -f $(LCM_TYPES:core/lcm/%=$(DESTDIR)$(LCM_INSTALL_DIR)/%)
 	rm -f $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%)
 	rm -f $(TASK_FILES:tasks/%=$(DESTDIR)$(DATA_INSTALL_DIR)/tasks/%)
 	rm -f $(EXAMPLE_FILES:examples/%=$(DESTDIR)$(DATA_INSTALL_DIR)/examples/%)
-	-rmdir $(DESTDIR)$(includedir)/amplan $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(libdir)/amplan \
+	-rmdir $(DESTDIR)$(includedir)/amplan/sdk $(DESTDIR)$(includedir)/amplan $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(libdir)/amplan \
 	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
 	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart $(DESTDIR)$(DATA_INSTALL_DIR)/examples \
 	    $(sort $(dir $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%))) \

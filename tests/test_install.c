@@ -78,8 +78,9 @@ static void test_install_layout(void **state)
 {
     (void)state;
     assert_installed("bin/amplan");
-    static const char *const headers[] = {"plugin", "robot", "sim", "filter", "fitness",
-                                          "planner"};
+    static const char *const headers[] = {"plugin", "robot",   "sim",
+                                          "filter", "fitness", "planner",
+                                          "sdk/plugin_util", "sdk/robot_util", "sdk/filter_util"};
     for (size_t i = 0; i < sizeof headers / sizeof headers[0]; i++) {
         char rel[64];
         snprintf(rel, sizeof rel, "include/amplan/%s.h", headers[i]);
@@ -265,8 +266,9 @@ static void test_installed_headers_stand_alone(void **state)
     (void)state;
     char env[1024], cmd[4096];
     pkg_env(env, sizeof env);
-    static const char *const headers[] = {"plugin", "robot", "sim", "filter", "fitness",
-                                          "planner"};
+    static const char *const headers[] = {"plugin", "robot",   "sim",
+                                          "filter", "fitness", "planner",
+                                          "sdk/plugin_util", "sdk/robot_util", "sdk/filter_util"};
     for (size_t i = 0; i < sizeof headers / sizeof headers[0]; i++) {
         snprintf(cmd, sizeof cmd,
                  "printf '#include <amplan/%s.h>\\nint amplan_probe;\\n' | cc -std=c17 -Wall "

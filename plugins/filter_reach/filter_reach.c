@@ -4,26 +4,16 @@
  * holds it, or the limb already holds it.
  */
 #include <amplan/filter.h>
+#include <amplan/sdk/filter_util.h>
 
 #include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
-
 static am_status reach_create(const am_host *host, const am_params *params,
                               const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)params, (void)task;
     /* No settings; a non-NULL instance keeps "created" distinct from "not". */
-    void *inst = malloc(1);
-    if (!inst) {
-        snprintf(err->msg, sizeof err->msg, "reach filter: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
-    *out = inst;
-    return AM_OK;
+    return am_sdk_new(1, out, err, "reach filter");
 }
-
-static void reach_destroy(void *inst) { free(inst); }
 
 /* hypot(dx, dy) in [min, max]. The squared distance settles the clear
  * cases first (hypot costs several times more, and this runs for every
@@ -53,17 +43,12 @@ static void reach_configure(void *inst, const am_robot_view *robot, const void *
         return;
     am_robot_reach reach;
     d->reach(robot->inst, &reach);
-    uint32_t n_limbs = desc->n_limbs < reach.n_limbs ? desc->n_limbs : reach.n_limbs;
-    if (n_limbs > AM_ROBOT_MAX_LIMBS)
-        n_limbs = AM_ROBOT_MAX_LIMBS;
+    uint32_t n_limbs = am_sdk_limbs(desc, reach.n_limbs);
     size_t n_contacts = d->n_contacts(robot->inst);
     size_t n = d->n_modules(robot->inst);
     for (size_t i = 0; i < n; i++) {
-        if (!keep[i])
-            continue;
         am_module_action a;
-        d->module_action(robot->inst, i, &a);
-        if (a.kind != AM_ACTION_GRASP || a.contact < 0 || (size_t)a.contact >= n_contacts ||
+        if (!am_sdk_kept_action(robot, keep, i, &a) || !am_sdk_named_grasp(&a, n_contacts) ||
             a.limb < 0 || (uint32_t)a.limb >= n_limbs)
             continue;
         /* Held by any limb, this one included: the grasp cannot take it. */
@@ -91,12 +76,9 @@ static const am_filter_def reach_def = {
                      NULL, 0),
     AM_FILTER_CONFIG,
     reach_create,
-    reach_destroy,
+    am_sdk_free,
     NULL,
     reach_configure,
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &reach_def.header : NULL;
-}
+AM_SDK_ENTRY(reach_def)

@@ -7,24 +7,15 @@
  * (robots/libra/README.md: "a leg still on a peg releases it first").
  */
 #include <amplan/filter.h>
+#include <amplan/sdk/filter_util.h>
 
-#include <stdio.h>
-#include <stdlib.h>
 
 static am_status support_create(const am_host *host, const am_params *params,
                                 const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)params, (void)task;
-    void *inst = malloc(1); /* no settings */
-    if (!inst) {
-        snprintf(err->msg, sizeof err->msg, "support filter: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
-    *out = inst;
-    return AM_OK;
+    return am_sdk_new(1, out, err, "support filter"); /* no settings */
 }
-
-static void support_destroy(void *inst) { free(inst); }
 
 static void support_configure(void *inst, const am_robot_view *robot, const void *state,
                               const am_state_desc *desc, uint8_t *keep)
@@ -35,17 +26,15 @@ static void support_configure(void *inst, const am_robot_view *robot, const void
         return;
     am_robot_reach reach;
     d->reach(robot->inst, &reach);
-    uint32_t n_limbs = desc->n_limbs < AM_ROBOT_MAX_LIMBS ? desc->n_limbs : AM_ROBOT_MAX_LIMBS;
+    uint32_t n_limbs = am_sdk_limbs(desc, AM_ROBOT_MAX_LIMBS);
     uint32_t held = 0;
     for (uint32_t l = 0; l < n_limbs; l++)
         held += desc->limb[l].contact >= 0;
     size_t n = d->n_modules(robot->inst);
     for (size_t i = 0; i < n; i++) {
-        if (!keep[i])
-            continue;
         am_module_action a;
-        d->module_action(robot->inst, i, &a);
-        if ((a.kind != AM_ACTION_RELEASE && a.kind != AM_ACTION_GRASP) || a.limb < 0 ||
+        if (!am_sdk_kept_action(robot, keep, i, &a) ||
+            (a.kind != AM_ACTION_RELEASE && a.kind != AM_ACTION_GRASP) || a.limb < 0 ||
             (uint32_t)a.limb >= n_limbs)
             continue;
         int holds = desc->limb[a.limb].contact >= 0;
@@ -62,12 +51,9 @@ static const am_filter_def support_def = {
                      NULL, 0),
     AM_FILTER_CONFIG,
     support_create,
-    support_destroy,
+    am_sdk_free,
     NULL,
     support_configure,
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &support_def.header : NULL;
-}
+AM_SDK_ENTRY(support_def)

@@ -8,10 +8,10 @@
  * farther than the largest such sum from that box is never held.
  */
 #include <amplan/filter.h>
+#include <amplan/sdk/filter_util.h>
 
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 
 enum { WS_MARGIN, WS_N_PARAMS };
 
@@ -24,21 +24,18 @@ typedef struct workspace {
     double margin; /* m */
 } workspace;
 
+static const am_filter_def workspace_def;
+
 static am_status workspace_create(const am_host *host, const am_params *params,
                                   const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)task;
-    workspace *w = malloc(sizeof *w);
-    if (!w) {
-        snprintf(err->msg, sizeof err->msg, "workspace filter: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
-    w->margin = params->value[WS_MARGIN].num;
-    *out = w;
-    return AM_OK;
+    double v[WS_N_PARAMS] = {0};
+    am_status st = am_sdk_read_params(&workspace_def.header, params, v, err);
+    if (st == AM_OK && (st = am_sdk_new(sizeof(workspace), out, err, "workspace filter")) == AM_OK)
+        ((workspace *)*out)->margin = v[WS_MARGIN];
+    return st;
 }
-
-static void workspace_destroy(void *inst) { free(inst); }
 
 /* Distance from p to the box [lo, hi] (0 inside). */
 static double workspace_box_distance(const double lo[2], const double hi[2], const double p[2])
@@ -87,11 +84,8 @@ static am_status workspace_task(void *inst, const am_robot_view *robot, uint8_t 
     size_t n_contacts = d->n_contacts(robot->inst);
     size_t n = d->n_modules(robot->inst);
     for (size_t i = 0; i < n; i++) {
-        if (!keep[i])
-            continue;
         am_module_action a;
-        d->module_action(robot->inst, i, &a);
-        if (a.kind != AM_ACTION_GRASP || a.contact < 0 || (size_t)a.contact >= n_contacts)
+        if (!am_sdk_kept_action(robot, keep, i, &a) || !am_sdk_named_grasp(&a, n_contacts))
             continue;
         double at[2];
         d->contact_at(robot->inst, (size_t)a.contact, at);
@@ -113,12 +107,9 @@ static const am_filter_def workspace_def = {
                      workspace_params, WS_N_PARAMS),
     AM_FILTER_TASK,
     workspace_create,
-    workspace_destroy,
+    am_sdk_free,
     workspace_task,
     NULL,
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &workspace_def.header : NULL;
-}
+AM_SDK_ENTRY(workspace_def)

@@ -6,9 +6,10 @@
  * moving away lowers the score. README.md gives the units and defaults.
  */
 #include <amplan/fitness.h>
+#include <amplan/sdk/plugin_util.h>
 
-#include <stdio.h>
-#include <stdlib.h>
+#include <string.h>
+
 
 enum { W_BODY, W_LIMBS, W_POWER, W_REACHED, W_LENGTH, W_STABILITY, W_N_PARAMS };
 
@@ -31,22 +32,18 @@ typedef struct weighted {
     double w[W_N_PARAMS];
 } weighted;
 
+static const am_fitness_def weighted_def;
+
 static am_status weighted_create(const am_host *host, const am_params *params, void **out,
                                  am_error *err)
 {
     (void)host;
-    weighted *f = malloc(sizeof *f);
-    if (!f) {
-        snprintf(err->msg, sizeof err->msg, "weighted fitness: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
-    for (int i = 0; i < W_N_PARAMS; i++)
-        f->w[i] = params->value[i].num;
-    *out = f;
-    return AM_OK;
+    double w[W_N_PARAMS] = {0};
+    am_status st = am_sdk_read_params(&weighted_def.header, params, w, err);
+    if (st == AM_OK && (st = am_sdk_new(sizeof(weighted), out, err, "weighted fitness")) == AM_OK)
+        memcpy(((weighted *)*out)->w, w, sizeof w);
+    return st;
 }
-
-static void weighted_destroy(void *inst) { free(inst); }
 
 static double weighted_score(void *inst, const am_fitness_terms *t)
 {
@@ -61,11 +58,8 @@ static const am_fitness_def weighted_def = {
                      "the paper's weighted sum of progress, power, goal, length and stability",
                      weighted_params, W_N_PARAMS),
     weighted_create,
-    weighted_destroy,
+    am_sdk_free,
     weighted_score,
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &weighted_def.header : NULL;
-}
+AM_SDK_ENTRY(weighted_def)

@@ -23,6 +23,7 @@
  * every node keeps its full state, since ARA* may expand a node again.
  */
 #include <amplan/planner.h>
+#include <amplan/sdk/plugin_util.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -112,30 +113,17 @@ static void say(const astar *a, const char *fmt, ...)
     a->host->log(a->host->ctx, AM_LOG_INFO, "%s", line);
 }
 
+static const am_planner_def astar_def;
+
 static am_status astar_create(const am_host *host, const am_params *params, void **out,
                               am_error *err)
 {
     *out = NULL;
-    if (!params || params->count < N_PARAMS) {
-        snprintf(err->msg, sizeof err->msg, "astar: expected %d parameters, got %zu", N_PARAMS,
-                 params ? params->count : (size_t)0);
-        return err->code = AM_ERR_INPUT;
-    }
-    const double ms = params->value[PARAM_MAX_STATES].num;
-    if (!(ms >= 1 && ms <= KEY_SET_MAX && ms == (double)(size_t)ms)) {
-        snprintf(err->msg, sizeof err->msg,
-                 "astar: max_states must be an integer in [1, %u], got %g", (unsigned)KEY_SET_MAX,
-                 ms);
-        return err->code = AM_ERR_INPUT;
-    }
-    const double w = params->value[PARAM_WEIGHT].num, ws = params->value[PARAM_WEIGHT_STEP].num;
-    if (!(w >= 1 && w <= 1000) || !(ws > 0 && ws <= 1000)) {
-        snprintf(err->msg, sizeof err->msg,
-                 "astar: weight must be in [1, 1000] and weight_step in (0, 1000], got %g, %g", w,
-                 ws);
-        return err->code = AM_ERR_INPUT;
-    }
-    const char *obj = params->value[PARAM_OBJECTIVE].str;
+    double v[N_PARAMS] = {0}; /* checked against astar_params' ranges */
+    am_status st = am_sdk_read_params(&astar_def.header, params, v, err);
+    if (st != AM_OK)
+        return st;
+    const char *obj = params ? params->value[PARAM_OBJECTIVE].str : astar_params[PARAM_OBJECTIVE].def_str;
     if (!obj || (strcmp(obj, "length") != 0 && strcmp(obj, "peak") != 0)) {
         /* The value came from a user: no control characters echoed back. */
         char shown[40];
@@ -143,26 +131,20 @@ static am_status astar_create(const am_host *host, const am_params *params, void
         for (const char *p = obj ? obj : ""; *p && n + 1 < sizeof shown; p++)
             shown[n++] = (*p >= 0x20 && *p < 0x7f) ? *p : '?';
         shown[n] = '\0';
-        snprintf(err->msg, sizeof err->msg, "astar: objective must be 'length' or 'peak', got '%s'",
-                 shown);
-        return err->code = AM_ERR_INPUT;
+        return am_sdk_fail(err, AM_ERR_INPUT, "astar: objective must be 'length' or 'peak', got '%s'",
+                           shown);
     }
-    astar *a = calloc(1, sizeof *a);
-    if (!a) {
-        snprintf(err->msg, sizeof err->msg, "astar: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
+    if ((st = am_sdk_new(sizeof(astar), out, err, "astar")) != AM_OK)
+        return st;
+    astar *a = *out;
     a->host = host;
-    a->max_states = (size_t)ms;
-    a->weight = w;
-    a->weight_step = ws;
+    a->max_states = (size_t)v[PARAM_MAX_STATES];
+    a->weight = v[PARAM_WEIGHT];
+    a->weight_step = v[PARAM_WEIGHT_STEP];
     a->peak = strcmp(obj, "peak") == 0;
-    a->anytime = params->value[PARAM_ANYTIME].num != 0;
-    *out = a;
+    a->anytime = v[PARAM_ANYTIME] != 0;
     return AM_OK;
 }
-
-static void astar_destroy(void *inst) { free(inst); }
 
 static void run_free(astar_run *r)
 {
@@ -733,13 +715,11 @@ static am_status astar_run_search(void *inst, const am_search_api *api, am_searc
 {
     const astar *a = inst;
     *length = 0;
-    const size_t need = offsetof(am_search_api, step_peak) + sizeof api->step_peak;
-    if (api->size < need) {
-        snprintf(err->msg, sizeof err->msg,
-                 "astar: the search API table is too old (%u bytes, needs %zu: ABI 1.3)",
-                 (unsigned)api->size, need);
-        return err->code = AM_ERR_PLUGIN;
-    }
+    if (!AM_SDK_HAS(api, am_search_api, step_peak))
+        return am_sdk_fail(err, AM_ERR_PLUGIN,
+                           "astar: the search API table is too old (%u bytes, needs %zu: ABI 1.3)",
+                           (unsigned)api->size,
+                           offsetof(am_search_api, step_peak) + sizeof api->step_peak);
     astar_run r;
     memset(&r, 0, sizeof r);
     r.a = a;
@@ -759,12 +739,9 @@ static const am_planner_def astar_def = {
                      "least peak torque",
                      astar_params, N_PARAMS),
     astar_create,
-    astar_destroy,
+    am_sdk_free,
     astar_run_search,
     0, /* caps: no checkpoints */
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &astar_def.header : NULL;
-}
+AM_SDK_ENTRY(astar_def)

@@ -9,6 +9,7 @@
  * the level being generated, since keys are what must outlive a level.
  */
 #include <amplan/planner.h>
+#include <amplan/sdk/plugin_util.h>
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,40 +56,22 @@ typedef struct bfs_run {
     uint32_t *admitted;
 } bfs_run;
 
+static const am_planner_def bfs_def;
+
 static am_status bfs_create(const am_host *host, const am_params *params, void **out,
                             am_error *err)
 {
     (void)host;
     *out = NULL;
-    if (!params || params->count < N_PARAMS) {
-        snprintf(err->msg, sizeof err->msg, "bfs: expected %d parameters, got %zu", N_PARAMS,
-                 params ? params->count : (size_t)0);
-        return err->code = AM_ERR_INPUT;
+    double v[N_PARAMS] = {0}; /* checked against bfs_params' integral ranges */
+    am_status st = am_sdk_read_params(&bfs_def.header, params, v, err);
+    if (st == AM_OK && (st = am_sdk_new(sizeof(bfs), out, err, "bfs")) == AM_OK) {
+        bfs *b = *out;
+        b->max_states = (size_t)v[PARAM_MAX_STATES];
+        b->max_depth = (size_t)v[PARAM_MAX_DEPTH];
     }
-    const double ms = params->value[PARAM_MAX_STATES].num;
-    const double md = params->value[PARAM_MAX_DEPTH].num;
-    if (!(ms >= 1 && ms <= KEY_SET_MAX && ms == (double)(size_t)ms)) {
-        snprintf(err->msg, sizeof err->msg, "bfs: max_states must be an integer in [1, %u], got %g",
-                 (unsigned)KEY_SET_MAX, ms);
-        return err->code = AM_ERR_INPUT;
-    }
-    if (!(md >= 0 && md <= KEY_SET_MAX && md == (double)(size_t)md)) {
-        snprintf(err->msg, sizeof err->msg, "bfs: max_depth must be an integer in [0, %u], got %g",
-                 (unsigned)KEY_SET_MAX, md);
-        return err->code = AM_ERR_INPUT;
-    }
-    bfs *b = calloc(1, sizeof *b);
-    if (!b) {
-        snprintf(err->msg, sizeof err->msg, "bfs: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
-    b->max_states = (size_t)ms;
-    b->max_depth = (size_t)md;
-    *out = b;
-    return AM_OK;
+    return st;
 }
-
-static void bfs_destroy(void *inst) { free(inst); }
 
 /* Room for one more state at the end of lv; 0 or -1. */
 static int bfs_level_reserve(bfs_level *lv, size_t state_size)
@@ -313,12 +296,10 @@ static am_status bfs_run_search(void *inst, const am_search_api *api, am_search 
 {
     const bfs *b = inst;
     *length = 0;
-    if (api->size < offsetof(am_search_api, should_stop) + sizeof api->should_stop) {
-        snprintf(err->msg, sizeof err->msg,
-                 "bfs: the search API table is too old (%u bytes, needs %zu)", (unsigned)api->size,
-                 offsetof(am_search_api, should_stop) + sizeof api->should_stop);
-        return err->code = AM_ERR_PLUGIN;
-    }
+    if (!AM_SDK_HAS(api, am_search_api, should_stop))
+        return am_sdk_fail(err, AM_ERR_PLUGIN, "bfs: the search API table is too old (%u bytes, needs %zu)",
+                           (unsigned)api->size,
+                           offsetof(am_search_api, should_stop) + sizeof api->should_stop);
     bfs_run r;
     memset(&r, 0, sizeof r);
     r.api = api;
@@ -335,12 +316,9 @@ static const am_planner_def bfs_def = {
                      "breadth-first search: a shortest plan, or proof that none exists",
                      bfs_params, N_PARAMS),
     bfs_create,
-    bfs_destroy,
+    am_sdk_free,
     bfs_run_search,
     0, /* caps: a breadth-first frontier is not saved */
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &bfs_def.header : NULL;
-}
+AM_SDK_ENTRY(bfs_def)

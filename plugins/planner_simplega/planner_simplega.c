@@ -6,6 +6,7 @@
  * per-gene mutation; elitism. It never asks the configuration filters, never
  * grows feasible tails, restarts or polishes. See README.md. */
 #include <amplan/planner.h>
+#include <amplan/sdk/plugin_util.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -15,10 +16,8 @@
 #include <string.h>
 
 /* The same self-contained PRNG as planner_ga (header-only, no state of its
- * own), and its error helper: both planners draw identical streams for a
- * seed. */
+ * own): both planners draw identical streams for a seed. */
 #include "../planner_ga/ga_rng.h"
-#include "../planner_ga/ga_fail.h"
 
 enum {
     P_POPULATION,
@@ -57,45 +56,42 @@ typedef struct sga_config {
     double crossover, mutation;
 } sga_config;
 
+static const am_planner_def sga_def;
+
 static am_status sga_create(const am_host *host, const am_params *params, void **out,
                             am_error *err)
 {
     (void)host;
     *out = NULL;
-    if (!params || params->count < SGA_N_PARAMS)
-        return ga_fail(err, AM_ERR_PLUGIN, "planner simplega expects %d parameters, got %zu",
-                        SGA_N_PARAMS, params ? params->count : (size_t)0);
-    const am_param_value *v = params->value;
+    double v[SGA_N_PARAMS] = {0};
+    am_status st = am_sdk_read_params(&sga_def.header, params, v, err);
+    if (st != AM_OK)
+        return st;
     sga_config c;
-    c.population = (size_t)v[P_POPULATION].num;
-    c.generations = (size_t)v[P_GENERATIONS].num;
-    c.evaluations = (uint64_t)v[P_EVALUATIONS].num;
-    c.length = (size_t)v[P_LENGTH].num;
-    c.max_length = (size_t)v[P_MAX_LENGTH].num;
-    c.crossover = v[P_CROSSOVER].num;
-    c.mutation = v[P_MUTATION].num;
-    c.elite = (size_t)v[P_ELITE].num;
+    c.population = (size_t)v[P_POPULATION];
+    c.generations = (size_t)v[P_GENERATIONS];
+    c.evaluations = (uint64_t)v[P_EVALUATIONS];
+    c.length = (size_t)v[P_LENGTH];
+    c.max_length = (size_t)v[P_MAX_LENGTH];
+    c.crossover = v[P_CROSSOVER];
+    c.mutation = v[P_MUTATION];
+    c.elite = (size_t)v[P_ELITE];
     if (c.population < 2 || c.generations < 1 || c.length < 1 || c.max_length < 1)
-        return ga_fail(err, AM_ERR_INPUT, "planner simplega: population must be at least 2, "
-                        "generations, length and max_length at least 1");
+        return am_sdk_fail(err, AM_ERR_INPUT, "planner simplega: population must be at least 2, "
+                            "generations, length and max_length at least 1");
     if (c.elite >= c.population)
-        return ga_fail(err, AM_ERR_INPUT,
-                        "planner simplega: elite (%zu) must be less than population (%zu)",
-                        c.elite, c.population);
+        return am_sdk_fail(err, AM_ERR_INPUT,
+                            "planner simplega: elite (%zu) must be less than population (%zu)",
+                            c.elite, c.population);
     if (!(c.crossover >= 0 && c.crossover <= 1 && c.mutation >= 0 && c.mutation <= 1))
-        return ga_fail(err, AM_ERR_INPUT,
-                        "planner simplega: crossover and mutation must be in [0, 1]");
+        return am_sdk_fail(err, AM_ERR_INPUT,
+                            "planner simplega: crossover and mutation must be in [0, 1]");
     if (c.length > c.max_length)
         c.length = c.max_length;
-    sga_config *g = malloc(sizeof *g);
-    if (!g)
-        return ga_fail(err, AM_ERR_NOMEM, "planner simplega: out of memory");
-    *g = c;
-    *out = g;
-    return AM_OK;
+    if ((st = am_sdk_new(sizeof c, out, err, "planner simplega")) == AM_OK)
+        *(sga_config *)*out = c;
+    return st;
 }
-
-static void sga_destroy(void *inst) { free(inst); }
 
 /* Both generations' chromosomes and their results; freed by sga_work_free. */
 typedef struct sga_work {
@@ -276,7 +272,7 @@ static am_status sga_run(void *inst, const am_search_api *api, am_search *s, uin
     *length = 0;
     size_t n_modules = api->n_modules(s);
     if (n_modules == 0)
-        return ga_fail(err, AM_NO_PLAN, "no plan: the inventory is empty");
+        return am_sdk_fail(err, AM_NO_PLAN, "no plan: the inventory is empty");
     sga_config cc = *c;
     if (cc.max_length > cap)
         cc.max_length = cap;
@@ -285,7 +281,7 @@ static am_status sga_run(void *inst, const am_search_api *api, am_search *s, uin
     sga_work w;
     if (!sga_work_alloc(&w, cc.population, cc.max_length)) {
         sga_work_free(&w);
-        return ga_fail(err, AM_ERR_NOMEM, "planner simplega: out of memory");
+        return am_sdk_fail(err, AM_ERR_NOMEM, "planner simplega: out of memory");
     }
     ga_rng rng;
     ga_rng_seed(&rng, api->seed(s));
@@ -335,14 +331,14 @@ static am_status sga_run(void *inst, const am_search_api *api, am_search *s, uin
     if (st == AM_NO_PLAN) {
         unsigned long long e = (unsigned long long)api->evaluations(s);
         if (why[0] == 'g')
-            ga_fail(err, AM_NO_PLAN, "no plan reaches the goal after %llu generations (%llu "
-                     "evaluations)", (unsigned long long)gen, e);
+            am_sdk_fail(err, AM_NO_PLAN, "no plan reaches the goal after %llu generations (%llu "
+                         "evaluations)", (unsigned long long)gen, e);
         else if (why[0] == 'e')
-            ga_fail(err, AM_NO_PLAN, "no plan reaches the goal within the evaluation budget "
-                     "(%llu evaluations, %llu generations)", e, (unsigned long long)gen);
+            am_sdk_fail(err, AM_NO_PLAN, "no plan reaches the goal within the evaluation budget "
+                         "(%llu evaluations, %llu generations)", e, (unsigned long long)gen);
         else
-            ga_fail(err, AM_NO_PLAN, "stopped after %llu generations (time limit or signal); "
-                     "the best plan does not reach the goal", (unsigned long long)gen);
+            am_sdk_fail(err, AM_NO_PLAN, "stopped after %llu generations (time limit or signal); "
+                         "the best plan does not reach the goal", (unsigned long long)gen);
     }
 out:
     if (w.has_best) {
@@ -359,12 +355,9 @@ static const am_planner_def sga_def = {
                      "selection, per-gene mutation, no configuration filters",
                      sga_params, SGA_N_PARAMS),
     sga_create,
-    sga_destroy,
+    am_sdk_free,
     sga_run,
     0, /* caps: a baseline, no checkpoints */
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &sga_def.header : NULL;
-}
+AM_SDK_ENTRY(sga_def)

@@ -22,12 +22,12 @@
  * Everything crossing extern "C" is caught: no C++ exception leaves.
  */
 #include <amplan/sim.h>
+#include <amplan/sdk/plugin_util.h>
 
 #include <box2d/box2d.h>
 #include <box2d/b2_distance.h> /* b2Distance; box2d.h does not include it */
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <memory>
 #include <new>
@@ -123,24 +123,6 @@ struct box2d_params {
     int tq_pos_iters;
 };
 
-/* ---- errors ----------------------------------------------------------------- */
-
-__attribute__((format(printf, 3, 4))) am_status box2d_fail(am_error *err, am_status code,
-                                                            const char *fmt, ...)
-{
-    if (err) {
-        err->code = code;
-        err->line = 0;
-        err->col = 0;
-        err->file[0] = '\0';
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-        va_end(ap);
-    }
-    return code;
-}
-
 /* ---- geometry ------------------------------------------------------------------ */
 
 /* One body's or obstacle's shape. Only the member named by `shape` is used;
@@ -167,13 +149,13 @@ am_status box2d_build_shape(const am_shape &s, bool obstacle, const char *what, 
                             am_error *err)
 {
     if (!box2d_finite(s.radius) || s.radius < 0.0)
-        return box2d_fail(err, AM_ERR_INPUT, "%s: radius %g must be finite and >= 0", what,
-                          s.radius);
+        return am_sdk_fail(err, AM_ERR_INPUT, "%s: radius %g must be finite and >= 0", what,
+                           s.radius);
     const float r = (float)s.radius;
     switch (s.type) {
     case AM_SHAPE_CIRCLE:
         if (!box2d_finite(s.v[0][0]) || !box2d_finite(s.v[0][1]))
-            return box2d_fail(err, AM_ERR_INPUT, "%s: circle centre is not finite", what);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: circle centre is not finite", what);
         g.circle.m_p.Set((float)s.v[0][0], (float)s.v[0][1]);
         g.circle.m_radius = r;
         g.shape = &g.circle;
@@ -181,7 +163,7 @@ am_status box2d_build_shape(const am_shape &s, bool obstacle, const char *what, 
     case AM_SHAPE_CAPSULE: {
         for (int i = 0; i < 2; i++)
             if (!box2d_finite(s.v[i][0]) || !box2d_finite(s.v[i][1]))
-                return box2d_fail(err, AM_ERR_INPUT, "%s: capsule end %d is not finite", what, i);
+                return am_sdk_fail(err, AM_ERR_INPUT, "%s: capsule end %d is not finite", what, i);
         double len = std::hypot(s.v[1][0] - s.v[0][0], s.v[1][1] - s.v[0][1]);
         if (len < 1e-6) { /* a zero-length capsule is a disc */
             g.circle.m_p.Set((float)s.v[0][0], (float)s.v[0][1]);
@@ -198,12 +180,12 @@ am_status box2d_build_shape(const am_shape &s, bool obstacle, const char *what, 
     case AM_SHAPE_POLYGON: {
         const uint32_t n = s.n;
         if (n < 3 || n > AM_SHAPE_MAX_VERTS || n > b2_maxPolygonVertices)
-            return box2d_fail(err, AM_ERR_INPUT, "%s: polygon has %u vertices, need 3..%d", what,
-                              n, (int)AM_SHAPE_MAX_VERTS);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: polygon has %u vertices, need 3..%d", what,
+                               n, (int)AM_SHAPE_MAX_VERTS);
         for (uint32_t i = 0; i < n; i++)
             if (!box2d_finite(s.v[i][0]) || !box2d_finite(s.v[i][1]))
-                return box2d_fail(err, AM_ERR_INPUT, "%s: polygon vertex %u is not finite", what,
-                                  i);
+                return am_sdk_fail(err, AM_ERR_INPUT, "%s: polygon vertex %u is not finite", what,
+                                   i);
         /* Box2D welds vertices closer than half a linear slop and drops
          * collinear ones; refuse such input rather than change it. */
         double area2 = 0.0;
@@ -211,44 +193,44 @@ am_status box2d_build_shape(const am_shape &s, bool obstacle, const char *what, 
         for (uint32_t i = 0; i < n; i++) {
             const double *a = s.v[i], *b = s.v[(i + 1) % n], *c = s.v[(i + 2) % n];
             if (std::hypot(b[0] - a[0], b[1] - a[1]) < 0.5 * b2_linearSlop)
-                return box2d_fail(err, AM_ERR_INPUT,
-                                  "%s: polygon vertices %u and %u are closer than %g m", what, i,
-                                  (i + 1) % n, 0.5 * b2_linearSlop);
+                return am_sdk_fail(err, AM_ERR_INPUT,
+                                   "%s: polygon vertices %u and %u are closer than %g m", what, i,
+                                   (i + 1) % n, 0.5 * b2_linearSlop);
             double c2 = box2d_cross(a, b, c);
             int sg = c2 > 1e-12 ? 1 : (c2 < -1e-12 ? -1 : 0);
             if (sg == 0 || (sign != 0 && sg != sign))
-                return box2d_fail(err, AM_ERR_INPUT, "%s: polygon is not strictly convex at vertex %u",
-                                  what, (i + 1) % n);
+                return am_sdk_fail(err, AM_ERR_INPUT, "%s: polygon is not strictly convex at vertex %u",
+                                   what, (i + 1) % n);
             sign = sg;
             area2 += s.v[i][0] * b[1] - b[0] * s.v[i][1];
         }
         if (std::fabs(area2) * 0.5 < 10.0 * b2_epsilon)
-            return box2d_fail(err, AM_ERR_INPUT, "%s: polygon area is too small", what);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: polygon area is too small", what);
         b2Vec2 pts[b2_maxPolygonVertices];
         for (uint32_t i = 0; i < n; i++)
             pts[i].Set((float)s.v[i][0], (float)s.v[i][1]);
         g.poly.Set(pts, (int32)n);
         if (g.poly.m_count != (int32)n)
-            return box2d_fail(err, AM_ERR_INPUT, "%s: polygon is degenerate for Box2D", what);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: polygon is degenerate for Box2D", what);
         g.poly.m_radius = r; /* drop Box2D's default skin */
         g.shape = &g.poly;
         return AM_OK;
     }
     case AM_SHAPE_CHAIN: {
         if (!obstacle)
-            return box2d_fail(err, AM_ERR_INPUT, "%s: chain shapes are for obstacles only", what);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: chain shapes are for obstacles only", what);
         const uint32_t n = s.n;
         if (n < 2 || !s.chain)
-            return box2d_fail(err, AM_ERR_INPUT, "%s: a chain needs at least 2 points", what);
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: a chain needs at least 2 points", what);
         std::vector<b2Vec2> pts(n);
         for (uint32_t i = 0; i < n; i++) {
             if (!box2d_finite(s.chain[i][0]) || !box2d_finite(s.chain[i][1]))
-                return box2d_fail(err, AM_ERR_INPUT, "%s: chain point %u is not finite", what, i);
+                return am_sdk_fail(err, AM_ERR_INPUT, "%s: chain point %u is not finite", what, i);
             pts[i].Set((float)s.chain[i][0], (float)s.chain[i][1]);
             if (i > 0 && b2DistanceSquared(pts[i - 1], pts[i]) <= b2_linearSlop * b2_linearSlop)
-                return box2d_fail(err, AM_ERR_INPUT,
-                                  "%s: chain points %u and %u are closer than %g m (Box2D)", what,
-                                  i - 1, i, (double)b2_linearSlop);
+                return am_sdk_fail(err, AM_ERR_INPUT,
+                                   "%s: chain points %u and %u are closer than %g m (Box2D)", what,
+                                   i - 1, i, (double)b2_linearSlop);
         }
         g.chain.reset(new b2ChainShape);
         g.chain->CreateChain(pts.data(), (int32)n, pts[0], pts[n - 1]);
@@ -258,7 +240,7 @@ am_status box2d_build_shape(const am_shape &s, bool obstacle, const char *what, 
         return AM_OK;
     }
     }
-    return box2d_fail(err, AM_ERR_INPUT, "%s: unknown shape type %d", what, (int)s.type);
+    return am_sdk_fail(err, AM_ERR_INPUT, "%s: unknown shape type %d", what, (int)s.type);
 }
 
 b2Transform box2d_xf(const am_pose &p)
@@ -306,27 +288,13 @@ struct box2d_sim {
     std::vector<uint32_t> near; /* obstacles near the robot; capacity reserved, never grows */
 };
 
+extern const am_sim_def box2d_def;
+
 am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *err)
 {
-    double v[P_COUNT];
-    for (int i = 0; i < P_COUNT; i++)
-        v[i] = box2d_param_specs[i].def;
-    if (params) {
-        if (params->count != P_COUNT || (!params->value && params->count))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: expected %d parameter values, got %zu",
-                              (int)P_COUNT, params->count);
-        for (int i = 0; i < P_COUNT; i++) {
-            const am_param_spec &s = box2d_param_specs[i];
-            double x = params->value[i].num;
-            if (!std::isfinite(x) || x < s.min || x > s.max)
-                return box2d_fail(err, AM_ERR_INPUT, "box2d: parameter %s = %g is outside [%g, %g]",
-                                  s.name, x, s.min, s.max);
-            if (s.type == AM_PARAM_INT && x != std::floor(x))
-                return box2d_fail(err, AM_ERR_INPUT, "box2d: parameter %s = %g is not an integer",
-                                  s.name, x);
-            v[i] = x;
-        }
-    }
+    double v[P_COUNT] = {};
+    if (am_status st = am_sdk_read_params(&box2d_def.header, params, v, err))
+        return st;
     p.dt = v[P_TIME_STEP];
     p.vel_iters = (int)v[P_VEL_ITERS];
     p.pos_iters = (int)v[P_POS_ITERS];
@@ -360,11 +328,11 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
 {
     if ((m->n_bodies && !m->bodies) || (m->n_joints && !m->joints) ||
         (m->n_obstacles && !m->obstacles))
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: model has counts without arrays");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: model has counts without arrays");
     if (m->n_bodies > 4096 || m->n_obstacles > (1u << 20) || m->n_joints > 4096)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: model is too large");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: model is too large");
     if (!box2d_finite(m->gravity[0]) || !box2d_finite(m->gravity[1]))
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: gravity is not finite");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: gravity is not finite");
     s.gravity.Set((float)m->gravity[0], (float)m->gravity[1]);
 
     const size_t nb = m->n_bodies;
@@ -378,12 +346,12 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
             return st;
         if (!box2d_finite(b.mass) || b.mass <= 0.0 || !box2d_finite(b.inertia) ||
             b.inertia <= 0.0)
-            return box2d_fail(err, AM_ERR_INPUT,
-                              "%s: mass (%g kg) and inertia (%g kg*m^2) must be > 0",
-                              d.name.c_str(), b.mass, b.inertia);
+            return am_sdk_fail(err, AM_ERR_INPUT,
+                               "%s: mass (%g kg) and inertia (%g kg*m^2) must be > 0",
+                               d.name.c_str(), b.mass, b.inertia);
         if (!box2d_finite(b.com[0]) || !box2d_finite(b.com[1]))
-            return box2d_fail(err, AM_ERR_INPUT, "%s: centre of mass is not finite",
-                              d.name.c_str());
+            return am_sdk_fail(err, AM_ERR_INPUT, "%s: centre of mass is not finite",
+                               d.name.c_str());
         d.mass = b.mass;
         d.com[0] = b.com[0];
         d.com[1] = b.com[1];
@@ -395,19 +363,19 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     for (size_t j = 0; j < m->n_joints; j++) {
         const am_sim_joint &J = m->joints[j];
         if (J.body_a >= nb || J.body_b >= nb || J.body_a == J.body_b)
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: joint %zu links bodies %u and %u (%zu bodies)",
-                              j, J.body_a, J.body_b, nb);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: joint %zu links bodies %u and %u (%zu bodies)",
+                               j, J.body_a, J.body_b, nb);
         if (!box2d_finite(J.anchor_a[0]) || !box2d_finite(J.anchor_a[1]) ||
             !box2d_finite(J.anchor_b[0]) || !box2d_finite(J.anchor_b[1]) || !box2d_finite(J.ref))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: joint %zu has a non-finite anchor or ref", j);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: joint %zu has a non-finite anchor or ref", j);
         if (!box2d_finite(J.lower) || !box2d_finite(J.upper) || J.lower > J.upper ||
             J.upper - J.lower >= 2.0 * M_PI)
-            return box2d_fail(err, AM_ERR_INPUT,
-                              "box2d: joint %zu range [%g, %g] rad must be ordered and under 2*pi",
-                              j, J.lower, J.upper);
+            return am_sdk_fail(err, AM_ERR_INPUT,
+                               "box2d: joint %zu range [%g, %g] rad must be ordered and under 2*pi",
+                               j, J.lower, J.upper);
         if (!box2d_finite(J.max_torque) || J.max_torque < 0.0)
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: joint %zu max_torque %g must be >= 0", j,
-                              J.max_torque);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: joint %zu max_torque %g must be >= 0", j,
+                               J.max_torque);
         s.jointed[J.body_a * nb + J.body_b] = 1;
         s.jointed[J.body_b * nb + J.body_a] = 1;
     }
@@ -466,10 +434,10 @@ am_status box2d_create(const am_host *host, const am_params *params, const am_si
 {
     (void)host; /* nothing to log: errors go to err */
     if (!out)
-        return box2d_fail(err, AM_ERR_INTERNAL, "box2d: create without an output pointer");
+        return am_sdk_fail(err, AM_ERR_INTERNAL, "box2d: create without an output pointer");
     *out = nullptr;
     if (!model)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: create without a model");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: create without a model");
     try {
         std::unique_ptr<box2d_sim> s(new box2d_sim);
         am_status st = box2d_read_params(params, s->p, err);
@@ -480,9 +448,9 @@ am_status box2d_create(const am_host *host, const am_params *params, const am_si
         *out = s.release();
         return AM_OK;
     } catch (const std::bad_alloc &) {
-        return box2d_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
+        return am_sdk_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
     } catch (...) {
-        return box2d_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in create");
+        return am_sdk_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in create");
     }
 }
 
@@ -718,15 +686,15 @@ am_status box2d_check_grasps(const box2d_sim &s, const am_sim_grasp *grasps, siz
                              am_error *err)
 {
     if (n && !grasps)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: %zu grasps without an array", n);
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: %zu grasps without an array", n);
     for (size_t i = 0; i < n; i++) {
         const am_sim_grasp &g = grasps[i];
         if (g.body >= s.bodies.size())
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: grasp %zu names body %u of %zu", i,
-                              g.body, s.bodies.size());
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: grasp %zu names body %u of %zu", i,
+                               g.body, s.bodies.size());
         if (!box2d_finite(g.local[0]) || !box2d_finite(g.local[1]) || !box2d_finite(g.at[0]) ||
             !box2d_finite(g.at[1]))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: grasp %zu has a non-finite point", i);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: grasp %zu has a non-finite point", i);
     }
     return AM_OK;
 }
@@ -757,16 +725,16 @@ am_status box2d_replay_begin(void *inst, const am_pose *poses, const am_sim_gras
 {
     const box2d_sim *s = static_cast<const box2d_sim *>(inst);
     if (!out)
-        return box2d_fail(err, AM_ERR_INTERNAL, "box2d: replay_begin without an output pointer");
+        return am_sdk_fail(err, AM_ERR_INTERNAL, "box2d: replay_begin without an output pointer");
     *out = nullptr;
     if (!s || (!poses && !s->bodies.empty()))
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_begin without instance or poses");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: replay_begin without instance or poses");
     const size_t nb = s->bodies.size(), nj = s->joints.size();
     for (size_t i = 0; i < nb; i++)
         if (!box2d_finite(poses[i].x) || !box2d_finite(poses[i].y) ||
             !box2d_finite(poses[i].theta))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: pose of %s is not finite",
-                              s->bodies[i].name.c_str());
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: pose of %s is not finite",
+                               s->bodies[i].name.c_str());
     am_status st = box2d_check_grasps(*s, grasps, n_grasps, err);
     if (st != AM_OK)
         return st;
@@ -831,9 +799,9 @@ am_status box2d_replay_begin(void *inst, const am_pose *poses, const am_sim_gras
         *out = r.release();
         return AM_OK;
     } catch (const std::bad_alloc &) {
-        return box2d_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
+        return am_sdk_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
     } catch (...) {
-        return box2d_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in replay_begin");
+        return am_sdk_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in replay_begin");
     }
 }
 
@@ -842,7 +810,7 @@ am_status box2d_replay_grasps(void *replay, const am_sim_grasp *grasps, size_t n
 {
     box2d_replay *r = static_cast<box2d_replay *>(replay);
     if (!r)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_grasps without a replay");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: replay_grasps without a replay");
     am_status st = box2d_check_grasps(*r->sim, grasps, n_grasps, err);
     if (st != AM_OK)
         return st;
@@ -850,9 +818,9 @@ am_status box2d_replay_grasps(void *replay, const am_sim_grasp *grasps, size_t n
         box2d_set_grasps(*r, grasps, n_grasps);
         return AM_OK;
     } catch (const std::bad_alloc &) {
-        return box2d_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
+        return am_sdk_fail(err, AM_ERR_NOMEM, "box2d: out of memory");
     } catch (...) {
-        return box2d_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in replay_grasps");
+        return am_sdk_fail(err, AM_ERR_INTERNAL, "box2d: unexpected exception in replay_grasps");
     }
 }
 
@@ -866,15 +834,15 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
     const size_t nb = r->body.size(), nj = r->joint.size();
     const double *target = in.target;
     if (nj && (!target || !out.torque))
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive needs %zu targets and torques",
-                          nj);
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: replay_drive needs %zu targets and torques",
+                           nj);
     const double *ff0 = in.torque_from, *ff1 = in.torque_to ? in.torque_to : in.torque_from;
     for (size_t j = 0; j < nj; j++) {
         if (!box2d_finite(target[j]))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: target of joint %zu is not finite", j);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: target of joint %zu is not finite", j);
         if (ff0 && (!box2d_finite(ff0[j]) || !box2d_finite(ff1[j])))
-            return box2d_fail(err, AM_ERR_INPUT, "box2d: feedforward of joint %zu is not finite",
-                              j);
+            return am_sdk_fail(err, AM_ERR_INPUT, "box2d: feedforward of joint %zu is not finite",
+                               j);
     }
     double duration = in.duration, settle = in.settle;
     if (settle < 0.0)
@@ -885,10 +853,10 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
     const int pos_iters = torque_mode ? p.tq_pos_iters : p.pos_iters;
     if (!std::isfinite(duration) || duration < 0.0 || !std::isfinite(settle) ||
         (duration + settle) / h > 1e7)
-        return box2d_fail(err, AM_ERR_INPUT,
-                          "box2d: replay_drive duration %g s and settle %g s must be >= 0 and "
-                          "under 1e7 steps",
-                          duration, settle);
+        return am_sdk_fail(err, AM_ERR_INPUT,
+                           "box2d: replay_drive duration %g s and settle %g s must be >= 0 and "
+                           "under 1e7 steps",
+                           duration, settle);
 
     /* Velocity motors: each joint's motor at its limit. Torque drive: the
      * motor is the joint's damper, solved with the constraints (implicitly,
@@ -1038,8 +1006,8 @@ am_status box2d_drive(box2d_replay *r, const am_sim_drive &in, am_sim_drive_out 
     for (size_t i = 0; i < nb; i++) {
         const b2Vec2 &c = r->body[i]->GetWorldCenter();
         if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(r->body[i]->GetAngle()))
-            return box2d_fail(err, AM_ERR_PLUGIN, "box2d: the replay diverged (%s)",
-                              s.bodies[i].name.c_str());
+            return am_sdk_fail(err, AM_ERR_PLUGIN, "box2d: the replay diverged (%s)",
+                               s.bodies[i].name.c_str());
     }
 
     /* Every criterion measured and its bit set on its own, so a caller sees
@@ -1091,7 +1059,7 @@ am_status box2d_replay_drive(void *replay, const double *target, double duration
 {
     box2d_replay *r = static_cast<box2d_replay *>(replay);
     if (!r || !out)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive without a replay or output");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: replay_drive without a replay or output");
     am_sim_drive in = {target, nullptr, nullptr, duration, settle};
     am_sim_drive_out o = {};
     o.torque = out->torque;
@@ -1110,7 +1078,7 @@ am_status box2d_replay_drive_ff(void *replay, const am_sim_drive *in, am_sim_dri
 {
     box2d_replay *r = static_cast<box2d_replay *>(replay);
     if (!r || !in || !out)
-        return box2d_fail(err, AM_ERR_INPUT, "box2d: replay_drive_ff without a replay or output");
+        return am_sdk_fail(err, AM_ERR_INPUT, "box2d: replay_drive_ff without a replay or output");
     return box2d_drive(r, *in, *out, err);
 }
 
@@ -1305,7 +1273,4 @@ const am_sim_def box2d_def = {
 
 } // namespace
 
-extern "C" AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &box2d_def.header : nullptr;
-}
+AM_SDK_ENTRY(box2d_def)
