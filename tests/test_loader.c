@@ -306,7 +306,8 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 7); /* toy, failing, fixplan, fixfit, older, oldsim, older12 */
+    /* toy, failing, fixplan, fixfit, older, oldsim, older12, older15, worded */
+    assert_int_equal(c.good - base.good, 9);
     assert_int_equal(c.refused - base.refused, 7); /* the seven broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);

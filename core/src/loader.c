@@ -21,6 +21,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "robot_words.h"
 #include "tree.h"
 
 #define LOADER_MAX_DIRS 64
@@ -574,6 +575,10 @@ static am_status check_header(const char *path, uint32_t index, const am_plugin_
     if (missing)
         return loader_fail(err, AM_ERR_PLUGIN, path, "%s plugin '%s': descriptor field '%s' is NULL",
                            am_kind_name(h->kind), h->name, missing);
+    char why[160]; /* the words outputs write as keys (ABI 1.6) */
+    if (h->kind == AM_KIND_ROBOT &&
+        am_robot_words_check((const am_robot_def *)h, why, sizeof why) != AM_OK)
+        return loader_fail(err, AM_ERR_PLUGIN, path, "robot plugin '%s': %s", h->name, why);
     return check_params(path, h, err);
 }
 

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "atomic_file.h"
+#include "robot_words.h"
 #include "simplify.h"
 #include "tree.h"
 
@@ -60,7 +61,9 @@ static void point(FILE *f, const double p[2])
     fputc(']', f);
 }
 
-static void state(FILE *f, const am_state_desc *d)
+/* A state in the robot's words (robot_words.h); without torques (ABI 1.6's
+ * AM_ROBOT_NO_TORQUES) no torque keys. */
+static void state(FILE *f, const am_state_desc *d, const am_words *w)
 {
     fprintf(f, "    body: {x: ");
     num(f, d->body.x);
@@ -68,18 +71,17 @@ static void state(FILE *f, const am_state_desc *d)
     num(f, d->body.y);
     fprintf(f, ", theta: ");
     num(f, d->body.theta * RAD2DEG);
-    fprintf(f, "}\n    legs:\n");
+    fprintf(f, "}\n    %s:\n", w->limbs);
     for (uint32_t l = 0; l < d->n_limbs; l++) {
         const am_limb_desc *ld = &d->limb[l];
-        fprintf(f, "      - {leg: %u, peg: ", l + 1);
+        fprintf(f, "      - {%s: %u, %s: ", w->limb, l + 1, w->contact);
         if (ld->contact >= 0)
             fprintf(f, "%d", ld->contact_id);
         else
             fputc('~', f);
-        static const char *const names[] = {"hip", "knee", "foot"};
         for (uint32_t k = 0; k < ld->n_points; k++) {
-            if (k < 3)
-                fprintf(f, ", %s: ", names[k]);
+            if (k < AM_LIMB_MAX_POINTS && w->point[k])
+                fprintf(f, ", %s: ", w->point[k]);
             else
                 fprintf(f, ", p%u: ", k);
             point(f, ld->point[k]);
@@ -90,17 +92,23 @@ static void state(FILE *f, const am_state_desc *d)
                 fputs(", ", f);
             num(f, ld->q[j] * RAD2DEG);
         }
-        fprintf(f, "], torque: [");
-        for (uint32_t j = 0; j < ld->n_joints; j++) {
-            if (j)
-                fputs(", ", f);
-            num(f, ld->torque[j]);
+        fputc(']', f);
+        if (w->torques) {
+            fprintf(f, ", torque: [");
+            for (uint32_t j = 0; j < ld->n_joints; j++) {
+                if (j)
+                    fputs(", ", f);
+                num(f, ld->torque[j]);
+            }
+            fputc(']', f);
         }
-        fprintf(f, "]}\n");
+        fprintf(f, "}\n");
     }
-    fprintf(f, "    peak_torque: ");
-    num(f, d->peak_torque);
-    fputc('\n', f);
+    if (w->torques) {
+        fprintf(f, "    peak_torque: ");
+        num(f, d->peak_torque);
+        fputc('\n', f);
+    }
 }
 
 /* State k's dynamic figures, if the replay measured them: angles in deg,
@@ -241,8 +249,10 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
     }
     fprintf(f, "]\n");
 
+    am_words w;
+    am_robot_words(ses->robot_def, &w);
     fprintf(f, "trace:\n  - step: 0\n    module: ~\n");
-    state(f, &t->start);
+    state(f, &t->start, &w);
     dynamic_entry(f, m, 0);
     for (size_t i = 0; i < t->n; i++) {
         const am_trace_step *ts = &t->step[i];
@@ -263,10 +273,13 @@ static void write_body(FILE *f, const am_session *ses, const am_search *s,
             fputc('\n', f);
             continue;
         }
-        state(f, &ts->desc);
-        fprintf(f, "    torque_ratio: ");
-        num(f, ts->step.torque_ratio);
-        fprintf(f, "\n    power: ");
+        state(f, &ts->desc, &w);
+        if (w.torques) {
+            fprintf(f, "    torque_ratio: ");
+            num(f, ts->step.torque_ratio);
+            fputc('\n', f);
+        }
+        fprintf(f, "    power: ");
         num(f, ts->step.power);
         fprintf(f, "\n    stability: ");
         num(f, ts->step.stability);

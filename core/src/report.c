@@ -13,6 +13,7 @@
 #include "report_page.h"
 #include "report_plot.h"
 #include "report_scene.h"
+#include "robot_words.h"
 #include "simplify.h"
 #include "tree.h"
 
@@ -414,8 +415,10 @@ static char *frame_text(const report *r, size_t i)
         const am_module_info *mi = &ses->modules[t->step[i - 1].module];
         fprintf(m, "module %s: %s", mi->id, mi->name);
     }
-    fprintf(m, "\npeak joint torque ");
-    torque_text(m, ses, state_peak(t, i));
+    if (am_robot_torques(ses->robot_def)) {
+        fprintf(m, "\npeak joint torque ");
+        torque_text(m, ses, state_peak(t, i));
+    }
     if (fclose(m) != 0) {
         free(buf);
         return NULL;
@@ -532,9 +535,11 @@ static void summary_table(FILE *f, const report *r)
         am_xml_text(f, t->step[t->n - 1].step.reason);
         fprintf(f, "</td></tr>\n");
     }
-    row(f, "peak joint torque");
-    torque_text(f, ses, t->peak_torque);
-    fprintf(f, "</td></tr>\n");
+    if (am_robot_torques(ses->robot_def)) {
+        row(f, "peak joint torque");
+        torque_text(f, ses, t->peak_torque);
+        fprintf(f, "</td></tr>\n");
+    }
     row(f, "torque limit");
     if (ses->task->joint_torque > 0)
         torque_text(f, ses, ses->task->joint_torque);
@@ -576,10 +581,14 @@ static void steps_table(FILE *f, const report *r)
 {
     const am_session *ses = r->in->ses;
     const am_trace *t = r->in->trace;
+    am_words w; /* the last column: torques, or only why a step fails */
+    am_robot_words(ses->robot_def, &w);
     fprintf(f, "<table class=\"grid\"><thead><tr><th>step</th><th>module</th><th>name</th>"
-               "<th>macro</th><th>peak joint torque</th></tr></thead><tbody>\n");
+               "<th>macro</th><th>%s</th></tr></thead><tbody>\n",
+            w.torques ? "peak joint torque" : "fails");
     fprintf(f, "<tr><td>0</td><td></td><td>start state</td><td></td><td>");
-    torque_text(f, ses, t->start.peak_torque);
+    if (w.torques)
+        torque_text(f, ses, t->start.peak_torque);
     fprintf(f, "</td></tr>\n");
     for (size_t i = 0; i < t->n; i++) {
         const am_trace_step *ts = &t->step[i];
@@ -594,9 +603,10 @@ static void steps_table(FILE *f, const report *r)
         if (mac)
             am_xml_text(f, mac->id);
         fprintf(f, "</td><td>");
-        if (ts->step.ok)
-            torque_text(f, ses, ts->step.peak_torque);
-        else {
+        if (ts->step.ok) {
+            if (w.torques)
+                torque_text(f, ses, ts->step.peak_torque);
+        } else {
             fprintf(f, "fails: ");
             am_xml_text(f, ts->step.reason);
         }
@@ -666,10 +676,15 @@ static void animation(FILE *f, const report *r)
             last, last);
     frame_info(f, r, 0, 0); /* the start, for a page read without its script */
     fprintf(f, "</div>\n");
+    am_words w; /* a robot that names its contacts gets its word */
+    am_robot_words(r->in->ses->robot_def, &w);
     fprintf(f, "<figcaption>The world and the robot drawn to scale by the simulation plugin "
-               "(the geometry the checks use); orange rings: the contacts held (pegs, "
-               "the rock at the arm). Keys: "
-               "&larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
+               "(the geometry the checks use); orange rings: ");
+    if (w.own)
+        fprintf(f, "the %s held", w.contacts);
+    else
+        fprintf(f, "the contacts held (pegs, the rock at the arm)");
+    fprintf(f, ". Keys: &larr; &rarr; step, space play/pause.</figcaption>\n</figure>\n");
 }
 
 /* In place of a picture of the robot, for a robot without a draw hook. */

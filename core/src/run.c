@@ -17,6 +17,7 @@
 #include "output_check.h"
 #include "plan_file.h"
 #include "report.h"
+#include "robot_words.h"
 #include "search.h"
 #include "simplify.h"
 #include "tree.h"
@@ -58,20 +59,26 @@ static void print_filters(const am_session *ses, FILE *f)
     fprintf(f, "%s\n", any ? "" : " none");
 }
 
+/* The plan table; its torque column only for a robot that reports torques
+ * (robot_words.h). */
 static void print_trace(const am_session *ses, const am_search *s, const am_trace *t, FILE *f)
 {
-    fprintf(f, "\n step  module  name                              peak torque\n");
+    am_words w;
+    am_robot_words(ses->robot_def, &w);
+    fprintf(f, "\n step  module  name%s\n",
+            w.torques ? "                              peak torque" : "");
     for (size_t i = 0; i < t->n; i++) {
         const am_trace_step *ts = &t->step[i];
         const am_module_info *mi = &ses->modules[ts->module];
         const am_macro *mac = ts->macro >= 0 ? am_search_slot_macro(s, (uint32_t)ts->macro) : NULL;
-        fprintf(f, "%5zu  %-6s  %-32s  ", i + 1, mi->id, mi->name);
-        if (ts->step.ok)
-            torque(f, ses, ts->step.peak_torque);
-        else
+        int more = w.torques || !ts->step.ok || mac; /* a column after the name */
+        fprintf(f, more ? "%5zu  %-6s  %-32s  " : "%5zu  %-6s  %s", i + 1, mi->id, mi->name);
+        if (!ts->step.ok)
             fprintf(f, "FAILS: %s", ts->step.reason);
+        else if (w.torques)
+            torque(f, ses, ts->step.peak_torque);
         if (mac)
-            fprintf(f, "  [%s]", mac->id);
+            fprintf(f, "%s[%s]", w.torques || !ts->step.ok ? "  " : "", mac->id);
         fputc('\n', f);
     }
 }
@@ -86,9 +93,14 @@ static void print_summary(const am_session *ses, const am_trace *t, FILE *f)
     if (t->failed)
         fprintf(f, "; step %zu (%s) fails: %s", t->n, ses->modules[t->step[t->n - 1].module].id,
                 t->step[t->n - 1].step.reason);
-    fprintf(f, "\npeak joint torque: ");
-    torque(f, ses, t->peak_torque);
-    fprintf(f, "; power: %.2f W*step; fitness: %.6g\n", t->power, t->fitness);
+    if (am_robot_torques(ses->robot_def)) {
+        fprintf(f, "\npeak joint torque: ");
+        torque(f, ses, t->peak_torque);
+        fprintf(f, "; ");
+    } else {
+        fputc('\n', f);
+    }
+    fprintf(f, "power: %.2f W*step; fitness: %.6g\n", t->power, t->fitness);
 }
 
 /* Expand a plan of search slots into inventory modules. */

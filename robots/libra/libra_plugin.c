@@ -5,6 +5,7 @@
  * support on at least two legs, and joint torques within the task's limit.
  */
 #include <amplan/robot.h>
+#include <amplan/sdk/plugin_util.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -815,6 +816,9 @@ static double libra_heuristic_hook(void *inst, const void *state, size_t stage)
     return libra_heuristic_of(&((const libra *)inst)->heuristic, state, stage);
 }
 
+/* describe()'s points of a leg (ABI 1.6 output words). */
+static const char *const libra_point_names[] = {"hip", "knee", "foot", NULL};
+
 static const am_robot_def libra_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "libra", "0.1.0",
                      "LIBRA: planar three-legged pegboard climber (Bevly, Farritor, Dubowsky)",
@@ -841,9 +845,8 @@ static const am_robot_def libra_def = {
     libra_draw,
     libra_heuristic_hook,
     libra_dynamic_detail,
+    "leg", "legs", "peg", "pegs", libra_point_names, /* output words (ABI 1.6) */
+    0, /* output_flags: it reports joint torques */
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &libra_def.header : NULL;
-}
+AM_SDK_ENTRY(libra_def)

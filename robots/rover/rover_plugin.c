@@ -9,6 +9,7 @@
  * stability; and the module's electrical power within the power system's.
  */
 #include <amplan/robot.h>
+#include <amplan/sdk/robot_util.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -496,24 +497,22 @@ static void rover_destroy(void *inst)
     free(r);
 }
 
+static const am_robot_def rover_def;
+
 static am_status rover_create(const am_host *host, const am_params *params,
                               const am_task_view *task, void **out, am_error *err)
 {
     *out = NULL;
-    if (!host->sim || !host->sim->def) {
-        snprintf(err->msg, sizeof err->msg, "rover needs a simulation plugin (box2d)");
-        return err->code = AM_ERR_PLUGIN;
-    }
-    rover *r = calloc(1, sizeof *r);
-    if (!r) {
-        snprintf(err->msg, sizeof err->msg, "rover: out of memory");
-        return err->code = AM_ERR_NOMEM;
-    }
+    void *mem = NULL;
+    am_status st = am_sdk_need_sim(host, "rover", rover_def.sim, err);
+    if (st != AM_OK || (st = am_sdk_new(sizeof(rover), &mem, err, "rover")) != AM_OK)
+        return st;
+    rover *r = mem;
     r->host = host;
     r->swing_samples = (int)params->value[PARAM_SWING_SAMPLES].num;
     const am_tree *t = host->tree;
     const am_node *root = NULL;
-    am_status st = t->load(params->value[PARAM_MODEL].str, &root, err);
+    st = t->load(params->value[PARAM_MODEL].str, &root, err);
     if (st == AM_OK)
         st = rover_model_load(t, root, &r->model, err);
     t->release(root);
@@ -533,13 +532,9 @@ static am_status rover_create(const am_host *host, const am_params *params,
     am_sim_model model;
     build_geometry(r, &model);
     r->sim = host->sim->def;
-    am_error serr = {0};
-    st = r->sim->create(host, host->sim->params, &model, &r->sim_inst, &serr);
-    if (st != AM_OK) {
-        r->sim_inst = NULL;
+    if ((st = am_sdk_sim_start(host, &model, &r->sim_inst, err)) != AM_OK) {
         rover_destroy(r);
-        snprintf(err->msg, sizeof err->msg, "the simulation could not start: %.900s", serr.msg);
-        return err->code = AM_ERR_PLUGIN;
+        return st;
     }
     *out = r;
     return AM_OK;
@@ -764,6 +759,9 @@ static void rover_reach(void *inst, am_robot_reach *out)
     out->limb[0].max = m->link_length[0] + m->link_length[1] + slack;
 }
 
+/* describe()'s points of the arm (ABI 1.6 output words). */
+static const char *const rover_point_names[] = {"shoulder", "elbow", "gripper", NULL};
+
 static const am_robot_def rover_def = {
     AM_PLUGIN_HEADER(AM_KIND_ROBOT, am_robot_def, "rover", "0.1.0",
                      "planar two-wheeled rover with a two-link arm, sampling rocks on a terrain",
@@ -790,9 +788,8 @@ static const am_robot_def rover_def = {
     rover_draw,
     NULL, /* no search heuristic: astar searches it by uniform cost */
     NULL, /* nor its detail */
+    "arm", "arms", "rock", "rocks", rover_point_names, /* output words (ABI 1.6) */
+    0,    /* output_flags: it reports its arm's hold torques */
 };
 
-AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)
-{
-    return index == 0 ? &rover_def.header : NULL;
-}
+AM_SDK_ENTRY(rover_def)

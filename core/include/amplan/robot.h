@@ -218,7 +218,30 @@ typedef struct am_robot_def {
      * entries) for state i. Fails on a simulation error. */
     am_status (*dynamic_replay_detail)(void *inst, const void *const *states, size_t n,
                                        am_dynamic_state *out, am_error *err);
+
+    /* ---- ABI 1.6: optional words for the core's outputs (absent from
+     * older descriptors, whose header.size ends before them). Each may be
+     * NULL (output_flags 0): the core then writes LIBRA's words, which every
+     * output used before 1.6, so an older robot's outputs do not change.
+     * They are a plan file's trace keys: 1 to 31 of [a-z0-9_] from a
+     * lower-case letter, the keys of one limb's entry all different (the
+     * loader refuses a robot whose words are not). ---- */
+
+    const char *limb_name;     /* one limb: "leg" (LIBRA), "arm" (the rover) */
+    const char *limbs_name;    /* a trace state's list of limbs: "legs", "arms" */
+    const char *contact_name;  /* what a limb holds: "peg", "rock" */
+    const char *contacts_name; /* the plural, for captions: "pegs", "rocks" */
+    /* describe()'s points of a limb in order, root first, NULL-terminated
+     * (at most AM_LIMB_MAX_POINTS names); NULL: "hip", "knee", "foot".
+     * Points past the list are written p3, p4, ... */
+    const char *const *point_names;
+    uint32_t output_flags;     /* AM_ROBOT_NO_TORQUES, or 0 */
 } am_robot_def;
+
+/* output_flags (ABI 1.6): the robot computes no joint torques (describe's
+ * torque[] and am_step's peak_torque and torque_ratio are 0), so outputs
+ * leave out their torque columns. */
+#define AM_ROBOT_NO_TORQUES 1u
 
 #ifdef __cplusplus
 }
