@@ -70,15 +70,6 @@ static void reach_configure(void *inst, const am_robot_view *robot, const void *
     }
 }
 
-static const am_filter_def reach_def = {
-    AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, "reach", "0.1.0",
-                     "configuration filter: drop grasps out of a limb's reach or of held contacts",
-                     NULL, 0),
-    AM_FILTER_CONFIG,
-    reach_create,
-    am_sdk_free,
-    NULL,
-    reach_configure,
-};
-
-AM_SDK_ENTRY(reach_def)
+AM_SDK_FILTER(reach_def, "reach", "0.1.0",
+              "configuration filter: drop grasps out of a limb's reach or of held contacts", NULL,
+              0, AM_FILTER_CONFIG, reach_create, NULL, reach_configure)

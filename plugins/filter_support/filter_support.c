@@ -45,15 +45,6 @@ static void support_configure(void *inst, const am_robot_view *robot, const void
     }
 }
 
-static const am_filter_def support_def = {
-    AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, "support", "0.1.0",
-                     "configuration filter: drop releases and regrasps that lose support",
-                     NULL, 0),
-    AM_FILTER_CONFIG,
-    support_create,
-    am_sdk_free,
-    NULL,
-    support_configure,
-};
-
-AM_SDK_ENTRY(support_def)
+AM_SDK_FILTER(support_def, "support", "0.1.0",
+              "configuration filter: drop releases and regrasps that lose support", NULL, 0,
+              AM_FILTER_CONFIG, support_create, NULL, support_configure)

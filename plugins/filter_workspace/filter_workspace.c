@@ -101,15 +101,6 @@ static am_status workspace_task(void *inst, const am_robot_view *robot, uint8_t 
     return AM_OK;
 }
 
-static const am_filter_def workspace_def = {
-    AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, "workspace", "0.1.0",
-                     "task filter: drop grasps of contacts out of reach of the body's region",
-                     workspace_params, WS_N_PARAMS),
-    AM_FILTER_TASK,
-    workspace_create,
-    am_sdk_free,
-    workspace_task,
-    NULL,
-};
-
-AM_SDK_ENTRY(workspace_def)
+AM_SDK_FILTER(workspace_def, "workspace", "0.1.0",
+              "task filter: drop grasps of contacts out of reach of the body's region",
+              workspace_params, WS_N_PARAMS, AM_FILTER_TASK, workspace_create, workspace_task, NULL)

@@ -53,13 +53,6 @@ static double weighted_score(void *inst, const am_fitness_terms *t)
            w[W_STABILITY] * t->stability;
 }
 
-static const am_fitness_def weighted_def = {
-    AM_PLUGIN_HEADER(AM_KIND_FITNESS, am_fitness_def, "weighted", "0.1.0",
-                     "the paper's weighted sum of progress, power, goal, length and stability",
-                     weighted_params, W_N_PARAMS),
-    weighted_create,
-    am_sdk_free,
-    weighted_score,
-};
-
-AM_SDK_ENTRY(weighted_def)
+AM_SDK_FITNESS(weighted_def, "weighted", "0.1.0",
+               "the paper's weighted sum of progress, power, goal, length and stability",
+               weighted_params, W_N_PARAMS, weighted_create, weighted_score)

@@ -733,15 +733,8 @@ static am_status astar_run_search(void *inst, const am_search_api *api, am_searc
     return st;
 }
 
-static const am_planner_def astar_def = {
-    AM_PLUGIN_HEADER(AM_KIND_PLANNER, am_planner_def, "astar", "0.1.0",
-                     "anytime weighted A* (ARA*): plans with a bound on their length, or the "
-                     "least peak torque",
-                     astar_params, N_PARAMS),
-    astar_create,
-    am_sdk_free,
-    astar_run_search,
-    0, /* caps: no checkpoints */
-};
-
-AM_SDK_ENTRY(astar_def)
+/* caps 0: no checkpoints */
+AM_SDK_PLANNER(astar_def, "astar", "0.1.0",
+               "anytime weighted A* (ARA*): plans with a bound on their length, or the least peak "
+               "torque",
+               astar_params, N_PARAMS, astar_create, astar_run_search, 0)

@@ -311,14 +311,7 @@ static am_status bfs_run_search(void *inst, const am_search_api *api, am_search 
     return st;
 }
 
-static const am_planner_def bfs_def = {
-    AM_PLUGIN_HEADER(AM_KIND_PLANNER, am_planner_def, "bfs", "0.1.0",
-                     "breadth-first search: a shortest plan, or proof that none exists",
-                     bfs_params, N_PARAMS),
-    bfs_create,
-    am_sdk_free,
-    bfs_run_search,
-    0, /* caps: a breadth-first frontier is not saved */
-};
-
-AM_SDK_ENTRY(bfs_def)
+/* caps 0: a breadth-first frontier is not saved */
+AM_SDK_PLANNER(bfs_def, "bfs", "0.1.0",
+               "breadth-first search: a shortest plan, or proof that none exists", bfs_params,
+               N_PARAMS, bfs_create, bfs_run_search, 0)

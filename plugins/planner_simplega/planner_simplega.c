@@ -349,15 +349,8 @@ out:
     return st;
 }
 
-static const am_planner_def sga_def = {
-    AM_PLUGIN_HEADER(AM_KIND_PLANNER, am_planner_def, "simplega", "0.1.0",
-                     "generic GA baseline: one-point crossover at uniform cuts, roulette "
-                     "selection, per-gene mutation, no configuration filters",
-                     sga_params, SGA_N_PARAMS),
-    sga_create,
-    am_sdk_free,
-    sga_run,
-    0, /* caps: a baseline, no checkpoints */
-};
-
-AM_SDK_ENTRY(sga_def)
+/* caps 0: a baseline, no checkpoints */
+AM_SDK_PLANNER(sga_def, "simplega", "0.1.0",
+               "generic GA baseline: one-point crossover at uniform cuts, roulette selection, "
+               "per-gene mutation, no configuration filters",
+               sga_params, SGA_N_PARAMS, sga_create, sga_run, 0)

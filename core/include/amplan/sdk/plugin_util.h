@@ -112,6 +112,37 @@ static inline am_status am_sdk_read_params(const am_plugin_header *h, const am_p
         return index == 0 ? &(def).header : NULL;                                   \
     }
 
+/* A filter's, fitness's or planner's whole descriptor var (static const,
+ * its header from AM_PLUGIN_HEADER with the rest of the arguments, destroy
+ * am_sdk_free: an instance of one allocation) and the entry point giving
+ * it, in one go. Designated initializers: a field a later ABI appends is
+ * left 0 (NULL), its documented "absent". Expand at file scope after the
+ * kind's header (filter.h, fitness.h, planner.h) and the functions; declare
+ * `static const am_filter_def var;` first to name it earlier (for
+ * am_sdk_read_params in create). */
+#define AM_SDK_FILTER(var, name, version, desc, params, n_params, stage_, create_, task_,      \
+                      configure_)                                                            \
+    static const am_filter_def var = {                                                       \
+        .header = AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, name, version, desc, params, \
+                                   n_params),                                                \
+        .stage = (stage_), .create = (create_), .destroy = am_sdk_free, .task = (task_),      \
+        .configure = (configure_)};                                                           \
+    AM_SDK_ENTRY(var)
+
+#define AM_SDK_FITNESS(var, name, version, desc, params, n_params, create_, score_)              \
+    static const am_fitness_def var = {                                                          \
+        .header = AM_PLUGIN_HEADER(AM_KIND_FITNESS, am_fitness_def, name, version, desc, params, \
+                                   n_params),                                                    \
+        .create = (create_), .destroy = am_sdk_free, .score = (score_)};                         \
+    AM_SDK_ENTRY(var)
+
+#define AM_SDK_PLANNER(var, name, version, desc, params, n_params, create_, run_, caps_)         \
+    static const am_planner_def var = {                                                          \
+        .header = AM_PLUGIN_HEADER(AM_KIND_PLANNER, am_planner_def, name, version, desc, params, \
+                                   n_params),                                                    \
+        .create = (create_), .destroy = am_sdk_free, .run = (run_), .caps = (caps_)};            \
+    AM_SDK_ENTRY(var)
+
 #ifdef __cplusplus
 }
 #endif
