@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "atomic_file.h"
+#include "robot_words.h"
 #include "simplify.h"
 #include "tree.h"
 
@@ -37,7 +38,9 @@ static void point(am_yaml_out *y, const char *key, const double p[2])
     am_yaml_end(y);
 }
 
-static void state(am_yaml_out *y, const am_state_desc *d)
+/* A state in the robot's words (robot_words.h); without torques (ABI 1.6's
+ * AM_ROBOT_NO_TORQUES) no torque keys. */
+static void state(am_yaml_out *y, const am_state_desc *d, const am_words *w)
 {
     am_yaml_plain(y, "body");
     am_yaml_map(y, 1);
@@ -45,37 +48,39 @@ static void state(am_yaml_out *y, const am_state_desc *d)
     am_yaml_knum(y, "y", d->body.y);
     am_yaml_knum(y, "theta", d->body.theta * RAD2DEG);
     am_yaml_end(y);
-    am_yaml_plain(y, "legs");
+    am_yaml_plain(y, w->limbs);
     am_yaml_seq(y, 0);
     for (uint32_t l = 0; l < d->n_limbs; l++) {
         const am_limb_desc *ld = &d->limb[l];
         am_yaml_map(y, 1);
-        am_yaml_kuint(y, "leg", l + 1);
-        am_yaml_plain(y, "peg");
+        am_yaml_kuint(y, w->limb, l + 1);
+        am_yaml_plain(y, w->contact);
         if (ld->contact >= 0)
             am_yaml_int(y, ld->contact_id);
         else
             am_yaml_null(y);
-        static const char *const names[] = {"hip", "knee", "foot"};
         for (uint32_t k = 0; k < ld->n_points; k++) {
             char pk[16];
             snprintf(pk, sizeof pk, "p%u", k);
-            point(y, k < 3 ? names[k] : pk, ld->point[k]);
+            point(y, k < AM_LIMB_MAX_POINTS && w->point[k] ? w->point[k] : pk, ld->point[k]);
         }
         am_yaml_plain(y, "q");
         am_yaml_seq(y, 1);
         for (uint32_t j = 0; j < ld->n_joints; j++)
             am_yaml_num(y, ld->q[j] * RAD2DEG);
         am_yaml_end(y);
-        am_yaml_plain(y, "torque");
-        am_yaml_seq(y, 1);
-        for (uint32_t j = 0; j < ld->n_joints; j++)
-            am_yaml_num(y, ld->torque[j]);
-        am_yaml_end(y);
+        if (w->torques) {
+            am_yaml_plain(y, "torque");
+            am_yaml_seq(y, 1);
+            for (uint32_t j = 0; j < ld->n_joints; j++)
+                am_yaml_num(y, ld->torque[j]);
+            am_yaml_end(y);
+        }
         am_yaml_end(y);
     }
     am_yaml_end(y);
-    am_yaml_knum(y, "peak_torque", d->peak_torque);
+    if (w->torques)
+        am_yaml_knum(y, "peak_torque", d->peak_torque);
 }
 
 /* State k's dynamic figures, if the replay measured them: angles in deg,
@@ -169,13 +174,15 @@ static void write_result(am_yaml_out *y, const am_plan_meta *m, const am_trace *
 static void write_trace(am_yaml_out *y, const am_session *ses, const am_search *s,
                         const am_plan_meta *m, const am_trace *t)
 {
+    am_words w;
+    am_robot_words(ses->robot_def, &w);
     am_yaml_plain(y, "trace");
     am_yaml_seq(y, 0);
     am_yaml_map(y, 0);
     am_yaml_kuint(y, "step", 0);
     am_yaml_plain(y, "module");
     am_yaml_null(y);
-    state(y, &t->start);
+    state(y, &t->start, &w);
     dynamic_entry(y, m, 0);
     am_yaml_end(y);
     for (size_t i = 0; i < t->n; i++) {
@@ -191,8 +198,9 @@ static void write_trace(am_yaml_out *y, const am_session *ses, const am_search *
             am_yaml_kbool(y, "ok", 0);
             am_yaml_kstr(y, "failure", ts->step.reason);
         } else {
-            state(y, &ts->desc);
-            am_yaml_knum(y, "torque_ratio", ts->step.torque_ratio);
+            state(y, &ts->desc, &w);
+            if (w.torques)
+                am_yaml_knum(y, "torque_ratio", ts->step.torque_ratio);
             am_yaml_knum(y, "power", ts->step.power);
             am_yaml_knum(y, "stability", ts->step.stability);
             am_yaml_kuint(y, "stage", ts->stage);
