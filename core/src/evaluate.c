@@ -1,388 +1,590 @@
-/* The plan evaluator: simulate plans on --jobs threads and score them, with
- * a cache of the simulated states of every prefix evaluated recently.
+/* The plan evaluator: simulate plans on the run's --jobs threads and score
+ * them, with a cache of the simulated states of the prefixes evaluated
+ * recently; and the growth walks (the search API's grow) on the same threads.
  *
- * Tail crossover keeps a parent's head, so most of a child was simulated
- * when its parent was: the evaluator finds the longest cached prefix of each
- * plan and simulates only the rest. A cached prefix holds the state and the
- * running sums (am_acc) after it, so continuing from it gives bit for bit
- * the result of simulating from the start: the cache changes speed, never
- * results. Records live while they are used: those of the last two batches
- * and any hit in the current one.
+ * The cache is a tree (a trie) of states: a node is the state after its
+ * parent's plus one search slot, found by hashing (parent, slot), and holds
+ * a checkpoint, the robot state and the running sums (am_acc) after it. A
+ * plan walks down from the root (the start state) as far as its prefix is
+ * cached and is simulated only from there; continuing from a checkpoint
+ * performs the same floating-point operations in the same order as
+ * simulating from the start, so the cache changes speed, never results.
+ * Records share their prefixes, so an evaluation costs its new tail and the
+ * memory follows the distinct states, not plan length squared.
+ *
+ * During a batch the tree is only read (and its nodes' batch stamps set);
+ * each plan's new states wait in its own list and enter the tree after the
+ * batch, in plan order. A walk stamps every node it passes, so a node is
+ * never stamped later than its parent: evicting the nodes no walk passed in
+ * the last AM_CACHE_KEEP_BATCHES batches never orphans a kept one.
  */
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "search_internal.h"
+#include "thread_pool.h"
 
 #define AM_CACHE_KEEP_BATCHES 2
+/* The checkpoints the tree may hold, in bytes: it stays useful (a GA's
+ * population of tails is far smaller) and the run's memory bounded (the
+ * polish of a long plan would otherwise keep every deletion's tail). */
+#define AM_CACHE_BYTES ((size_t)24 << 20)
+/* New states a plan may add in one batch, at least. */
+#define AM_CACHE_MIN_NEW 64
+#define NONE UINT32_MAX
 
-typedef struct cache_rec {
-    uint32_t *plan;     /* the plan's first n entries */
-    size_t n;           /* checkpoints for positions 1..n */
-    size_t from;        /* positions 1..from came from the cache when it was made */
-    unsigned char *cps; /* n checkpoints of cp_size bytes */
-    atomic_uint_fast64_t last_batch;
-} cache_rec;
-
-typedef struct cache_entry {
-    uint64_t hash; /* of the prefix of length pos; 0: empty */
-    uint32_t rec, pos;
-} cache_entry;
+typedef struct cache_node {
+    uint32_t parent; /* NONE for the root; a free node: the next free one */
+    uint32_t slot;   /* the search slot applied after parent; NONE: free */
+    atomic_uint_fast64_t last; /* the last batch whose walk passed it */
+} cache_node;
 
 struct am_cache {
-    cache_rec **rec;
-    size_t n_rec, cap_rec;
-    cache_entry *table;
-    size_t table_mask; /* capacity - 1, a power of two minus one; table NULL when empty */
-    size_t n_unique;   /* entries in the table: the distinct prefixes */
+    size_t cps;              /* checkpoint bytes: am_acc, then the robot state */
+    cache_node *node;        /* node 0 is the root, the start state */
+    unsigned char *cp;       /* cps bytes per node */
+    size_t n_node, cap_node; /* nodes ever used (live or free), room */
+    uint32_t free_head;
+    size_t n_live, max_live; /* live nodes, root included; the most allowed */
+    uint32_t *table;         /* node index + 1 of each (parent, slot); 0: empty */
+    size_t mask;             /* table capacity - 1 */
 };
 
-am_status am_cache_new(am_cache **out)
+/* What a plan simulated past the cached prefix, waiting to enter the tree. */
+typedef struct pending {
+    uint32_t hit;          /* the node the new states continue */
+    const uint32_t *slots; /* their slots */
+    size_t n, cap;
+    unsigned char *cps;    /* n checkpoints */
+} pending;
+
+struct am_worker {
+    unsigned char *a, *b, *t; /* search states (stage at the end) */
+    uint8_t *keep;            /* n_modules: the filters' verdict */
+    uint32_t *adm;            /* n_slots: admitted slots */
+};
+
+static uint64_t mix(uint64_t z)
 {
-    *out = calloc(1, sizeof **out);
-    return *out ? AM_OK : AM_ERR_NOMEM;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
 }
 
-static void rec_free(cache_rec *r)
+static size_t home(const am_cache *c, uint32_t parent, uint32_t slot)
 {
-    if (!r)
-        return;
-    free(r->plan);
-    free(r->cps);
-    free(r);
+    return mix(((uint64_t)parent << 32 | slot) + 0x9E3779B97F4A7C15ull) & c->mask;
 }
 
-void am_cache_free(am_cache *c)
+static unsigned char *cp_of(const am_cache *c, uint32_t i) { return c->cp + (size_t)i * c->cps; }
+
+static uint32_t cache_find(const am_cache *c, uint32_t parent, uint32_t slot)
+{
+    if (!c->table)
+        return NONE;
+    for (size_t k = home(c, parent, slot); c->table[k]; k = (k + 1) & c->mask) {
+        const cache_node *n = &c->node[c->table[k] - 1];
+        if (n->parent == parent && n->slot == slot)
+            return c->table[k] - 1;
+    }
+    return NONE;
+}
+
+static void stamp(am_cache *c, uint32_t i, uint64_t clock)
+{
+    if (atomic_load_explicit(&c->node[i].last, memory_order_relaxed) != clock)
+        atomic_store_explicit(&c->node[i].last, clock, memory_order_relaxed);
+}
+
+/* The deepest cached node along plan (0, the root, if none) and its depth;
+ * stamps every node passed. Only reads the tree: safe during a batch. */
+static uint32_t cache_walk(am_cache *c, const uint32_t *plan, size_t len, uint64_t clock,
+                           size_t *depth)
+{
+    uint32_t at = 0;
+    size_t d = 0;
+    for (; d < len; d++) {
+        uint32_t next = cache_find(c, at, plan[d]);
+        if (next == NONE)
+            break;
+        stamp(c, next, clock);
+        at = next;
+    }
+    *depth = d;
+    return at;
+}
+
+static void table_put(am_cache *c, uint32_t i)
+{
+    size_t k = home(c, c->node[i].parent, c->node[i].slot);
+    while (c->table[k])
+        k = (k + 1) & c->mask;
+    c->table[k] = i + 1;
+}
+
+static int table_grow(am_cache *c)
+{
+    size_t cap = c->table ? 2 * (c->mask + 1) : 1024;
+    uint32_t *t = calloc(cap, sizeof *t);
+    if (!t)
+        return 0;
+    free(c->table);
+    c->table = t;
+    c->mask = cap - 1;
+    for (uint32_t i = 1; i < c->n_node; i++)
+        if (c->node[i].slot != NONE)
+            table_put(c, i);
+    return 1;
+}
+
+/* Remove node i's entry, moving later entries of its probe chain back
+ * (linear probing's deletion without tombstones, Knuth's algorithm R). */
+static void table_del(am_cache *c, uint32_t i)
+{
+    size_t h = home(c, c->node[i].parent, c->node[i].slot);
+    while (c->table[h] != i + 1)
+        h = (h + 1) & c->mask;
+    c->table[h] = 0;
+    for (size_t j = (h + 1) & c->mask; c->table[j]; j = (j + 1) & c->mask) {
+        const cache_node *n = &c->node[c->table[j] - 1];
+        size_t k = home(c, n->parent, n->slot);
+        /* The entry at j may fill the hole unless its home is in (h, j]. */
+        int stays = h <= j ? (h < k && k <= j) : (h < k || k <= j);
+        if (!stays) {
+            c->table[h] = c->table[j];
+            c->table[j] = 0;
+            h = j;
+        }
+    }
+}
+
+/* A node for (parent, slot) holding checkpoint cp: the one there is, else a
+ * new one. NONE when the cache is full or out of memory (it is only speed).
+ * Between batches only. */
+static uint32_t cache_insert(am_cache *c, uint32_t parent, uint32_t slot, const void *cp,
+                             uint64_t clock)
+{
+    uint32_t i = cache_find(c, parent, slot);
+    if (i != NONE) {
+        stamp(c, i, clock);
+        return i;
+    }
+    if (c->n_live >= c->max_live)
+        return NONE;
+    if (2 * (c->n_live + 1) > (c->table ? c->mask + 1 : 0) && !table_grow(c))
+        return NONE;
+    if (c->free_head != NONE) {
+        i = c->free_head;
+        c->free_head = c->node[i].parent;
+    } else {
+        if (c->n_node == c->cap_node) {
+            size_t cap = 2 * c->cap_node;
+            cache_node *n = realloc(c->node, cap * sizeof *n);
+            if (!n)
+                return NONE;
+            c->node = n;
+            unsigned char *p = realloc(c->cp, cap * c->cps);
+            if (!p)
+                return NONE;
+            c->cp = p;
+            c->cap_node = cap;
+        }
+        i = (uint32_t)c->n_node++;
+    }
+    c->node[i].parent = parent;
+    c->node[i].slot = slot;
+    atomic_init(&c->node[i].last, clock);
+    memcpy(cp_of(c, i), cp, c->cps);
+    table_put(c, i);
+    c->n_live++;
+    return i;
+}
+
+/* Evict the nodes no walk passed in the last AM_CACHE_KEEP_BATCHES batches. */
+static void cache_sweep(am_cache *c, uint64_t clock)
+{
+    for (uint32_t i = 1; i < c->n_node; i++) {
+        cache_node *n = &c->node[i];
+        if (n->slot == NONE || atomic_load(&n->last) + AM_CACHE_KEEP_BATCHES > clock)
+            continue;
+        table_del(c, i);
+        n->slot = NONE;
+        n->parent = c->free_head;
+        c->free_head = i;
+        c->n_live--;
+    }
+}
+
+static void cache_free(am_cache *c)
 {
     if (!c)
         return;
-    for (size_t i = 0; i < c->n_rec; i++)
-        rec_free(c->rec[i]);
-    free(c->rec);
+    free(c->node);
+    free(c->cp);
     free(c->table);
     free(c);
 }
 
-static uint64_t mix(uint64_t h, uint32_t v)
+static am_cache *cache_new(const am_search *s)
 {
-    uint64_t z = h ^ ((uint64_t)v + 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    return z ? z : 1; /* 0 marks an empty entry */
+    am_cache *c = calloc(1, sizeof *c);
+    if (!c)
+        return NULL;
+    c->cps = (sizeof(am_acc) + s->robot_size + 7) / 8 * 8;
+    c->cap_node = 256;
+    c->node = calloc(c->cap_node, sizeof *c->node);
+    c->cp = calloc(c->cap_node, c->cps);
+    if (!c->node || !c->cp) {
+        cache_free(c);
+        return NULL;
+    }
+    c->max_live = AM_CACHE_BYTES / (c->cps + sizeof(cache_node) + 2 * sizeof(uint32_t));
+    if (c->max_live < 1024)
+        c->max_live = 1024;
+    c->free_head = NONE;
+    c->node[0].parent = NONE;
+    c->node[0].slot = 0;
+    atomic_init(&c->node[0].last, UINT64_MAX - AM_CACHE_KEEP_BATCHES);
+    memcpy(c->cp, &s->start_acc, sizeof s->start_acc);
+    memcpy(c->cp + sizeof(am_acc), s->start, s->robot_size);
+    c->n_node = c->n_live = 1;
+    return c;
 }
 
-static size_t cp_size(const am_search *s)
+static void cache_load(const am_search *s, uint32_t i, am_acc *acc, unsigned char *rs)
 {
-    return (sizeof(am_acc) + s->robot_size + 7) / 8 * 8;
+    const unsigned char *cp = cp_of(s->cache, i);
+    memcpy(acc, cp, sizeof *acc);
+    memcpy(rs, cp + sizeof(am_acc), s->robot_size);
 }
 
-/* Enter the records' prefixes into a zeroed table of cap entries (a power
- * of two). Children share their parents' heads, so most prefixes occur in
- * many records: each is entered once, for the first record holding it (the
- * one a lookup would find first anyway), else the probe chains grow with the
- * number of copies and the rebuild becomes quadratic. A record's prefixes go
- * in longest first and stop at the first already entered: its shorter
- * prefixes were entered with it. Returns the entries made, or 0 if the table
- * would be more than half full (or out of memory). */
-static size_t cache_fill(am_cache *c, cache_entry *table, size_t cap)
+/* ---- set-up ----------------------------------------------------------------- */
+
+static void workers_free(am_search *s)
 {
-    size_t mask = cap - 1, made = 0, hash_cap = 0;
-    uint64_t *hash = NULL;
-    for (size_t i = 0; i < c->n_rec; i++) {
-        const cache_rec *r = c->rec[i];
-        if (r->n > hash_cap) {
-            free(hash);
-            hash_cap = 2 * r->n;
-            if (!(hash = malloc((hash_cap + 1) * sizeof *hash)))
-                return 0;
-        }
-        uint64_t h = 0;
-        for (size_t p = 1; p <= r->n; p++)
-            hash[p] = h = mix(h, r->plan[p - 1]);
-        for (size_t p = r->n; p >= 1; p--) {
-            size_t k = hash[p] & mask;
-            int dup = 0;
-            for (; table[k].hash; k = (k + 1) & mask) {
-                const cache_entry *e = &table[k];
-                if (e->hash == hash[p] && e->pos == p &&
-                    memcmp(c->rec[e->rec]->plan, r->plan, p * sizeof *r->plan) == 0) {
-                    dup = 1;
-                    break;
-                }
-            }
-            if (dup)
-                break;
-            if (2 * ++made > cap) {
-                free(hash);
-                return 0;
-            }
-            table[k] = (cache_entry){hash[p], (uint32_t)i, (uint32_t)p};
-        }
+    if (!s->workers)
+        return;
+    for (unsigned w = 0; w < s->jobs; w++) {
+        free(s->workers[w].a);
+        free(s->workers[w].b);
+        free(s->workers[w].t);
+        free(s->workers[w].keep);
+        free(s->workers[w].adm);
     }
-    free(hash);
-    return made;
+    free(s->workers);
+    s->workers = NULL;
 }
 
-/* Rebuild the table from the records still in use. Single-threaded. */
-static void cache_commit(am_cache *c, cache_rec **fresh, size_t n_fresh, uint64_t batch)
+am_status am_eval_init(am_search *s, am_error *err)
 {
-    size_t kept = 0;
-    for (size_t i = 0; i < c->n_rec; i++) {
-        if (atomic_load(&c->rec[i]->last_batch) + AM_CACHE_KEEP_BATCHES > batch)
-            c->rec[kept++] = c->rec[i];
-        else
-            rec_free(c->rec[i]);
+    s->cache = cache_new(s);
+    s->workers = calloc(s->jobs, sizeof *s->workers);
+    if (!s->cache || !s->workers)
+        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    for (unsigned w = 0; w < s->jobs; w++) {
+        am_worker *k = &s->workers[w];
+        k->a = calloc(1, s->state_size);
+        k->b = calloc(1, s->state_size);
+        k->t = calloc(1, s->state_size);
+        k->keep = calloc(s->ses->n_modules + 1, 1);
+        k->adm = calloc(s->n_slots + 1, sizeof *k->adm);
+        if (!k->a || !k->b || !k->t || !k->keep || !k->adm)
+            return am_fail(err, AM_ERR_NOMEM, "out of memory");
     }
-    c->n_rec = kept;
-    if (c->n_rec + n_fresh > c->cap_rec) {
-        size_t cap = (c->n_rec + n_fresh) * 2;
-        cache_rec **r = realloc(c->rec, cap * sizeof *r);
-        if (!r) {
-            for (size_t i = 0; i < n_fresh; i++)
-                rec_free(fresh[i]);
-            n_fresh = 0;
-        } else {
-            c->rec = r;
-            c->cap_rec = cap;
-        }
-    }
-    /* The distinct prefixes are at most those of the last table (the kept
-     * records were all in it) and each fresh record's past the cached prefix
-     * it continued (that prefix is in the last table too). */
-    size_t bound = c->n_unique;
-    for (size_t i = 0; i < n_fresh; i++)
-        if (fresh[i]) {
-            c->rec[c->n_rec++] = fresh[i];
-            bound += fresh[i]->n - fresh[i]->from;
-        }
-    size_t entries = 0;
-    for (size_t i = 0; i < c->n_rec; i++)
-        entries += c->rec[i]->n;
-    if (bound > entries)
-        bound = entries;
-    free(c->table);
-    c->table = NULL;
-    c->n_unique = 0;
-    /* The bound holds by the argument above; should it not, the table is
-     * sized for every entry of every record, which always fits. */
-    for (int attempt = 0; attempt < 2 && entries > 0; attempt++) {
-        size_t want = attempt ? entries : bound, cap = 16;
-        while (cap < 2 * want)
-            cap *= 2;
-        cache_entry *t = calloc(cap, sizeof *t);
-        if (!t)
-            return; /* an empty cache is still correct */
-        size_t made = cache_fill(c, t, cap);
-        if (made) {
-            c->table = t;
-            c->table_mask = cap - 1;
-            c->n_unique = made;
-            return;
-        }
-        free(t);
-    }
+    return AM_OK;
 }
 
-/* The longest cached prefix of plan: its record and length (0 if none).
- * hash[p] receives the hash of the prefix of length p, for p = 1..len. */
-static size_t cache_find(const am_cache *c, const uint32_t *plan, size_t len, uint64_t *hash,
-                         const cache_rec **rec)
+void am_eval_free(am_search *s)
 {
-    uint64_t h = 0;
-    for (size_t p = 1; p <= len; p++)
-        hash[p] = h = mix(h, plan[p - 1]);
-    *rec = NULL;
-    if (!c->table)
-        return 0;
-    for (size_t p = len; p >= 1; p--) {
-        for (size_t k = hash[p] & c->table_mask; c->table[k].hash;
-             k = (k + 1) & c->table_mask) {
-            const cache_entry *e = &c->table[k];
-            if (e->hash != hash[p] || e->pos != p)
-                continue;
-            const cache_rec *r = c->rec[e->rec];
-            if (memcmp(r->plan, plan, p * sizeof *plan) == 0) {
-                *rec = r;
-                return p;
-            }
-        }
-    }
-    return 0;
+    am_pool_free(s->pool);
+    s->pool = NULL;
+    workers_free(s);
+    cache_free(s->cache);
+    s->cache = NULL;
 }
 
-/* ---- one plan ---------------------------------------------------------------- */
+/* ---- one plan ------------------------------------------------------------------ */
 
-typedef struct worker_scratch {
-    uint64_t *hash;        /* max_len + 1 */
-    unsigned char *a, *b;  /* robot states */
-} worker_scratch;
-
-static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t len,
-                          worker_scratch *ws, am_eval *out, cache_rec **rec_out, uint64_t batch,
-                          am_error *err)
+static int pending_start(const am_search *s, pending *p, uint32_t hit, const uint32_t *slots,
+                         size_t most)
 {
-    void *robot = s->robot[w];
-    size_t cps = cp_size(s);
-    const cache_rec *hit = NULL;
-    size_t from = cache_find(s->cache, plan, len, ws->hash, &hit);
-    am_acc acc;
-    if (hit) {
-        atomic_store(&((cache_rec *)hit)->last_batch, batch);
-        const unsigned char *cp = hit->cps + (from - 1) * cps;
-        memcpy(&acc, cp, sizeof acc);
-        memcpy(ws->a, cp + sizeof(am_acc), s->robot_size);
-        atomic_fetch_add(&s->cached_steps, acc.steps);
-    } else {
-        acc = s->start_acc;
-        memcpy(ws->a, s->start, s->robot_size);
-    }
+    p->hit = hit;
+    p->slots = slots;
+    p->n = 0;
+    p->cap = most;
+    p->cps = most ? malloc(most * s->cache->cps) : NULL;
+    if (most && !p->cps)
+        p->cap = 0; /* nothing is cached; the result is the same */
+    return 1;
+}
 
-    /* The new record holds a checkpoint for every feasible position. */
-    cache_rec *rec = calloc(1, sizeof *rec);
-    if (rec) {
-        rec->plan = malloc((len ? len : 1) * sizeof *rec->plan);
-        rec->cps = malloc((len ? len : 1) * cps);
-        if (!rec->plan || !rec->cps) {
-            rec_free(rec);
-            rec = NULL;
-        } else {
-            memcpy(rec->plan, plan, len * sizeof *plan);
-            if (hit)
-                memcpy(rec->cps, hit->cps, from * cps);
-            rec->n = rec->from = from;
-            atomic_store(&rec->last_batch, batch);
-        }
-    }
+static void pending_push(const am_search *s, pending *p, const am_acc *acc,
+                         const unsigned char *rs)
+{
+    if (p->n >= p->cap)
+        return;
+    unsigned char *cp = p->cps + p->n++ * s->cache->cps;
+    memcpy(cp, acc, sizeof *acc);
+    memcpy(cp + sizeof(am_acc), rs, s->robot_size);
+}
 
-    int failed = 0;
-    size_t used = from;
-    am_status st = AM_OK;
-    for (size_t i = from; i < len && !acc.goal && !failed; i++) {
-        if ((st = am_search_apply_slot(s, robot, plan[i], ws->a, ws->b, &acc, &failed, err)) !=
-            AM_OK)
-            goto done;
-        used = i + 1;
-        if (!failed && rec) {
-            unsigned char *cp = rec->cps + i * cps;
-            memcpy(cp, &acc, sizeof acc);
-            memcpy(cp + sizeof(am_acc), ws->a, s->robot_size);
-            rec->n = i + 1;
-        }
-    }
-
+static void finish(am_search *s, void *robot, const unsigned char *rs, const am_acc *acc,
+                   int failed, size_t used, am_eval *out)
+{
     memset(out, 0, sizeof *out);
-    am_search_terms(s, robot, ws->a, &acc, failed, &out->terms);
+    am_search_terms(s, robot, rs, acc, failed, &out->terms);
     out->fitness = s->fitness_def->score(s->fitness, &out->terms);
     out->used = used; /* through the failing or goal-reaching entry, else len */
     out->failed = failed;
-    out->reached = (int)acc.goal;
-    out->peak_torque = acc.peak;
-done:
-    if (rec && rec->n == 0) {
-        rec_free(rec);
-        rec = NULL;
+    out->reached = (int)acc->goal;
+    out->peak_torque = acc->peak;
+}
+
+/* Simulate plan[*at..len) on from acc and w's state a, until an entry
+ * fails or the goal is reached, the new states going to p. */
+static am_status run_entries(am_search *s, unsigned w, const uint32_t *plan, size_t len,
+                             size_t *at, am_acc *acc, int *failed, pending *p, am_error *err)
+{
+    am_worker *k = &s->workers[w];
+    for (; *at < len && !acc->goal && !*failed; ++*at) {
+        am_status st = am_search_apply_slot(s, s->robot[w], plan[*at], k->a, k->b, acc, failed,
+                                            err);
+        if (st != AM_OK)
+            return st;
+        if (!*failed)
+            pending_push(s, p, acc, k->a);
     }
-    *rec_out = rec;
+    return AM_OK;
+}
+
+static am_status eval_one(am_search *s, unsigned w, const uint32_t *plan, size_t len,
+                          size_t cap_new, uint64_t clock, pending *p, am_eval *out,
+                          am_error *err)
+{
+    am_worker *k = &s->workers[w];
+    size_t from;
+    uint32_t hit = cache_walk(s->cache, plan, len, clock, &from);
+    am_acc acc;
+    cache_load(s, hit, &acc, k->a);
+    if (from)
+        atomic_fetch_add(&s->cached_steps, acc.steps);
+    pending_start(s, p, hit, plan + from, len - from < cap_new ? len - from : cap_new);
+    int failed = 0;
+    size_t at = from;
+    am_status st = run_entries(s, w, plan, len, &at, &acc, &failed, p, err);
+    if (st == AM_OK)
+        finish(s, s->robot[w], k->a, &acc, failed, at, out);
     return st;
 }
 
-/* ---- a batch on threads --------------------------------------------------------- */
+/* ---- one growth walk ---------------------------------------------------------- */
+
+/* The walk's random stream: splitmix64 from the request's seed. */
+static uint64_t walk_next(uint64_t *x)
+{
+    *x += 0x9E3779B97F4A7C15ull;
+    return mix(*x);
+}
+
+/* Uniform in [0, n), n >= 1, by rejection (no modulo bias). */
+static uint64_t walk_below(uint64_t *x, uint64_t n)
+{
+    uint64_t lim = UINT64_MAX - UINT64_MAX % n, v;
+    do
+        v = walk_next(x);
+    while (v >= lim);
+    return v % n;
+}
+
+static am_status grow_one(am_search *s, unsigned w, am_grow_request *r, size_t cap_new,
+                          uint64_t clock, pending *p, am_error *err)
+{
+    am_worker *k = &s->workers[w];
+    am_cache *c = s->cache;
+    memcpy(r->out, r->head, r->head_len * sizeof *r->out);
+    size_t from;
+    uint32_t node = cache_walk(c, r->out, r->head_len, clock, &from);
+    am_acc acc;
+    cache_load(s, node, &acc, k->a);
+    if (from)
+        atomic_fetch_add(&s->cached_steps, acc.steps);
+    size_t most = r->head_len - from + r->max_tail;
+    pending_start(s, p, node, r->out + from, most < cap_new ? most : cap_new);
+    int failed = 0;
+    size_t at = from;
+    am_status st = run_entries(s, w, r->out, r->head_len, &at, &acc, &failed, p, err);
+    if (st != AM_OK)
+        return st;
+    size_t len = r->head_len;
+    if (!failed && !acc.goal) {
+        /* The walk's node in the tree while its states are all cached. */
+        uint32_t tn = from == r->head_len ? node : NONE;
+        uint64_t x = r->seed;
+        while (len < r->head_len + r->max_tail && !acc.goal) {
+            *am_search_stage_of(s, k->a) = acc.stage;
+            size_t n_adm = am_search_admitted(s, s->robot[w], k->keep, k->a, k->adm);
+            size_t tries = n_adm < r->tries ? n_adm : r->tries;
+            int ok = 0;
+            for (size_t t = 0; t < tries && !ok; t++) {
+                /* Partial Fisher-Yates: each try is a module not tried yet. */
+                size_t j = t + (size_t)walk_below(&x, n_adm - t);
+                uint32_t m = k->adm[j];
+                k->adm[j] = k->adm[t];
+                k->adm[t] = m;
+                uint32_t child = tn != NONE ? cache_find(c, tn, m) : NONE;
+                if (child != NONE) {
+                    uint64_t before = acc.steps;
+                    stamp(c, child, clock);
+                    cache_load(s, child, &acc, k->a);
+                    atomic_fetch_add(&s->cached_steps, acc.steps - before);
+                    tn = child;
+                    p->hit = child;
+                    p->slots = r->out + len + 1;
+                    ok = 1;
+                } else {
+                    am_acc next = acc;
+                    int fl = 0;
+                    memcpy(k->t, k->a, s->robot_size);
+                    st = am_search_apply_slot(s, s->robot[w], m, k->t, k->b, &next, &fl, err);
+                    if (st != AM_OK)
+                        return st;
+                    if (!fl) {
+                        unsigned char *tmp = k->a;
+                        k->a = k->t;
+                        k->t = tmp;
+                        acc = next;
+                        tn = NONE;
+                        pending_push(s, p, &acc, k->a);
+                        ok = 1;
+                    }
+                }
+                if (ok)
+                    r->out[len++] = m;
+            }
+            if (!ok)
+                break;
+        }
+        at = len;
+    }
+    r->out_len = len;
+    finish(s, s->robot[w], k->a, &acc, failed, at, &r->eval);
+    return AM_OK;
+}
+
+/* ---- a batch on the pool -------------------------------------------------------- */
 
 typedef struct batch {
     am_search *s;
     size_t n;
-    const uint32_t *const *plans;
+    const uint32_t *const *plans; /* evaluate, or */
     const size_t *lengths;
     am_eval *out;
-    cache_rec **recs;
-    uint64_t batch;
-    size_t max_len;
+    am_grow_request *req;         /* grow */
+    pending *pend;
+    size_t cap_new;
+    uint64_t clock;
     atomic_size_t next;
-    am_status *status; /* per plan */
-    am_error *errors;  /* per plan, only where status != AM_OK */
+    am_status *status; /* per item */
+    am_error *errors;  /* per item, where status != AM_OK */
 } batch;
 
-typedef struct worker_arg {
-    batch *b;
-    unsigned w;
-} worker_arg;
-
-static void *worker(void *varg)
+static void batch_work(void *arg, unsigned w)
 {
-    worker_arg *wa = varg;
-    batch *b = wa->b;
-    am_search *s = b->s;
-    worker_scratch ws;
-    ws.hash = malloc((b->max_len + 1) * sizeof *ws.hash);
-    ws.a = malloc(s->robot_size);
-    ws.b = malloc(s->robot_size);
+    batch *b = arg;
     for (;;) {
         size_t i = atomic_fetch_add(&b->next, 1);
         if (i >= b->n)
             break;
-        if (!ws.hash || !ws.a || !ws.b) {
-            b->status[i] = am_fail(&b->errors[i], AM_ERR_NOMEM, "out of memory");
-            continue;
-        }
-        b->status[i] = eval_one(s, wa->w, b->plans[i], b->lengths[i], &ws, &b->out[i],
-                                &b->recs[i], b->batch, &b->errors[i]);
+        if (b->req)
+            b->status[i] = grow_one(b->s, w, &b->req[i], b->cap_new, b->clock, &b->pend[i],
+                                    &b->errors[i]);
+        else
+            b->status[i] = eval_one(b->s, w, b->plans[i], b->lengths[i], b->cap_new, b->clock,
+                                    &b->pend[i], &b->out[i], &b->errors[i]);
     }
-    free(ws.hash);
-    free(ws.a);
-    free(ws.b);
-    return NULL;
+}
+
+/* Run the batch on the pool (made at the first batch that can use two
+ * workers), then let its new states into the tree in item order. */
+static am_status run_batch(am_search *s, batch *b, am_error *err)
+{
+    b->clock = ++s->batches;
+    size_t cap_new = s->cache->max_live / b->n;
+    b->cap_new = cap_new > AM_CACHE_MIN_NEW ? cap_new : AM_CACHE_MIN_NEW;
+    atomic_init(&b->next, 0);
+    b->pend = calloc(b->n, sizeof *b->pend);
+    b->status = calloc(b->n, sizeof *b->status);
+    b->errors = calloc(b->n, sizeof *b->errors);
+    am_status st = AM_OK;
+    if (!b->pend || !b->status || !b->errors)
+        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+    if (st == AM_OK && s->jobs > 1 && b->n > 1 && !s->pool)
+        st = am_pool_new(s->jobs, &s->pool, err);
+    if (st == AM_OK) {
+        if (s->pool && b->n > 1)
+            am_pool_run(s->pool, batch_work, b);
+        else
+            batch_work(b, 0);
+        for (size_t i = 0; i < b->n && st == AM_OK; i++)
+            if (b->status[i] != AM_OK) {
+                st = b->status[i];
+                *err = b->errors[i];
+            }
+        am_cache *c = s->cache;
+        cache_sweep(c, b->clock);
+        for (size_t i = 0; i < b->n; i++) {
+            const pending *p = &b->pend[i];
+            uint32_t at = p->hit;
+            for (size_t k = 0; k < p->n && at != NONE; k++)
+                at = cache_insert(c, at, p->slots[k], p->cps + k * c->cps, b->clock);
+        }
+    }
+    if (b->pend)
+        for (size_t i = 0; i < b->n; i++)
+            free(b->pend[i].cps);
+    free(b->pend), free(b->status), free(b->errors);
+    return st;
+}
+
+static am_status check_slots(const am_search *s, const uint32_t *plan, size_t len,
+                             am_error *err)
+{
+    for (size_t k = 0; k < len; k++)
+        if (plan[k] >= s->n_slots)
+            return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu",
+                           plan[k], s->n_slots);
+    return AM_OK;
 }
 
 am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plans,
                              const size_t *lengths, am_eval *out, am_error *err)
 {
-    size_t max_len = 0;
     for (size_t i = 0; i < n; i++) {
-        for (size_t k = 0; k < lengths[i]; k++)
-            if (plans[i][k] >= s->n_slots)
-                return am_fail(err, AM_ERR_INTERNAL,
-                               "the planner asked to evaluate module %u of %zu", plans[i][k],
-                               s->n_slots);
-        if (lengths[i] > max_len)
-            max_len = lengths[i];
+        am_status st = check_slots(s, plans[i], lengths[i], err);
+        if (st != AM_OK)
+            return st;
     }
     if (n == 0)
         return AM_OK;
-    batch b = {.s = s, .n = n, .plans = plans, .lengths = lengths, .out = out,
-               .batch = ++s->batches, .max_len = max_len};
-    atomic_init(&b.next, 0);
-    b.recs = calloc(n, sizeof *b.recs);
-    b.status = calloc(n, sizeof *b.status);
-    b.errors = calloc(n, sizeof *b.errors);
-    unsigned jobs = s->jobs < n ? s->jobs : (unsigned)n;
-    pthread_t *tid = calloc(jobs, sizeof *tid);
-    worker_arg *args = calloc(jobs, sizeof *args);
-    if (!b.recs || !b.status || !b.errors || !tid || !args) {
-        free(b.recs), free(b.status), free(b.errors), free(tid), free(args);
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
-    }
-    unsigned started = 1;
-    for (unsigned w = 0; w < jobs; w++)
-        args[w] = (worker_arg){&b, w};
-    for (unsigned w = 1; w < jobs; w++, started++)
-        if (pthread_create(&tid[w], NULL, worker, &args[w]) != 0)
-            break;
-    worker(&args[0]);
-    for (unsigned w = 1; w < started; w++)
-        pthread_join(tid[w], NULL);
-
-    am_status st = AM_OK;
-    for (size_t i = 0; i < n && st == AM_OK; i++)
-        if (b.status[i] != AM_OK) {
-            st = b.status[i];
-            *err = b.errors[i];
-        }
-    cache_commit(s->cache, b.recs, n, b.batch);
+    batch b = {.s = s, .n = n, .plans = plans, .lengths = lengths, .out = out};
+    am_status st = run_batch(s, &b, err);
     atomic_fetch_add(&s->evaluations, n);
-    free(b.recs), free(b.status), free(b.errors), free(tid), free(args);
     return st;
+}
+
+am_status am_search_grow(am_search *s, size_t n, am_grow_request *req, am_error *err)
+{
+    for (size_t i = 0; i < n; i++) {
+        am_status st = check_slots(s, req[i].head, req[i].head_len, err);
+        if (st != AM_OK)
+            return st;
+        if (!req[i].out)
+            return am_fail(err, AM_ERR_INTERNAL, "growth request %zu has no output", i);
+    }
+    if (n == 0)
+        return AM_OK;
+    batch b = {.s = s, .n = n, .req = req};
+    return run_batch(s, &b, err);
 }
 
 /* ---- the state after a prefix --------------------------------------------------- */
@@ -391,27 +593,14 @@ am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, 
                                 int *ok, am_error *err)
 {
     *ok = 1;
-    for (size_t i = 0; i < len; i++)
-        if (plan[i] >= s->n_slots)
-            return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu",
-                           plan[i], s->n_slots);
-    uint64_t *hash = malloc((len + 1) * sizeof *hash);
-    if (!hash)
-        return am_fail(err, AM_ERR_NOMEM, "out of memory");
+    am_status st = check_slots(s, plan, len, err);
+    if (st != AM_OK)
+        return st;
     unsigned char *a = s->work_a;
-    const cache_rec *hit = NULL;
-    size_t from = cache_find(s->cache, plan, len, hash, &hit);
-    free(hash);
+    size_t from;
+    uint32_t hit = cache_walk(s->cache, plan, len, s->batches, &from);
     am_acc acc;
-    if (hit) {
-        const unsigned char *cp = hit->cps + (from - 1) * cp_size(s);
-        memcpy(&acc, cp, sizeof acc);
-        memcpy(a, cp + sizeof(am_acc), s->robot_size);
-    } else {
-        acc = s->start_acc;
-        memcpy(a, s->start, s->robot_size);
-    }
-    am_status st = AM_OK;
+    cache_load(s, hit, &acc, a);
     int failed = 0;
     for (size_t i = from; i < len && !failed && !acc.goal; i++)
         if ((st = am_search_apply_slot(s, s->robot[0], plan[i], a, s->work_b, &acc, &failed,

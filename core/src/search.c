@@ -200,14 +200,14 @@ static void api_key(am_search *s, const void *state, void *key)
     memcpy((unsigned char *)key + rk, &stage, sizeof stage);
 }
 
-static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
+size_t am_search_admitted(am_search *s, void *robot, uint8_t *keep, const void *state,
+                          uint32_t *out)
 {
     am_session *ses = s->ses;
-    uint8_t *keep = s->work_keep;
     memcpy(keep, ses->keep, ses->n_modules);
     am_state_desc desc;
-    s->def->describe(s->robot[0], state, &desc);
-    am_robot_view view = {s->def, s->robot[0], ses->start};
+    s->def->describe(robot, state, &desc);
+    am_robot_view view = {s->def, robot, ses->start};
     for (size_t f = 0; f < ses->n_filters; f++)
         if (ses->filter_def[f]->stage == AM_FILTER_CONFIG)
             ses->filter_def[f]->configure(ses->filter[f], &view, state, &desc, keep);
@@ -219,6 +219,11 @@ static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
             out[n++] = slot;
     }
     return n;
+}
+
+static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
+{
+    return am_search_admitted(s, s->robot[0], s->work_keep, state, out);
 }
 
 static void print_progress(am_search *s, const am_progress_report *r, int final)
@@ -332,6 +337,8 @@ static const am_search_api table = {
     api_admitted,          api_report,    api_should_stop, api_evaluations,
     am_search_state_after, api_checkpoint_due, api_checkpoint, api_resume_blob,
     api_heuristic,         am_search_step_peak, api_migrate,
+    /* ABI 1.6 */
+    am_search_grow,
 };
 
 const am_search_api *am_search_table(void) { return &table; }
@@ -427,7 +434,7 @@ am_status am_search_new(am_session *ses, const am_search_config *cfg, am_search 
         return am_fail(err, AM_ERR_PLUGIN, "fitness plugin '%s' could not start: %s",
                        s->fitness_def->header.name, cerr.msg);
     }
-    return am_cache_new(&s->cache) == AM_OK ? AM_OK : am_fail(err, AM_ERR_NOMEM, "out of memory");
+    return am_eval_init(s, err);
 }
 
 void am_search_free(am_search *s)
@@ -436,11 +443,12 @@ void am_search_free(am_search *s)
         return;
     if (s->fitness)
         s->fitness_def->destroy(s->fitness);
+    /* The threads first: they use the robots. */
+    am_eval_free(s);
     if (s->robot)
         for (unsigned j = 1; j < s->jobs; j++)
             if (s->robot[j])
                 s->def->destroy(s->robot[j]);
-    am_cache_free(s->cache);
     free(s->robot);
     free(s->slot_module);
     free(s->module_slot);

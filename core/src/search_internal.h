@@ -21,6 +21,8 @@ typedef struct am_acc {
 } am_acc;
 
 typedef struct am_cache am_cache;
+typedef struct am_pool am_pool;
+typedef struct am_worker am_worker;
 
 struct am_search {
     am_session *ses;
@@ -57,6 +59,10 @@ struct am_search {
     am_acc start_acc;
 
     am_cache *cache;
+    /* The evaluator's threads (made at the first batch of two or more
+     * plans, joined by am_search_free) and each worker's scratch. */
+    am_pool *pool;
+    am_worker *workers;
     atomic_uint_fast64_t evaluations, steps, cached_steps;
     uint64_t batches;
 
@@ -101,9 +107,20 @@ static inline uint32_t *am_search_stage_of(const am_search *s, void *state)
 void am_search_terms(const am_search *s, void *robot, const void *rs, const am_acc *acc,
                      int failed, am_fitness_terms *t);
 
+/* The modules the configuration filters admit in search state state,
+ * ascending, into out (n_slots entries); keep is n_modules bytes of scratch
+ * and robot the instance to ask. Returns how many. The search API's
+ * admitted() is this with robot[0] and work_keep; the growth walks call it
+ * on each worker with that worker's own. */
+size_t am_search_admitted(am_search *s, void *robot, uint8_t *keep, const void *state,
+                          uint32_t *out);
+
 /* evaluate.c */
-am_status am_cache_new(am_cache **out);
-void am_cache_free(am_cache *c);
+/* The evaluator's cache, threads and worker scratch; am_search_new calls
+ * it once the search's sizes are known. Fails only when out of memory. */
+am_status am_eval_init(am_search *s, am_error *err);
+void am_eval_free(am_search *s);
+am_status am_search_grow(am_search *s, size_t n, am_grow_request *req, am_error *err);
 am_status am_search_evaluate(am_search *s, size_t n, const uint32_t *const *plans,
                              const size_t *lengths, am_eval *out, am_error *err);
 am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, void *state,

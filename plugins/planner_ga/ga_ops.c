@@ -2,6 +2,7 @@
 #include "ga_ops.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 size_t ga_failure_point(size_t len, const am_eval *e)
@@ -189,6 +190,40 @@ am_status ga_grow_child(ga_rng *r, const am_search_api *api, am_search *s, const
     if (n == 0)
         child[n++] = (uint32_t)ga_rng_below(r, api->n_modules(s));
     *len = n;
+    return AM_OK;
+}
+
+int ga_api_grow(const am_search_api *api)
+{
+    return api->size >= offsetof(am_search_api, grow) + sizeof api->grow && api->grow;
+}
+
+void ga_grow_request(ga_rng *r, const uint32_t *a, size_t c1, size_t grow_length, size_t tries,
+                     size_t max_len, uint32_t *child, am_grow_request *req)
+{
+    c1 = c1 < max_len ? c1 : max_len;
+    size_t target = (size_t)ga_rng_range(r, 1, grow_length > 0 ? grow_length : 1);
+    size_t room = max_len - c1;
+    memset(req, 0, sizeof *req);
+    req->head = a;
+    req->head_len = c1;
+    req->max_tail = target < room ? target : room;
+    req->seed = ga_rng_next(r);
+    req->tries = tries;
+    req->out = child;
+}
+
+am_status ga_grow_batch(ga_rng *r, const am_search_api *api, am_search *s, am_grow_request *req,
+                        size_t n, size_t n_modules, size_t *len, am_error *err)
+{
+    am_status st = n ? api->grow(s, n, req, err) : AM_OK;
+    if (st != AM_OK)
+        return st;
+    for (size_t i = 0; i < n; i++) {
+        len[i] = req[i].out_len;
+        if (len[i] == 0)
+            req[i].out[len[i]++] = (uint32_t)ga_rng_below(r, n_modules);
+    }
     return AM_OK;
 }
 

@@ -58,6 +58,23 @@ size_t ga_mutate(ga_rng *r, uint32_t *const *plans, const size_t *lens, size_t n
 /* Each of the n plans of two or more modules, with probability rate, loses
  * one uniformly chosen position (lens[i] shrinks by one): the way a plan
  * that already works gets shorter. Returns how many plans lost a module. */
+/* The search API has the ABI 1.6 growth call (am_search_api.grow). */
+int ga_api_grow(const am_search_api *api);
+
+/* The growth operator through the core's growth call: the request for
+ * child = a[0:c1] ++ a feasible walk of 1..grow_length modules (truncated
+ * to max_len), up to tries admitted modules per position. Draws the tail's
+ * length, then the walk's seed, from r. child holds max_len entries. */
+void ga_grow_request(ga_rng *r, const uint32_t *a, size_t c1, size_t grow_length, size_t tries,
+                     size_t max_len, uint32_t *child, am_grow_request *req);
+
+/* Grow the n requests in one call (on the core's threads), then, in request
+ * order, give a child that is still empty one uniformly random module of
+ * n_modules drawn from r, as ga_grow_child does. len[i] gets child i's
+ * length. */
+am_status ga_grow_batch(ga_rng *r, const am_search_api *api, am_search *s, am_grow_request *req,
+                        size_t n, size_t n_modules, size_t *len, am_error *err);
+
 size_t ga_delete(ga_rng *r, uint32_t *const *plans, size_t *lens, size_t n, double rate);
 
 /* Roulette weights w_i = f_i - f_min + eps, eps = GA_ROULETTE_EPS * (f_max -

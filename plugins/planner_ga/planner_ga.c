@@ -125,6 +125,10 @@ typedef struct ga_work {
     int has_best;
     void *state, *state_next;
     uint32_t *admitted;
+    /* A generation's growth requests (ABI 1.6): which child each is, and
+     * the lengths grown. */
+    am_grow_request *grow_req;
+    size_t *grow_k, *grow_len;
 } ga_work;
 
 static am_status ga_create(const am_host *host, const am_params *params, void **out,
@@ -197,6 +201,9 @@ static void ga_work_free(ga_work *w)
     free(w->state);
     free(w->state_next);
     free(w->admitted);
+    free(w->grow_req);
+    free(w->grow_k);
+    free(w->grow_len);
 }
 
 static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t n_modules,
@@ -224,9 +231,12 @@ static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t 
     w->state = calloc(state_size ? state_size : 1, 1);
     w->state_next = calloc(state_size ? state_size : 1, 1);
     w->admitted = calloc(n_modules, sizeof *w->admitted);
+    w->grow_req = calloc(pop_n, sizeof *w->grow_req);
+    w->grow_k = calloc(pop_n, sizeof *w->grow_k);
+    w->grow_len = calloc(pop_n, sizeof *w->grow_len);
     if (!w->genes || !w->pop || !w->next || !w->ptrs || !w->mut_plans || !w->lens ||
         !w->evals || !w->rank || !w->fit || !w->cum || !w->best || !w->state ||
-        !w->state_next || !w->admitted) {
+        !w->state_next || !w->admitted || !w->grow_req || !w->grow_k || !w->grow_len) {
         ga_work_free(w);
         return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
     }
@@ -402,6 +412,10 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     for (size_t i = 0; i < n; i++)
         w->fit[i] = w->pop[i].eval.fitness;
     ga_roulette_prepare(w->fit, n, w->cum);
+    /* Growth children: requests now, grown in one call on the core's
+     * threads after the loop (ABI 1.6); else one by one here. */
+    int batch = ga_api_grow(api);
+    size_t n_req = 0;
     for (size_t k = elite; k < w->pop_n; k++) {
         const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
@@ -410,11 +424,18 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
             size_t c1, c2;
             ga_cut_points(rng, a->len, &a->eval, b->len, &b->eval, c->window, c->p_anywhere,
                           &c1, &c2);
-            ga_init_buffers buf = {w->state, w->state_next, w->admitted};
-            am_status st = ga_grow_child(rng, api, s, a->m, c1, c->grow_length, c->init_tries,
-                                         w->max_len, &buf, child->m, &child->len, err);
-            if (st != AM_OK)
-                return st;
+            if (batch) {
+                w->grow_k[n_req] = k;
+                ga_grow_request(rng, a->m, c1, c->grow_length, c->init_tries, w->max_len,
+                                child->m, &w->grow_req[n_req++]);
+            } else {
+                ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+                am_status st = ga_grow_child(rng, api, s, a->m, c1, c->grow_length,
+                                             c->init_tries, w->max_len, &buf, child->m,
+                                             &child->len, err);
+                if (st != AM_OK)
+                    return st;
+            }
         } else {
             child->len = ga_crossover(rng, a->m, a->len, &a->eval, b->m, b->len, &b->eval,
                                       c->window, c->p_anywhere, w->n_modules, w->max_len,
@@ -423,6 +444,14 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
         memset(&child->eval, 0, sizeof child->eval);
         w->mut_plans[k - elite] = child->m;
         w->lens[k - elite] = child->len;
+    }
+    if (n_req) {
+        am_status st = ga_grow_batch(rng, api, s, w->grow_req, n_req, w->n_modules, w->grow_len,
+                                     err);
+        if (st != AM_OK)
+            return st;
+        for (size_t i = 0; i < n_req; i++)
+            w->lens[w->grow_k[i] - elite] = w->next[w->grow_k[i]].len = w->grow_len[i];
     }
     ga_mutate(rng, w->mut_plans, w->lens, w->pop_n - elite, c->mutation, w->n_modules);
     ga_delete(rng, w->mut_plans, w->lens, w->pop_n - elite, c->deletion);

@@ -44,6 +44,19 @@ typedef struct am_progress_report {
     am_eval best_eval;
 } am_progress_report;
 
+/* A growth request (ABI 1.6, am_search_api.grow): the caller fills the
+ * first five fields, grow() the last two. */
+typedef struct am_grow_request {
+    const uint32_t *head; /* the plan's head, head_len search modules (borrowed) */
+    size_t head_len;
+    uint64_t seed;        /* the walk's random stream; the planner draws it */
+    size_t max_tail;      /* at most this many modules are appended */
+    size_t tries;         /* admitted modules tried at each position */
+    uint32_t *out;        /* head_len + max_tail entries: the grown plan */
+    size_t out_len;       /* set by grow(): head_len plus the tail appended */
+    am_eval eval;         /* set by grow(): out's evaluation */
+} am_grow_request;
+
 typedef struct am_search_api {
     uint32_t size; /* sizeof(am_search_api); grows only at the end */
 
@@ -138,6 +151,24 @@ typedef struct am_search_api {
      * the number of islands. */
     size_t (*migrate)(am_search *s, uint64_t generation, const uint32_t *best, size_t best_len,
                       uint32_t *in, size_t cap);
+
+    /* ---- ABI 1.6: parallel growth (a planner checks size before using it)
+     * Grow n plans by feasible random walks on the run's --jobs threads.
+     * Request i: req[i].out = head[0..head_len) followed by at most max_tail
+     * modules, each chosen in the state the plan has reached: the modules
+     * admitted() gives there are tried in an order drawn from a generator
+     * seeded with req[i].seed, each at most once and at most tries of them,
+     * and the first feasible one is appended. The walk stops at the goal,
+     * after max_tail modules, or where no try is feasible; a head that fails
+     * or reaches the goal gets no tail. Sets out_len and eval (out's
+     * evaluation, bit for bit what evaluate() gives; not counted in
+     * evaluations()). The walks' states enter the evaluator's cache, so
+     * evaluating out in the next evaluate() call simulates nothing new.
+     * Results are a function of the requests only (never of --jobs). out
+     * holds head_len + max_tail entries (caller-owned) and overlaps no head.
+     * Fails on an internal error (a module out of range) or a plugin
+     * failure, err says which. */
+    am_status (*grow)(am_search *s, size_t n, am_grow_request *req, am_error *err);
 } am_search_api;
 
 /* am_planner_def.caps (ABI 1.2): what a planner can do beyond run(). */

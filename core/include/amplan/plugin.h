@@ -32,7 +32,7 @@ extern "C" {
  * torque-commanded drive) and am_robot_def.dynamic_replay_detail (robot.h);
  * 1.5 appended am_search_api's migrate (GA islands, planner.h). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 5
+#define AM_ABI_MINOR 6
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))
