@@ -263,6 +263,7 @@ static const am_search_api mock_api = {
     m_checkpoint_due,      m_checkpoint, m_resume_blob,
     NULL,                  NULL, /* ABI 1.3's heuristic and step_peak: the GA uses neither */
     m_migrate,
+    NULL, /* ABI 1.6's grow: absent, as from an older core, so the GA grows one by one */
 };
 
 static am_search *mock_new(uint64_t seed, int goal)

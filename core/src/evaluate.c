@@ -39,6 +39,12 @@ typedef struct cache_node {
     atomic_uint_fast64_t last; /* the last batch whose walk passed it */
 } cache_node;
 
+/* A table entry holds its key, so a probe reads no node. */
+typedef struct cache_entry {
+    uint32_t parent, slot;
+    uint32_t node; /* node index + 1; 0: an empty entry */
+} cache_entry;
+
 struct am_cache {
     size_t cps;              /* checkpoint bytes: am_acc, then the robot state */
     cache_node *node;        /* node 0 is the root, the start state */
@@ -46,7 +52,7 @@ struct am_cache {
     size_t n_node, cap_node; /* nodes ever used (live or free), room */
     uint32_t free_head;
     size_t n_live, max_live; /* live nodes, root included; the most allowed */
-    uint32_t *table;         /* node index + 1 of each (parent, slot); 0: empty */
+    cache_entry *table;      /* open addressing, linear probing */
     size_t mask;             /* table capacity - 1 */
 };
 
@@ -82,11 +88,9 @@ static uint32_t cache_find(const am_cache *c, uint32_t parent, uint32_t slot)
 {
     if (!c->table)
         return NONE;
-    for (size_t k = home(c, parent, slot); c->table[k]; k = (k + 1) & c->mask) {
-        const cache_node *n = &c->node[c->table[k] - 1];
-        if (n->parent == parent && n->slot == slot)
-            return c->table[k] - 1;
-    }
+    for (size_t k = home(c, parent, slot); c->table[k].node; k = (k + 1) & c->mask)
+        if (c->table[k].parent == parent && c->table[k].slot == slot)
+            return c->table[k].node - 1;
     return NONE;
 }
 
@@ -117,15 +121,15 @@ static uint32_t cache_walk(am_cache *c, const uint32_t *plan, size_t len, uint64
 static void table_put(am_cache *c, uint32_t i)
 {
     size_t k = home(c, c->node[i].parent, c->node[i].slot);
-    while (c->table[k])
+    while (c->table[k].node)
         k = (k + 1) & c->mask;
-    c->table[k] = i + 1;
+    c->table[k] = (cache_entry){c->node[i].parent, c->node[i].slot, i + 1};
 }
 
 static int table_grow(am_cache *c)
 {
     size_t cap = c->table ? 2 * (c->mask + 1) : 1024;
-    uint32_t *t = calloc(cap, sizeof *t);
+    cache_entry *t = calloc(cap, sizeof *t);
     if (!t)
         return 0;
     free(c->table);
@@ -142,17 +146,16 @@ static int table_grow(am_cache *c)
 static void table_del(am_cache *c, uint32_t i)
 {
     size_t h = home(c, c->node[i].parent, c->node[i].slot);
-    while (c->table[h] != i + 1)
+    while (c->table[h].node != i + 1)
         h = (h + 1) & c->mask;
-    c->table[h] = 0;
-    for (size_t j = (h + 1) & c->mask; c->table[j]; j = (j + 1) & c->mask) {
-        const cache_node *n = &c->node[c->table[j] - 1];
-        size_t k = home(c, n->parent, n->slot);
+    c->table[h].node = 0;
+    for (size_t j = (h + 1) & c->mask; c->table[j].node; j = (j + 1) & c->mask) {
+        size_t k = home(c, c->table[j].parent, c->table[j].slot);
         /* The entry at j may fill the hole unless its home is in (h, j]. */
         int stays = h <= j ? (h < k && k <= j) : (h < k || k <= j);
         if (!stays) {
             c->table[h] = c->table[j];
-            c->table[j] = 0;
+            c->table[j].node = 0;
             h = j;
         }
     }
@@ -238,7 +241,7 @@ static am_cache *cache_new(const am_search *s)
         cache_free(c);
         return NULL;
     }
-    c->max_live = AM_CACHE_BYTES / (c->cps + sizeof(cache_node) + 2 * sizeof(uint32_t));
+    c->max_live = AM_CACHE_BYTES / (c->cps + sizeof(cache_node) + 2 * sizeof(cache_entry));
     if (c->max_live < 1024)
         c->max_live = 1024;
     c->free_head = NONE;
