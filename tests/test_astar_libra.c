@@ -30,27 +30,13 @@
 #define MAX_STATES 40000u
 #define NO_DIST UINT32_MAX
 
-static am_search *new_search(am_session *ses)
-{
-    am_search_config cfg = {0};
-    cfg.jobs = 1;
-    cfg.seed = 1;
-    am_search *s = NULL;
-    am_error err = {0};
-    am_status st = am_search_new(ses, &cfg, &s, NULL, &err);
-    if (st != AM_OK)
-        print_error("%s\n", err.msg);
-    assert_int_equal(st, AM_OK);
-    return s;
-}
-
 /* Every reachable state of task, its successors, and the exact number of
  * search modules from it to the goal; checks h <= that on each. */
 static void check_admissible(const char *task)
 {
     am_session ses;
     am_test_open_session(&ses, task, 1);
-    am_search *s = new_search(&ses);
+    am_search *s = am_test_new_search(&ses, 1);
     const am_search_api *api = am_search_table();
     const size_t ss = api->state_size(s), nm = api->n_modules(s);
     unsigned char *states = malloc((size_t)MAX_STATES * ss), *next = malloc(ss);
@@ -166,7 +152,7 @@ static void test_abi12_robot_gets_zero(void **state)
     am_test_open_session(&ses, AM_SRC_DIR "/tests/fixtures/tasks/abi12_robot.yaml", 1);
     unsetenv("AMPLAN_PLUGIN_PATH");
     assert_int_equal(ses.robot_plugin->header->abi_minor, 2);
-    am_search *s = new_search(&ses);
+    am_search *s = am_test_new_search(&ses, 1);
     const am_search_api *api = am_search_table();
     unsigned char st[64];
     am_error err = {0};

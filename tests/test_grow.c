@@ -29,20 +29,6 @@ typedef struct grow_set {
     am_grow_request req[N_REQ];
 } grow_set;
 
-static am_search *new_search(am_session *ses, unsigned jobs)
-{
-    am_search_config cfg = {0};
-    cfg.jobs = jobs;
-    cfg.seed = 1;
-    am_search *s = NULL;
-    am_error err = {0};
-    am_status st = am_search_new(ses, &cfg, &s, NULL, &err);
-    if (st != AM_OK)
-        print_error("%s\n", err.msg);
-    assert_int_equal(st, AM_OK);
-    return s;
-}
-
 /* Requests from seed: heads of up to HEAD_MAX-1 feasible modules, each the
  * first feasible of a few admitted draws (a head stops early where none
  * is); with fail_every, every fail_every-th head then ends in a module
@@ -111,16 +97,6 @@ static void evaluate_all(am_search *s, grow_set *g, am_eval *out)
     assert_int_equal(am_search_table()->evaluate(s, N_REQ, ptr, len, out, &err), AM_OK);
 }
 
-static void assert_same(const am_eval *a, const am_eval *b)
-{
-    assert_memory_equal(&a->fitness, &b->fitness, sizeof a->fitness);
-    assert_int_equal(a->used, b->used);
-    assert_int_equal(a->failed, b->failed);
-    assert_int_equal(a->reached, b->reached);
-    assert_memory_equal(&a->peak_torque, &b->peak_torque, sizeof a->peak_torque);
-    assert_memory_equal(&a->terms, &b->terms, sizeof a->terms);
-}
-
 /* Grow from feasible heads, then evaluate the grown plans: not one robot
  * step is simulated again, and the evaluations are the growth call's. A
  * search that never grew (a cold cache) gives the same evaluations. (A head
@@ -131,7 +107,7 @@ static void test_grown_tail_is_not_simulated_twice(void **state)
     (void)state;
     am_session ses;
     am_test_open_session(&ses, "tasks/ladder.yaml", 1);
-    am_search *s = new_search(&ses, 1);
+    am_search *s = am_test_new_search(&ses, 1);
     static grow_set g;
     make_requests(s, 5, 0, &g);
     uint64_t evals0 = am_search_evaluations(s);
@@ -148,12 +124,12 @@ static void test_grown_tail_is_not_simulated_twice(void **state)
                   "steps\n", tails, (unsigned long long)again);
     assert_true(tails > N_REQ); /* the walks did grow */
     assert_int_equal(again, 0);
-    am_search *cold = new_search(&ses, 1);
+    am_search *cold = am_test_new_search(&ses, 1);
     evaluate_all(cold, &g, cold_e);
     assert_true(am_search_steps(cold) > 0);
     for (size_t i = 0; i < N_REQ; i++) {
-        assert_same(&g.req[i].eval, &e[i]);
-        assert_same(&cold_e[i], &e[i]);
+        am_test_assert_same_eval(&g.req[i].eval, &e[i]);
+        am_test_assert_same_eval(&cold_e[i], &e[i]);
     }
     am_search_free(cold);
     am_search_free(s);
@@ -169,7 +145,7 @@ static void test_walk_is_admitted_and_feasible(void **state)
     (void)state;
     am_session ses;
     am_test_open_session(&ses, "tasks/ladder.yaml", 1);
-    am_search *s = new_search(&ses, 1);
+    am_search *s = am_test_new_search(&ses, 1);
     const am_search_api *api = am_search_table();
     static grow_set g;
     make_requests(s, 9, 4, &g);
@@ -220,17 +196,17 @@ static void test_grow_is_a_function_of_the_requests(void **state)
     am_session ses;
     am_test_open_session(&ses, "tasks/ladder.yaml", 1);
     static grow_set one, two, warm;
-    am_search *s1 = new_search(&ses, 1);
+    am_search *s1 = am_test_new_search(&ses, 1);
     make_requests(s1, 3, 4, &one);
     grow_all(s1, &one);
     am_search_free(s1);
 
-    am_search *s2 = new_search(&ses, 2);
+    am_search *s2 = am_test_new_search(&ses, 2);
     make_requests(s2, 3, 4, &two);
     grow_all(s2, &two);
     am_search_free(s2);
 
-    am_search *sw = new_search(&ses, 2);
+    am_search *sw = am_test_new_search(&ses, 2);
     static grow_set other;
     make_requests(sw, 4, 4, &other);
     grow_all(sw, &other); /* the cache now holds other walks' states */
@@ -244,8 +220,8 @@ static void test_grow_is_a_function_of_the_requests(void **state)
         assert_int_equal(one.req[i].out_len, warm.req[i].out_len);
         assert_memory_equal(one.out[i], two.out[i], one.req[i].out_len * sizeof *one.out[i]);
         assert_memory_equal(one.out[i], warm.out[i], one.req[i].out_len * sizeof *one.out[i]);
-        assert_same(&one.req[i].eval, &two.req[i].eval);
-        assert_same(&one.req[i].eval, &warm.req[i].eval);
+        am_test_assert_same_eval(&one.req[i].eval, &two.req[i].eval);
+        am_test_assert_same_eval(&one.req[i].eval, &warm.req[i].eval);
     }
     am_session_close(&ses);
 }
@@ -256,7 +232,7 @@ static void test_grow_refuses_unknown_slot(void **state)
     (void)state;
     am_session ses;
     am_test_open_session(&ses, "tasks/ladder.yaml", 1);
-    am_search *s = new_search(&ses, 1);
+    am_search *s = am_test_new_search(&ses, 1);
     const am_search_api *api = am_search_table();
     uint32_t bad = (uint32_t)api->n_modules(s), out[4];
     am_grow_request r = {.head = &bad, .head_len = 1, .max_tail = 3, .tries = 2, .out = out};

@@ -34,20 +34,6 @@ static void open_task(fx *f, const char *task)
     am_test_open_session(&f->s, task, 1);
 }
 
-static am_search *new_search(fx *f, unsigned jobs)
-{
-    am_search_config cfg = {0};
-    cfg.jobs = jobs;
-    cfg.seed = 1;
-    am_search *s = NULL;
-    am_error err = {0};
-    am_status st = am_search_new(&f->s, &cfg, &s, NULL, &err);
-    if (st != AM_OK)
-        print_error("%s\n", err.msg);
-    assert_int_equal(st, AM_OK);
-    return s;
-}
-
 /* Random plans that mostly survive a while: each entry is drawn from the
  * modules admitted where the walk is, so prefixes are long and feasible.
  * With feasible set, each entry is the first of up to 8 draws that is
@@ -102,19 +88,6 @@ static void eval_all(am_search *s, uint32_t plans[N_PLANS][MAX_LEN], const size_
     assert_int_equal(am_search_table()->evaluate(s, N_PLANS, ptr, lengths, out, &err), AM_OK);
 }
 
-static void assert_same(const am_eval *a, const am_eval *b)
-{
-    /* Bit for bit: the cache must repeat the same arithmetic. */
-    assert_memory_equal(&a->fitness, &b->fitness, sizeof a->fitness);
-    assert_int_equal(a->used, b->used);
-    assert_int_equal(a->failed, b->failed);
-    assert_int_equal(a->reached, b->reached);
-    assert_memory_equal(&a->peak_torque, &b->peak_torque, sizeof a->peak_torque);
-    assert_memory_equal(&a->terms.d_body, &b->terms.d_body, sizeof(double));
-    assert_memory_equal(&a->terms.power, &b->terms.power, sizeof(double));
-    assert_memory_equal(&a->terms.stability, &b->terms.stability, sizeof(double));
-}
-
 /* Children built like tail crossover (a parent's head, another's tail) are
  * evaluated from cached heads; a fresh search without a cache agrees. */
 static void test_cache_gives_the_same_results(void **state)
@@ -122,7 +95,7 @@ static void test_cache_gives_the_same_results(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *warm = new_search(&f, 1);
+    am_search *warm = am_test_new_search(&f.s, 1);
     static uint32_t parents[N_PLANS][MAX_LEN], kids[N_PLANS][MAX_LEN];
     size_t plen[N_PLANS], klen[N_PLANS];
     random_plans(warm, 7, parents, plen);
@@ -146,11 +119,11 @@ static void test_cache_gives_the_same_results(void **state)
     uint64_t warm_steps = am_search_steps(warm) - steps_before;
     assert_true(am_search_cached_steps(warm) > 0);
 
-    am_search *fresh = new_search(&f, 1);
+    am_search *fresh = am_test_new_search(&f.s, 1);
     eval_all(fresh, kids, klen, cold);
     uint64_t cold_steps = am_search_steps(fresh);
     for (size_t p = 0; p < N_PLANS; p++)
-        assert_same(&ke[p], &cold[p]);
+        am_test_assert_same_eval(&ke[p], &cold[p]);
     print_message("children: %llu robot steps with the cache, %llu without\n",
                   (unsigned long long)warm_steps, (unsigned long long)cold_steps);
     assert_true(warm_steps < cold_steps);
@@ -169,7 +142,7 @@ static void test_cache_over_generations(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *warm = new_search(&f, 1);
+    am_search *warm = am_test_new_search(&f.s, 1);
     static uint32_t pop[2][N_PLANS][MAX_LEN];
     size_t len[2][N_PLANS];
     am_eval ev[2][N_PLANS], cold[N_PLANS];
@@ -198,7 +171,7 @@ static void test_cache_over_generations(void **state)
             }
         }
         eval_all(warm, pop[cur], len[cur], ev[cur]);
-        am_search *fresh = new_search(&f, 1);
+        am_search *fresh = am_test_new_search(&f.s, 1);
         eval_all(fresh, pop[cur], len[cur], cold);
         am_search_free(fresh);
         for (size_t p = 0; p < N_PLANS; p++) {
@@ -208,7 +181,7 @@ static void test_cache_over_generations(void **state)
                          "%.17g used %zu",
                          g, p, ev[cur][p].fitness, ev[cur][p].used, cold[p].fitness,
                          cold[p].used);
-            assert_same(&ev[cur][p], &cold[p]);
+            am_test_assert_same_eval(&ev[cur][p], &cold[p]);
             compared++;
         }
     }
@@ -278,7 +251,7 @@ static void test_state_key_tells_states_apart(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *s = new_search(&f, 1);
+    am_search *s = am_test_new_search(&f.s, 1);
     const am_search_api *api = am_search_table();
     size_t ss = api->state_size(s), ks = api->key_size(s), nm = api->n_modules(s);
     unsigned char *st = malloc(KEY_STATES * ss), *keys = malloc(KEY_STATES * ks);
@@ -348,7 +321,7 @@ static void test_macro_runs_all_its_modules(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *plain = new_search(&f, 1);
+    am_search *plain = am_test_new_search(&f.s, 1);
     const am_search_api *api = am_search_table();
     /* The first MLEN modules of a feasible walk from the start. */
     enum { MLEN = 5 };
@@ -438,17 +411,17 @@ static void test_jobs_do_not_change_results(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *one = new_search(&f, 1);
+    am_search *one = am_test_new_search(&f.s, 1);
     static uint32_t plans[N_PLANS][MAX_LEN];
     size_t len[N_PLANS];
     random_plans(one, 3, plans, len);
     am_eval e1[N_PLANS], e2[N_PLANS];
     eval_all(one, plans, len, e1);
     am_search_free(one);
-    am_search *two = new_search(&f, 2);
+    am_search *two = am_test_new_search(&f.s, 2);
     eval_all(two, plans, len, e2);
     for (size_t p = 0; p < N_PLANS; p++)
-        assert_same(&e1[p], &e2[p]);
+        am_test_assert_same_eval(&e1[p], &e2[p]);
     am_search_free(two);
     am_session_close(&f.s);
 }
@@ -459,7 +432,7 @@ static void test_evaluate_agrees_with_trace(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *s = new_search(&f, 1);
+    am_search *s = am_test_new_search(&f.s, 1);
     static uint32_t plans[N_PLANS][MAX_LEN];
     size_t len[N_PLANS];
     random_plans(s, 5, plans, len);
@@ -488,7 +461,7 @@ static void test_evaluate_refuses_unknown_slot(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *s = new_search(&f, 1);
+    am_search *s = am_test_new_search(&f.s, 1);
     const am_search_api *api = am_search_table();
     uint32_t bad = (uint32_t)api->n_modules(s);
     const uint32_t *plans[1] = {&bad};
@@ -508,7 +481,7 @@ static void test_admitted_are_kept_and_removed_fail(void **state)
     (void)state;
     fx f;
     open_task(&f, "tasks/ladder.yaml");
-    am_search *s = new_search(&f, 1);
+    am_search *s = am_test_new_search(&f.s, 1);
     const am_search_api *api = am_search_table();
     size_t n = api->n_modules(s), ss = api->state_size(s);
     void *a = malloc(ss), *b = malloc(ss);

@@ -27,3 +27,27 @@ void am_test_open_session(am_session *s, const char *task, int with_planner)
     }
     assert_int_equal(st, AM_OK);
 }
+
+am_search *am_test_new_search(am_session *ses, unsigned jobs)
+{
+    am_search_config cfg = {0};
+    cfg.jobs = jobs;
+    cfg.seed = 1;
+    am_search *s = NULL;
+    am_error err = {0};
+    am_status st = am_search_new(ses, &cfg, &s, NULL, &err);
+    if (st != AM_OK)
+        print_error("%s\n", err.msg);
+    assert_int_equal(st, AM_OK);
+    return s;
+}
+
+void am_test_assert_same_eval(const am_eval *a, const am_eval *b)
+{
+    assert_memory_equal(&a->fitness, &b->fitness, sizeof a->fitness);
+    assert_int_equal(a->used, b->used);
+    assert_int_equal(a->failed, b->failed);
+    assert_int_equal(a->reached, b->reached);
+    assert_memory_equal(&a->peak_torque, &b->peak_torque, sizeof a->peak_torque);
+    assert_memory_equal(&a->terms, &b->terms, sizeof a->terms);
+}
