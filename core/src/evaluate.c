@@ -404,7 +404,8 @@ static am_status grow_one(am_search *s, unsigned w, am_grow_request *r, size_t c
 {
     am_worker *k = &s->workers[w];
     am_cache *c = s->cache;
-    memcpy(r->out, r->head, r->head_len * sizeof *r->out);
+    if (r->head_len) /* head may be NULL then */
+        memcpy(r->out, r->head, r->head_len * sizeof *r->out);
     size_t from;
     uint32_t node = cache_walk(c, r->out, r->head_len, clock, &from);
     am_acc acc;

@@ -464,6 +464,34 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     return AM_OK;
 }
 
+/* New initial plans for pop[from, pop_n): through the core's growth call
+ * (ABI 1.6) in one batch, each a walk from the start drawn like
+ * ga_init_plan's (the length in [1, init_len], then the walk's seed); else
+ * ga_init_plan one by one. */
+static am_status ga_init_plans(ga_work *w, const ga_config *c, ga_rng *rng,
+                               const am_search_api *api, am_search *s, size_t init_len,
+                               size_t from, am_error *err)
+{
+    if (!ga_api_grow(api)) {
+        ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+        for (size_t k = from; k < w->pop_n; k++) {
+            am_status st = ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, w->pop[k].m,
+                                        &w->pop[k].len, err);
+            if (st != AM_OK)
+                return st;
+        }
+        return AM_OK;
+    }
+    size_t n = w->pop_n - from;
+    for (size_t i = 0; i < n; i++)
+        ga_grow_request(rng, NULL, 0, init_len, c->init_tries, init_len, w->pop[from + i].m,
+                        &w->grow_req[i]);
+    am_status st = ga_grow_batch(rng, api, s, w->grow_req, n, w->n_modules, w->grow_len, err);
+    for (size_t i = 0; i < n && st == AM_OK; i++)
+        w->pop[from + i].len = w->grow_len[i];
+    return st;
+}
+
 typedef enum ga_stop {
     GA_STOP_NONE,
     GA_STOP_PATIENCE,
@@ -681,6 +709,13 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             goto out;
         built = w.pop_n;
     }
+    /* With the core's growth call, every initial plan at once on its
+     * threads; else one by one, checking for a stop between them. */
+    if (built < w.pop_n && ga_api_grow(api)) {
+        if ((st = ga_init_plans(&w, c, &rng, api, s, init_len, built, err)) != AM_OK)
+            goto out;
+        built = w.pop_n;
+    }
     for (; built < w.pop_n; built++) {
         if (built > 0 && api->should_stop(s)) {
             why = GA_STOP_SIGNAL_INIT;
@@ -718,10 +753,8 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
             goto out;
         /* Stuck short of the goal: keep the elite, start the rest afresh. */
         if (c->restart && !w.best_eval.reached && stale >= c->restart) {
-            for (size_t k = from; k < w.pop_n; k++)
-                if ((st = ga_init_plan(&rng, api, s, init_len, c->init_tries, &buf, w.pop[k].m,
-                                       &w.pop[k].len, err)) != AM_OK)
-                    goto out;
+            if ((st = ga_init_plans(&w, c, &rng, api, s, init_len, from, err)) != AM_OK)
+                goto out;
             stale = 0;
         }
         n = w.pop_n;

@@ -47,7 +47,8 @@ typedef struct am_progress_report {
 /* A growth request (ABI 1.6, am_search_api.grow): the caller fills the
  * first five fields, grow() the last two. */
 typedef struct am_grow_request {
-    const uint32_t *head; /* the plan's head, head_len search modules (borrowed) */
+    const uint32_t *head; /* the plan's head, head_len search modules (borrowed;
+                             NULL when head_len is 0: a walk from the start) */
     size_t head_len;
     uint64_t seed;        /* the walk's random stream; the planner draws it */
     size_t max_tail;      /* at most this many modules are appended */
