@@ -140,9 +140,9 @@ static void test_h_task_ga_subgoals(void **state)
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
                          "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "plan does not reach the goal: 266 modules, 1 of 3 stages "
-                                  "reached; step 267 (006) fails"));
-    assert_non_null(strstr(r.out, "peak joint torque: 925 oz-in (6.529 N*m)"));
+    assert_non_null(strstr(r.out, "plan does not reach the goal: 152 modules, 1 of 3 stages "
+                                  "reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 1403 oz-in (9.906 N*m)"));
     /* Whatever the GA finds: its plan keeps every joint within its range
      * and every torque within the task's 1500 oz-in, and replays to the
      * same end. */

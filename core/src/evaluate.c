@@ -28,7 +28,7 @@
 /* The checkpoints the tree may hold, in bytes: it stays useful (a GA's
  * population of tails is far smaller) and the run's memory bounded (the
  * polish of a long plan would otherwise keep every deletion's tail). */
-#define AM_CACHE_BYTES ((size_t)24 << 20)
+#define AM_CACHE_BYTES ((size_t)16 << 20)
 /* New states a plan may add in one batch, at least. */
 #define AM_CACHE_MIN_NEW 64
 #define NONE UINT32_MAX
