@@ -55,6 +55,8 @@ struct am_search {
     /* islands: migrate() calls counted; migrant[0..migrant_len) handed in
      * at every call if migrant_len > 0 */
     size_t migrate_calls, migrate_with_best;
+    /* ABI 1.6's grow (only in grow_api): calls, the first call's requests */
+    size_t grow_calls, grow_first_n;
     uint32_t migrant[8];
     size_t migrant_len;
 };
@@ -266,6 +268,38 @@ static const am_search_api mock_api = {
     NULL, /* ABI 1.6's grow: absent, as from an older core, so the GA grows one by one */
 };
 
+/* ABI 1.6's grow on the walker: out = head, then up to max_tail modules,
+ * each the first feasible of three drawn from the request's seed; no tail
+ * after a head that fails or reaches the goal. */
+static am_status m_grow(am_search *s, size_t n, am_grow_request *req, am_error *err)
+{
+    (void)err;
+    if (s->grow_calls++ == 0)
+        s->grow_first_n = n;
+    for (size_t i = 0; i < n; i++) {
+        am_grow_request *r = &req[i];
+        assert_true(r->head_len + r->max_tail <= s->max_length);
+        if (r->head_len)
+            memcpy(r->out, r->head, r->head_len * sizeof *r->out);
+        size_t len = r->head_len;
+        int pos = 0, ok = 1;
+        for (size_t k = 0; k < len && ok && pos != s->goal; k++)
+            ok = w_apply(pos, r->out[k], &pos);
+        uint64_t x = r->seed;
+        while (ok && pos != s->goal && len < r->head_len + r->max_tail) {
+            ok = 0;
+            for (int t = 0; t < 3 && !ok; t++) {
+                uint32_t m = (uint32_t)(ga_splitmix64(&x) % W_N_MODULES);
+                if ((ok = w_apply(pos, m, &pos)))
+                    r->out[len++] = m;
+            }
+        }
+        r->out_len = len;
+        w_eval(s, r->out, len, &r->eval);
+    }
+    return AM_OK;
+}
+
 static am_search *mock_new(uint64_t seed, int goal)
 {
     am_search *s = calloc(1, sizeof *s);
@@ -334,14 +368,18 @@ typedef struct ga_result {
     am_error err;
 } ga_result;
 
-static void run_ga(ga_setup *g, am_search *s, ga_result *r)
+static void run_ga_on(ga_setup *g, const am_search_api *api, am_search *s, ga_result *r);
+
+static void run_ga(ga_setup *g, am_search *s, ga_result *r) { run_ga_on(g, &mock_api, s, r); }
+
+static void run_ga_on(ga_setup *g, const am_search_api *api, am_search *s, ga_result *r)
 {
     void *inst = NULL;
     am_error err;
     memset(&err, 0, sizeof err);
     assert_int_equal(g->def->create(NULL, &g->params, &inst, &err), AM_OK);
     memset(r, 0, sizeof *r);
-    r->st = g->def->run(inst, &mock_api, s, r->plan, sizeof r->plan / sizeof r->plan[0],
+    r->st = g->def->run(inst, api, s, r->plan, sizeof r->plan / sizeof r->plan[0],
                         &r->len, &r->err);
     g->def->destroy(inst);
 }
@@ -1007,6 +1045,36 @@ static void test_checkpoint_resume(void **state)
     free(c);
 }
 
+/* With the core's growth call (ABI 1.6) the GA builds its initial
+ * population in one call and grows each generation's children in one more,
+ * never walking on its own thread (no state_after); the run reaches the goal
+ * and repeats itself exactly. */
+static void test_grow_through_the_core(void **state)
+{
+    (void)state;
+    am_search_api api = mock_api;
+    api.grow = m_grow;
+    ga_setup g;
+    setup_defaults(&g);
+    set_param(&g, "population", 20);
+    set_param(&g, "generations", 60);
+    ga_result r1, r2;
+    am_search *s = mock_new(3, 12);
+    run_ga_on(&g, &api, s, &r1);
+    assert_int_equal(r1.st, AM_OK);
+    assert_int_equal(s->grow_first_n, 20);
+    assert_true(s->grow_calls >= 2);
+    assert_true(s->grow_calls <= 2 * s->eval_calls + 1); /* init, then one a generation (and restarts) */
+    assert_int_equal(s->state_after_calls, 0);
+    am_search *t = mock_new(3, 12);
+    run_ga_on(&g, &api, t, &r2);
+    assert_int_equal(r2.len, r1.len);
+    assert_memory_equal(r2.plan, r1.plan, r1.len * sizeof *r1.plan);
+    assert_int_equal(t->hash, s->hash);
+    free(s);
+    free(t);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1015,6 +1083,7 @@ int main(void)
         cmocka_unit_test(test_cuts_near_failure),
         cmocka_unit_test(test_tail_child),
         cmocka_unit_test(test_grow_child),
+        cmocka_unit_test(test_grow_through_the_core),
         cmocka_unit_test(test_polish),
         cmocka_unit_test(test_deletion),
         cmocka_unit_test(test_mutation_rate),
