@@ -25,7 +25,7 @@
  * checkpoint many times. */
 #define GA_ARGS(gens)                                                                      \
     "-t", "tasks/ladder.yaml", "--param", "ga.population=40", "--param",                \
-        "ga.generations=" gens, "--seed", "5", "--quiet", "--no-lcm"
+        "ga.generations=" gens, "--seed", "1", "--quiet", "--no-lcm"
 
 static am_test_result r;
 
