@@ -142,7 +142,7 @@ static void test_resume_refusals(void **state)
 
     const char *seed[] = {GA_ARGS("10"), "--seed", "4", "--out", out, "--resume", ck, NULL};
     snprintf(want, sizeof want,
-             "amplan: %s:3:1: the checkpoint was made with 'seed: 5', this run has 'seed: 4'; "
+             "amplan: %s:3:1: the checkpoint was made with 'seed: 1', this run has 'seed: 4'; "
              "resume with the same task file, plugins, parameters, seed and --modules\n",
              ck);
     expect_refusal(seed, 2, want);
