@@ -518,7 +518,7 @@ static am_status run_batch(am_search *s, batch *b, am_error *err)
     atomic_init(&b->next, 0);
     b->pend = calloc(b->n, sizeof *b->pend);
     b->status = calloc(b->n, sizeof *b->status);
-    b->errors = calloc(b->n, sizeof *b->errors);
+    b->errors = malloc(b->n * sizeof *b->errors); /* read only where status != AM_OK */
     am_status st = AM_OK;
     if (!b->pend || !b->status || !b->errors)
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
