@@ -52,6 +52,7 @@ struct am_cache {
     size_t n_node, cap_node; /* nodes ever used (live or free), room */
     uint32_t free_head;
     size_t n_live, max_live; /* live nodes, root included; the most allowed */
+    size_t added;            /* nodes made since the last sweep */
     cache_entry *table;      /* open addressing, linear probing */
     size_t mask;             /* table capacity - 1 */
 };
@@ -200,12 +201,20 @@ static uint32_t cache_insert(am_cache *c, uint32_t parent, uint32_t slot, const 
     memcpy(cp_of(c, i), cp, c->cps);
     table_put(c, i);
     c->n_live++;
+    c->added++;
     return i;
 }
 
-/* Evict the nodes no walk passed in the last AM_CACHE_KEEP_BATCHES batches. */
+/* Evict the nodes no walk passed in the last AM_CACHE_KEEP_BATCHES batches.
+ * A sweep reads every node, so it runs only once the nodes made since the
+ * last one are half as many as the live ones, or the tree is nearly full:
+ * its cost follows the insertions, and the tree holds at most about 1.5
+ * times the states of the last batches. */
 static void cache_sweep(am_cache *c, uint64_t clock)
 {
+    if (2 * c->added < c->n_live && 4 * c->n_live < 3 * c->max_live)
+        return;
+    c->added = 0;
     for (uint32_t i = 1; i < c->n_node; i++) {
         cache_node *n = &c->node[i];
         if (n->slot == NONE || atomic_load(&n->last) + AM_CACHE_KEEP_BATCHES > clock)
