@@ -160,6 +160,10 @@ typedef struct ga_work {
     size_t floor_len;
     uint64_t floor_stage;
     uint32_t *ext; /* the extension search's result, max_len entries */
+    /* A generation's growth requests (ABI 1.6): which child each is, and
+     * the lengths grown. */
+    am_grow_request *grow_req;
+    size_t *grow_k, *grow_len;
 } ga_work;
 
 static am_status ga_create(const am_host *host, const am_params *params, void **out,
@@ -235,6 +239,9 @@ static void ga_work_free(ga_work *w)
     free(w->admitted);
     free(w->floor);
     free(w->ext);
+    free(w->grow_req);
+    free(w->grow_k);
+    free(w->grow_len);
 }
 
 static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t n_modules,
@@ -264,9 +271,13 @@ static am_status ga_work_alloc(ga_work *w, size_t pop_n, size_t max_len, size_t 
     w->admitted = calloc(n_modules, sizeof *w->admitted);
     w->floor = calloc(max_len, sizeof *w->floor);
     w->ext = calloc(max_len, sizeof *w->ext);
+    w->grow_req = calloc(pop_n, sizeof *w->grow_req);
+    w->grow_k = calloc(pop_n, sizeof *w->grow_k);
+    w->grow_len = calloc(pop_n, sizeof *w->grow_len);
     if (!w->genes || !w->pop || !w->next || !w->ptrs || !w->mut_plans || !w->lens ||
         !w->evals || !w->rank || !w->fit || !w->cum || !w->best || !w->state ||
-        !w->state_next || !w->admitted || !w->floor || !w->ext) {
+        !w->state_next || !w->admitted || !w->floor || !w->ext || !w->grow_req || !w->grow_k ||
+        !w->grow_len) {
         ga_work_free(w);
         return ga_fail(err, AM_ERR_NOMEM, "planner ga: out of memory");
     }
@@ -464,6 +475,10 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     for (size_t i = 0; i < n; i++)
         w->fit[i] = w->pop[i].eval.fitness;
     ga_roulette_prepare(w->fit, n, w->cum);
+    /* Growth children: requests now, grown in one call on the core's
+     * threads after the loop (ABI 1.6); else one by one here. */
+    int batch = ga_api_grow(api);
+    size_t n_req = 0;
     for (size_t k = elite; k < w->pop_n; k++) {
         const ga_plan *a = &w->pop[ga_roulette_pick(rng, w->cum, n)];
         const ga_plan *b = &w->pop[ga_roulette_pick(rng, w->cum, n)];
@@ -477,12 +492,18 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
             size_t c1, c2;
             ga_cut_points(rng, a->len - f, &ea, b->len - f, &eb, c->window, c->p_anywhere,
                           &c1, &c2);
-            ga_init_buffers buf = {w->state, w->state_next, w->admitted};
-            am_status st = ga_grow_child(rng, api, s, a->m, f + c1, c->grow_length,
-                                         c->init_tries, w->max_len, &buf, child->m,
-                                         &child->len, err);
-            if (st != AM_OK)
-                return st;
+            if (batch) {
+                w->grow_k[n_req] = k;
+                ga_grow_request(rng, a->m, f + c1, c->grow_length, c->init_tries, w->max_len,
+                                child->m, &w->grow_req[n_req++]);
+            } else {
+                ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+                am_status st = ga_grow_child(rng, api, s, a->m, f + c1, c->grow_length,
+                                             c->init_tries, w->max_len, &buf, child->m,
+                                             &child->len, err);
+                if (st != AM_OK)
+                    return st;
+            }
         } else {
             memcpy(child->m, w->floor, f * sizeof *child->m);
             child->len = f + ga_crossover(rng, a->m + f, a->len - f, &ea, b->m + f, b->len - f,
@@ -492,6 +513,14 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
         memset(&child->eval, 0, sizeof child->eval);
         w->mut_plans[k - elite] = child->m + f;
         w->lens[k - elite] = child->len - f;
+    }
+    if (n_req) {
+        am_status st = ga_grow_batch(rng, api, s, w->grow_req, n_req, w->n_modules, w->grow_len,
+                                     err);
+        if (st != AM_OK)
+            return st;
+        for (size_t i = 0; i < n_req; i++)
+            w->lens[w->grow_k[i] - elite] = (w->next[w->grow_k[i]].len = w->grow_len[i]) - f;
     }
     ga_mutate(rng, w->mut_plans, w->lens, w->pop_n - elite, c->mutation, w->n_modules);
     ga_delete(rng, w->mut_plans, w->lens, w->pop_n - elite, c->deletion);
@@ -504,23 +533,61 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     return AM_OK;
 }
 
+/* New initial plans for pop[from, pop_n): through the core's growth call
+ * (ABI 1.6) in one batch, each a walk from the start drawn like
+ * ga_init_plan's (the length in [1, init_len], then the walk's seed); else
+ * ga_init_plan one by one. */
+static am_status ga_init_plans(ga_work *w, const ga_config *c, ga_rng *rng,
+                               const am_search_api *api, am_search *s, size_t init_len,
+                               size_t from, am_error *err)
+{
+    if (!ga_api_grow(api)) {
+        ga_init_buffers buf = {w->state, w->state_next, w->admitted};
+        for (size_t k = from; k < w->pop_n; k++) {
+            am_status st = ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, w->pop[k].m,
+                                        &w->pop[k].len, err);
+            if (st != AM_OK)
+                return st;
+        }
+        return AM_OK;
+    }
+    size_t n = w->pop_n - from;
+    for (size_t i = 0; i < n; i++)
+        ga_grow_request(rng, NULL, 0, init_len, c->init_tries, init_len, w->pop[from + i].m,
+                        &w->grow_req[i]);
+    am_status st = ga_grow_batch(rng, api, s, w->grow_req, n, w->n_modules, w->grow_len, err);
+    for (size_t i = 0; i < n && st == AM_OK; i++)
+        w->pop[from + i].len = w->grow_len[i];
+    return st;
+}
+
 /* New plans for pop[from, pop_n): initial plans, or once there is a floor,
- * the floor and a feasible random walk of 1..init_length modules after it. */
+ * the floor and a feasible random walk of 1..init_length modules after it,
+ * through the core's growth call when it has one (ABI 1.6). */
 static am_status ga_refill(ga_work *w, const ga_config *c, ga_rng *rng, size_t from,
                            size_t init_len, const am_search_api *api, am_search *s,
                            am_error *err)
 {
+    if (!w->floor_len)
+        return ga_init_plans(w, c, rng, api, s, init_len, from, err);
+    if (ga_api_grow(api)) {
+        size_t n = w->pop_n - from;
+        for (size_t i = 0; i < n; i++)
+            ga_grow_request(rng, w->floor, w->floor_len, init_len, c->init_tries, w->max_len,
+                            w->pop[from + i].m, &w->grow_req[i]);
+        am_status st = ga_grow_batch(rng, api, s, w->grow_req, n, w->n_modules, w->grow_len,
+                                     err);
+        for (size_t i = 0; i < n && st == AM_OK; i++)
+            w->pop[from + i].len = w->grow_len[i];
+        return st;
+    }
     ga_init_buffers buf = {w->state, w->state_next, w->admitted};
     for (size_t k = from; k < w->pop_n; k++) {
         ga_plan *p = &w->pop[k];
-        am_status st = w->floor_len
-                           ? ga_grow_child(rng, api, s, w->floor, w->floor_len, init_len,
-                                           c->init_tries, w->max_len, &buf, p->m, &p->len, err)
-                           : ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, p->m,
-                                          &p->len, err);
+        am_status st = ga_grow_child(rng, api, s, w->floor, w->floor_len, init_len,
+                                     c->init_tries, w->max_len, &buf, p->m, &p->len, err);
         if (st != AM_OK)
             return st;
-        memset(&p->eval, 0, sizeof p->eval);
     }
     return AM_OK;
 }
@@ -861,6 +928,13 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     if (blob) {
         /* Resumed: the population saved between two generations. */
         if ((st = ga_restore(&w, &rng, &k, blob, blob_size, err)) != AM_OK)
+            goto out;
+        built = w.pop_n;
+    }
+    /* With the core's growth call, every initial plan at once on its
+     * threads; else one by one, checking for a stop between them. */
+    if (built < w.pop_n && ga_api_grow(api)) {
+        if ((st = ga_init_plans(&w, c, &rng, api, s, init_len, built, err)) != AM_OK)
             goto out;
         built = w.pop_n;
     }
