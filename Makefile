@@ -268,6 +268,7 @@ bench: deps-run
 	tests/bench/bench.sh $(BUILD) $(BUILD)/bench
 	tests/bench/planners.sh $(BUILD) $(BUILD)/bench
 	tests/bench/simplify.sh $(BUILD) $(BUILD)/bench
+	tests/bench/ga.sh $(BUILD) $(BUILD)/bench
 
 # The paper's findings (README, "The paper's findings"): a few minutes.
 paper: deps-run

@@ -596,7 +596,12 @@ static am_status ga_simplify_best(ga_work *w, const am_search_api *api, am_searc
 static am_status ga_extend_best(ga_work *w, const ga_config *c, unsigned level, size_t at,
                                 const am_search_api *api, am_search *s, am_error *err)
 {
+    /* Each retry at a stage starts further back along the best plan, the
+     * last one from the floor: the best plan may end in a dead end (ladder
+     * 4 times taller, seed 1: 4 states reachable from its end). */
     size_t keep = ga_failure_point(w->best_len, &w->best_eval);
+    if (keep > w->floor_len)
+        keep -= (keep - w->floor_len) * level / GA_EXTEND_DOUBLINGS;
     int ok = 1;
     am_status st = api->state_after(s, w->best, keep, w->state, &ok, err);
     if (st != AM_OK || !ok)
