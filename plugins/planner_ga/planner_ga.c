@@ -389,7 +389,9 @@ static am_status ga_polish(ga_work *w, const am_search_api *api, am_search *s, u
         am_eval pick = {0};
         int found = 0;
         double sum = 0, worst = INFINITY;
-        for (size_t c0 = 0; c0 < n; c0 += GA_POLISH_CHUNK) {
+        /* A stop (time limit, signal) is honoured between chunks: a round
+         * of a long plan is many chunks. */
+        for (size_t c0 = 0; c0 < n && !api->should_stop(s); c0 += GA_POLISH_CHUNK) {
             size_t m = n - c0 < GA_POLISH_CHUNK ? n - c0 : GA_POLISH_CHUNK;
             for (size_t j = 0; j < m; j++) {
                 size_t i = c0 + j;
