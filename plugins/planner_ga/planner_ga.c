@@ -400,7 +400,9 @@ static am_status ga_polish(ga_work *w, const am_search_api *api, am_search *s, u
         am_eval pick = {0};
         int found = 0;
         double sum = 0, worst = INFINITY;
-        for (size_t c0 = 0; c0 < n; c0 += GA_POLISH_CHUNK) {
+        /* A stop (time limit, signal) is honoured between chunks: a round
+         * of a long plan is many chunks. */
+        for (size_t c0 = 0; c0 < n && !api->should_stop(s); c0 += GA_POLISH_CHUNK) {
             size_t m = n - c0 < GA_POLISH_CHUNK ? n - c0 : GA_POLISH_CHUNK;
             for (size_t j = 0; j < m; j++) {
                 size_t i = c0 + j;
@@ -663,7 +665,12 @@ static am_status ga_simplify_best(ga_work *w, const am_search_api *api, am_searc
 static am_status ga_extend_best(ga_work *w, const ga_config *c, unsigned level, size_t at,
                                 const am_search_api *api, am_search *s, am_error *err)
 {
+    /* Each retry at a stage starts further back along the best plan, the
+     * last one from the floor: the best plan may end in a dead end (ladder
+     * 4 times taller, seed 1: 4 states reachable from its end). */
     size_t keep = ga_failure_point(w->best_len, &w->best_eval);
+    if (keep > w->floor_len)
+        keep -= (keep - w->floor_len) * level / GA_EXTEND_DOUBLINGS;
     int ok = 1;
     am_status st = api->state_after(s, w->best, keep, w->state, &ok, err);
     if (st != AM_OK || !ok)
