@@ -128,27 +128,27 @@ static void test_h_task_human_plan(void **state)
     unlink(out);
 }
 
-/* Finding 6, the GA's side, as measured (it does not hold in our model): with
- * sub-goals and the 1500 oz-in limit, the GA (seed 1, default budget) reaches
- * SG1 and no further in 2000 generations, its best plan within the limit.
- * `make paper` runs seeds 1..5; every one stops at SG1. */
+/* Finding 6, the GA's side, as measured: with sub-goals and the 1500 oz-in
+ * limit, the GA (seed 1, defaults) reaches B, its plan within the limit.
+ * Before the memetic GA (issue 17) it stopped at SG1 on every seed. */
 static void test_h_task_ga_subgoals(void **state)
 {
     (void)state;
     char out[256];
     am_test_tmp_path(out, sizeof out, "h_task.plan.yaml");
+    /* The memetic GA (sub-goal floors, the extension search; issue 17)
+     * crosses the H to B, where the paper's operators alone stopped at SG1. */
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
                          "--no-lcm"),
-                     1);
-    assert_non_null(strstr(r.out, "plan does not reach the goal: 152 modules, 1 of 3 stages "
-                                  "reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 1403 oz-in (9.906 N*m)"));
+                     0);
+    assert_non_null(strstr(r.out, "plan reaches the goal: 243 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 924 oz-in (6.524 N*m)"));
     /* Whatever the GA finds: its plan keeps every joint within its range
      * and every torque within the task's 1500 oz-in, and replays to the
      * same end. */
     am_test_plan_facts pf, rf;
     am_test_plan_facts_of(out, 0, &pf);
-    assert_false(pf.reached);
+    assert_true(pf.reached);
     assert_int_equal(pf.outside_limits, 0);
     assert_true(pf.peak_torque <= 1500 * OZ_IN * (1 + 1e-8));
     assert_true(pf.result_peak <= 1500 * OZ_IN * (1 + 1e-8));
@@ -156,7 +156,7 @@ static void test_h_task_ga_subgoals(void **state)
     am_test_tmp_path(again, sizeof again, "h_task.replay.yaml");
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", out, "--out", again, "--quiet",
                          "--no-lcm"),
-                     1);
+                     0);
     am_test_plan_facts_of(again, 0, &rf);
     assert_int_equal(rf.length, pf.length);
     assert_int_equal(rf.failed_step, pf.failed_step);

@@ -22,10 +22,12 @@
 #include "support/run.h"
 
 /* A short GA run on the ladder: quick under the sanitizers, long enough to
- * checkpoint many times. */
+ * checkpoint many times (patience past the budget, so every generation
+ * runs). */
 #define GA_ARGS(gens)                                                                      \
     "-t", "tasks/ladder.yaml", "--param", "ga.population=40", "--param",                \
-        "ga.generations=" gens, "--seed", "1", "--quiet", "--no-lcm"
+        "ga.generations=" gens, "--param", "ga.patience=1000", "--seed", "1", "--quiet",   \
+        "--no-lcm"
 
 static am_test_result r;
 

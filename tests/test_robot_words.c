@@ -61,10 +61,10 @@ static void test_abi15_robot_gets_todays_words(void **state)
     (void)state;
     char *text = replay_fixture("older15", "tests/fixtures/tasks/abi15_robot.yaml");
     const char *t = trace_of(text);
-    assert_non_null(strstr(t, "    legs:\n      - {leg: 1, peg: 7, hip: [0, 0], knee: [0, 0], "
+    assert_non_null(strstr(t, "  legs:\n  - {leg: 1, peg: 7, hip: [0, 0], knee: [0, 0], "
                               "foot: [0.25, 0], q: [0, 0], torque: [1.5, 0]}\n"
-                              "    peak_torque: 1.5\n"));
-    assert_non_null(strstr(t, "    torque_ratio: "));
+                              "  peak_torque: 1.5\n"));
+    assert_non_null(strstr(t, "  torque_ratio: "));
     assert_null(strstr(t, "wrong"));
     assert_non_null(strstr(r.out, " step  module  name                              peak torque\n"));
     assert_non_null(strstr(r.out, "\npeak joint torque: "));
@@ -76,7 +76,7 @@ static void test_robot_without_torques_gets_its_words_and_no_torque_column(void 
     (void)state;
     char *text = replay_fixture("worded", "tests/fixtures/tasks/words_robot.yaml");
     const char *t = trace_of(text);
-    assert_non_null(strstr(t, "    sticks:\n      - {stick: 1, hold: 7, base: [0, 0], tip: [0, 0], "
+    assert_non_null(strstr(t, "  sticks:\n  - {stick: 1, hold: 7, base: [0, 0], tip: [0, 0], "
                               "p2: [0, 0], q: [0]}\n"));
     assert_null(strstr(t, "torque"));
     assert_null(strstr(t, "legs"));
@@ -98,8 +98,8 @@ static void test_rover_trace_in_its_words(void **state)
     char *text = am_test_slurp(out);
     assert_non_null(text);
     const char *t = trace_of(text);
-    assert_non_null(strstr(t, "    arms:\n      - {arm: 1, rock: ~, shoulder: ["));
-    assert_non_null(strstr(t, "      - {arm: 1, rock: 1, shoulder: ["));
+    assert_non_null(strstr(t, "  arms:\n  - {arm: 1, rock: ~, shoulder: ["));
+    assert_non_null(strstr(t, "  - {arm: 1, rock: 1, shoulder: ["));
     assert_non_null(strstr(t, "], elbow: ["));
     assert_non_null(strstr(t, "], gripper: ["));
     assert_non_null(strstr(t, "], torque: [")); /* the arm's hold torques */

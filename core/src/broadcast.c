@@ -39,6 +39,11 @@ struct am_broadcast {
     unsigned jobs;
     size_t n_macros;
     char failure[AM_ERROR_MSG_MAX];
+    /* The inventory modules of the last plan_t sent: the plan file's plan
+     * goes out at the end when it differs (the simplifier's). */
+    uint32_t *sent;
+    size_t n_sent;
+    int sent_any;
 };
 
 /* The inventory's filter figures as print_filters shows them: the exclude
@@ -150,6 +155,7 @@ void am_broadcast_free(am_broadcast *b)
         return;
     if (b->lcm)
         lcm_destroy(b->lcm);
+    free(b->sent);
     free(b);
 }
 
@@ -202,6 +208,82 @@ static void broadcast_fill_state(amplan_state_t *m, bc_state_buf *buf, const am_
     m->point_y = buf->pyr;
 }
 
+/* Remember trace t's modules as the last plan sent. */
+static void broadcast_sent(am_broadcast *b, const am_trace *t)
+{
+    uint32_t *m = realloc(b->sent, (t->n + 1) * sizeof *m);
+    if (!m)
+        return;
+    for (size_t i = 0; i < t->n; i++)
+        m[i] = t->step[i].module;
+    b->sent = m;
+    b->n_sent = t->n;
+    b->sent_any = 1;
+}
+
+/* plan_t, then each state on PLAN_STATE, for trace t. */
+static void broadcast_trace(am_broadcast *b, const am_trace *t, uint64_t generation)
+{
+    size_t ns = t->n_states; /* the start, then one per feasible step */
+    char **ids = calloc(t->n + 1, sizeof *ids);
+    int8_t *ok = calloc(t->n + 1, sizeof *ok);
+    double *fig = calloc(4 * (ns + 1), sizeof *fig); /* x, y, theta, peak per state */
+    if (ids && ok && fig) {
+        int64_t now = broadcast_utime();
+        size_t k = 0;
+        for (size_t i = 0; i <= t->n && k < ns; i++) {
+            if (i > 0 && !t->step[i - 1].step.ok)
+                break;
+            const am_state_desc *d = i == 0 ? &t->start : &t->step[i - 1].desc;
+            fig[k] = d->body.x;
+            fig[ns + k] = d->body.y;
+            fig[2 * ns + k] = d->body.theta;
+            fig[3 * ns + k] = d->peak_torque;
+            k++;
+        }
+        for (size_t i = 0; i < t->n; i++) {
+            ids[i] = b->ses->modules[t->step[i].module].id;
+            ok[i] = (int8_t)(t->step[i].step.ok != 0);
+        }
+        amplan_plan_t m = {0};
+        m.utime = now;
+        m.run_id = b->run_id;
+        m.generation = (int64_t)generation;
+        m.fitness = t->fitness;
+        m.reached = (int8_t)t->reached;
+        m.failed = (int8_t)t->failed;
+        m.peak_torque = t->peak_torque;
+        m.n_modules = (int32_t)t->n;
+        m.module = ids;
+        m.ok = ok;
+        m.n_states = (int32_t)k;
+        m.body_x = fig;
+        m.body_y = fig + ns;
+        m.body_theta = fig + 2 * ns;
+        m.state_peak_torque = fig + 3 * ns;
+        broadcast_check(b, amplan_plan_t_publish(b->lcm, b->ch_plan, &m), b->ch_plan);
+        broadcast_sent(b, t);
+        /* Then each state whole, on its own channel (a nested array of
+         * structs is what lcm-spy cannot show). */
+        for (size_t i = 0; i < k && b->lcm; i++) {
+            amplan_state_t sm = {0};
+            bc_state_buf sb;
+            sm.utime = now;
+            sm.run_id = b->run_id;
+            sm.generation = (int64_t)generation;
+            sm.index = (int32_t)i;
+            sm.n_states = (int32_t)k;
+            sm.module = i == 0 ? "" : b->ses->modules[t->step[i - 1].module].id;
+            broadcast_fill_state(&sm, &sb, i == 0 ? &t->start : &t->step[i - 1].desc);
+            broadcast_check(b, amplan_state_t_publish(b->lcm, b->ch_plan_state, &sm),
+                            b->ch_plan_state);
+        }
+    }
+    free(ids);
+    free(ok);
+    free(fig);
+}
+
 /* plan_t for the best plan of report r, traced from the start. */
 static void broadcast_plan(am_broadcast *b, const am_progress_report *r)
 {
@@ -223,69 +305,25 @@ static void broadcast_plan(am_broadcast *b, const am_progress_report *r)
             slot_of[n + j] = macro ? (long)r->best_plan[i] : -1;
         n += k;
     }
-    if (am_search_trace(s, mods, slot_of, n, &t, &terr) != AM_OK)
-        goto out;
-    size_t ns = t.n_states; /* the start, then one per feasible step */
-    char **ids = calloc(t.n + 1, sizeof *ids);
-    int8_t *ok = calloc(t.n + 1, sizeof *ok);
-    double *fig = calloc(4 * (ns + 1), sizeof *fig); /* x, y, theta, peak per state */
-    if (ids && ok && fig) {
-        int64_t now = broadcast_utime();
-        size_t k = 0;
-        for (size_t i = 0; i <= t.n && k < ns; i++) {
-            if (i > 0 && !t.step[i - 1].step.ok)
-                break;
-            const am_state_desc *d = i == 0 ? &t.start : &t.step[i - 1].desc;
-            fig[k] = d->body.x;
-            fig[ns + k] = d->body.y;
-            fig[2 * ns + k] = d->body.theta;
-            fig[3 * ns + k] = d->peak_torque;
-            k++;
-        }
-        for (size_t i = 0; i < t.n; i++) {
-            ids[i] = b->ses->modules[t.step[i].module].id;
-            ok[i] = (int8_t)(t.step[i].step.ok != 0);
-        }
-        amplan_plan_t m = {0};
-        m.utime = now;
-        m.run_id = b->run_id;
-        m.generation = (int64_t)r->generation;
-        m.fitness = t.fitness;
-        m.reached = (int8_t)t.reached;
-        m.failed = (int8_t)t.failed;
-        m.peak_torque = t.peak_torque;
-        m.n_modules = (int32_t)t.n;
-        m.module = ids;
-        m.ok = ok;
-        m.n_states = (int32_t)k;
-        m.body_x = fig;
-        m.body_y = fig + ns;
-        m.body_theta = fig + 2 * ns;
-        m.state_peak_torque = fig + 3 * ns;
-        broadcast_check(b, amplan_plan_t_publish(b->lcm, b->ch_plan, &m), b->ch_plan);
-        /* Then each state whole, on its own channel (a nested array of
-         * structs is what lcm-spy cannot show). */
-        for (size_t i = 0; i < k && b->lcm; i++) {
-            amplan_state_t sm = {0};
-            bc_state_buf sb;
-            sm.utime = now;
-            sm.run_id = b->run_id;
-            sm.generation = (int64_t)r->generation;
-            sm.index = (int32_t)i;
-            sm.n_states = (int32_t)k;
-            sm.module = i == 0 ? "" : b->ses->modules[t.step[i - 1].module].id;
-            broadcast_fill_state(&sm, &sb, i == 0 ? &t.start : &t.step[i - 1].desc);
-            broadcast_check(b, amplan_state_t_publish(b->lcm, b->ch_plan_state, &sm),
-                            b->ch_plan_state);
-        }
-    }
-    free(ids);
-    free(ok);
-    free(fig);
+    if (am_search_trace(s, mods, slot_of, n, &t, &terr) == AM_OK)
+        broadcast_trace(b, &t, r->generation);
 out:
     am_trace_free(&t);
     free(mods);
     free(slot_of);
+}
+
+/* At the end: the plan file's plan, if it is not the last plan sent (the
+ * plan simplifier changed it, or no report carried it). */
+static void broadcast_final_plan(am_broadcast *b, const am_trace *t)
+{
+    if (!b->lcm || !b->ses || !t)
+        return;
+    int same = b->sent_any && b->n_sent == t->n;
+    for (size_t i = 0; same && i < t->n; i++)
+        same = b->sent[i] == t->step[i].module;
+    if (!same && (t->n > 0 || b->sent_any))
+        broadcast_trace(b, t, am_search_generations(b->s));
 }
 
 /* progress_t for report r, at most rate_hz a second (the newest held back
@@ -491,6 +529,7 @@ static am_status on_event(void *ctx, const am_event *e, am_error *err)
             broadcast_plan(b, e->report);
         break;
     case AM_EVENT_FINISHED:
+        broadcast_final_plan(b, e->result->trace);
         am_broadcast_end(b, e->result->trace, e->result->raw_length);
         break;
     default:
