@@ -625,3 +625,86 @@ am_status am_search_state_after(am_search *s, const uint32_t *plan, size_t len, 
     *am_search_stage_of(s, state) = acc.stage;
     return AM_OK;
 }
+
+/* ---- steps and admitted sets on the pool (the simplifier's corridor) ----------- */
+
+typedef struct expand_batch {
+    am_search *s;
+    size_t n;
+    am_expand_item *item;
+    atomic_size_t next;
+    am_status *status;
+    am_error *errors;
+} expand_batch;
+
+/* am_search_step_peak on worker w's robot and scratch. */
+static am_status expand_one(am_search *s, unsigned w, am_expand_item *it, am_error *err)
+{
+    am_worker *k = &s->workers[w];
+    if (it->admit) {
+        it->n_admitted = am_search_admitted(s, s->robot[w], k->keep, it->state, it->admitted);
+        return AM_OK;
+    }
+    it->ok = it->goal = 0;
+    it->peak = 0;
+    if (it->slot >= s->n_slots)
+        return am_fail(err, AM_ERR_INTERNAL, "the simplifier asked for module %u of %zu",
+                       it->slot, s->n_slots);
+    unsigned char *a = k->t;
+    memcpy(a, it->state, s->state_size);
+    am_acc acc;
+    memset(&acc, 0, sizeof acc);
+    acc.stage = *am_search_stage_of(s, a);
+    int failed = 0;
+    am_status st = am_search_apply_slot(s, s->robot[w], it->slot, a, k->b, &acc, &failed, err);
+    if (st == AM_OK && !failed) {
+        memcpy(it->next, a, s->state_size);
+        *am_search_stage_of(s, it->next) = acc.stage;
+        it->ok = 1;
+        it->goal = acc.stage >= s->n_stages;
+        it->peak = acc.peak;
+    } else {
+        memcpy(it->next, it->state, s->state_size);
+    }
+    return st;
+}
+
+static void expand_work(void *arg, unsigned w)
+{
+    expand_batch *b = arg;
+    for (;;) {
+        size_t i = atomic_fetch_add(&b->next, 1);
+        if (i >= b->n)
+            break;
+        b->status[i] = expand_one(b->s, w, &b->item[i], &b->errors[i]);
+    }
+}
+
+am_status am_search_expand(am_search *s, size_t n, am_expand_item *item, am_error *err)
+{
+    if (n == 0)
+        return AM_OK;
+    expand_batch b = {.s = s, .n = n, .item = item};
+    atomic_init(&b.next, 0);
+    b.status = calloc(n, sizeof *b.status);
+    b.errors = malloc(n * sizeof *b.errors); /* read only where status != AM_OK */
+    am_status st = AM_OK;
+    if (!b.status || !b.errors)
+        st = am_fail(err, AM_ERR_NOMEM, "out of memory");
+    if (st == AM_OK && s->jobs > 1 && n > 1 && !s->pool)
+        st = am_pool_new(s->jobs, &s->pool, err);
+    if (st == AM_OK) {
+        if (s->pool && n > 1)
+            am_pool_run(s->pool, expand_work, &b);
+        else
+            expand_work(&b, 0);
+        for (size_t i = 0; i < n && st == AM_OK; i++)
+            if (b.status[i] != AM_OK) {
+                st = b.status[i];
+                *err = b.errors[i];
+            }
+    }
+    free(b.status);
+    free(b.errors);
+    return st;
+}

@@ -123,7 +123,27 @@ am_status am_search_api_simplify(am_search *s, uint32_t *plan, size_t *len, size
 size_t am_search_admitted(am_search *s, void *robot, uint8_t *keep, const void *state,
                           uint32_t *out);
 
+/* One item of am_search_expand: either step slot from state into next
+ * (state_size bytes, caller-owned) with ok, goal and the peak torque as
+ * am_search_step_peak gives them, or (admit) the admitted slots of state
+ * into admitted (n_slots entries) and their count. */
+typedef struct am_expand_item {
+    const void *state;
+    int admit;
+    uint32_t slot;
+    void *next;
+    int ok, goal;
+    double peak;
+    uint32_t *admitted;
+    size_t n_admitted;
+} am_expand_item;
+
 /* evaluate.c */
+/* The n items on the run's --jobs threads (each worker its own robot and
+ * scratch): the results are those of doing them one by one, in any order.
+ * The plan simplifier's corridor search expands a layer of states with it.
+ * Fails on an internal error or a plugin failure (the first item's). */
+am_status am_search_expand(am_search *s, size_t n, am_expand_item *item, am_error *err);
 /* The evaluator's cache, threads and worker scratch; am_search_new calls
  * it once the search's sizes are known. Fails only when out of memory. */
 am_status am_eval_init(am_search *s, am_error *err);

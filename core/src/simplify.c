@@ -245,13 +245,6 @@ static am_status cut_loops(simp *p, am_error *err)
 
 /* ---- 2. shortcuts ------------------------------------------------------------ */
 
-/* One slot applied as the search API's step does, with its peak torque. */
-static am_status step_peak(simp *p, const void *state, uint32_t slot, void *next, int *ok,
-                           int *goal, double *peak, am_error *err)
-{
-    p->steps += slot_cost(p->s, slot);
-    return am_search_step_peak(p->s, state, slot, next, ok, goal, peak, err);
-}
 
 /* A state the corridor search holds. */
 typedef struct cnode {
@@ -370,17 +363,83 @@ static int reach(simp *p, corridor *c, long from, uint32_t slot, size_t g, uint3
     return heap_push(c, g, h, v);
 }
 
+/* A layer's work space: its nodes, their admitted slots, and the steps to
+ * take, each with its result state. */
+typedef struct layer {
+    long *node;
+    size_t n, cap;
+    uint32_t *adm;       /* n_slots entries a node */
+    am_expand_item *item;
+    size_t n_item, cap_item;
+    unsigned char *next; /* ss bytes an item */
+    int *expands;        /* the node's own modules are tried */
+} layer;
+
+static void layer_free(layer *l)
+{
+    free(l->node);
+    free(l->adm);
+    free(l->item);
+    free(l->next);
+    free(l->expands);
+}
+
+static int layer_nodes(layer *l, size_t n, size_t n_slots)
+{
+    if (n <= l->cap)
+        return 1;
+    size_t cap = 2 * n;
+    long *nd = realloc(l->node, cap * sizeof *nd);
+    if (nd)
+        l->node = nd;
+    uint32_t *ad = nd ? realloc(l->adm, cap * n_slots * sizeof *ad) : NULL;
+    if (ad)
+        l->adm = ad;
+    int *ex = ad ? realloc(l->expands, cap * sizeof *ex) : NULL;
+    if (!ex)
+        return 0;
+    l->expands = ex;
+    l->cap = cap;
+    return 1;
+}
+
+static am_expand_item *layer_item(layer *l, size_t ss)
+{
+    if (l->n_item == l->cap_item) {
+        size_t cap = l->cap_item ? 2 * l->cap_item : 256;
+        am_expand_item *it = realloc(l->item, cap * sizeof *it);
+        if (!it)
+            return NULL;
+        l->item = it;
+        unsigned char *nx = realloc(l->next, cap * ss);
+        if (!nx)
+            return NULL;
+        l->next = nx;
+        l->cap_item = cap;
+    }
+    am_expand_item *it = &l->item[l->n_item++];
+    memset(it, 0, sizeof *it);
+    return it;
+}
+
 /* The shortest plan from the start to the goal that never strays more than
  * window modules from a state of the plan (a bounded breadth-first search
  * from every plan state at once, for any later plan state or the goal; plan
  * steps are edges too) and whose every step keeps the peak torque within
  * the input's. Leaves it in p->scratch[0..*m), or *m = 0 if none shorter
  * was found. Off-plan states stop being expanded once the budget or the
- * memory is spent; the plan's own steps still carry the search home. */
-static am_status corridor_search(simp *p, corridor *c, size_t *m, am_error *err)
+ * memory is spent; the plan's own steps still carry the search home.
+ *
+ * States leave the open list in (g, h, first in) order, one layer of equal
+ * g at a time: a layer's steps (every child has a larger g) run at once on
+ * the run's --jobs threads (am_search_expand), and their results are
+ * offered in the order the one-at-a-time search would offer them, so the
+ * result and the budget's use are the same for any --jobs. */
+static am_status corridor_search(simp *p, corridor *c, layer *l, size_t *m, am_error *err)
 {
     const am_search_api *api = p->api;
     const size_t ss = p->ss, n_prim = am_search_n_primitive(p->s);
+    const size_t n_slots = api->n_modules(p->s);
     *m = 0;
     c->n = c->nh = c->seq = 0;
     map_clear(&c->seen);
@@ -393,53 +452,111 @@ static am_status corridor_search(simp *p, corridor *c, size_t *m, am_error *err)
     int room = 1;
     long goal = -1;
     am_status st = AM_OK;
-    while (c->nh) {
-        centry e = heap_pop(c);
-        cnode *x = &c->node[e.node];
-        if (x->closed || x->g != e.g || x->h != e.h)
-            continue; /* a stale entry */
-        x->closed = 1;
-        if (x->goal) {
-            goal = e.node;
-            break;
+    while (c->nh && goal < 0) {
+        /* The layer: every live entry of the least g, in pop order. */
+        const size_t g = c->heap[0].g;
+        l->n = 0;
+        while (c->nh && c->heap[0].g == g) {
+            centry e = heap_pop(c);
+            cnode *x = &c->node[e.node];
+            if (x->closed || x->g != e.g || x->h != e.h)
+                continue; /* a stale entry */
+            x->closed = 1;
+            if (x->goal) {
+                goal = e.node;
+                break;
+            }
+            if (!layer_nodes(l, l->n + 1, n_slots))
+                return am_fail(err, AM_ERR_NOMEM, "out of memory");
+            l->node[l->n++] = e.node;
         }
-        const size_t g = x->g;
-        const uint32_t h = x->h;
-        const long plan_j = x->plan_j;
-        /* The plan's own step from here. */
-        if (plan_j >= 0 && (size_t)plan_j < p->n) {
-            uint32_t slot = p->plan[plan_j];
-            int ok, gl;
-            double peak;
-            if ((st = step_peak(p, c->state + (size_t)e.node * ss, slot, c->next, &ok, &gl, &peak,
-                                err)) != AM_OK)
-                return st;
-            if (ok) {
-                api->key(p->s, c->next, c->key);
-                if (!reach(p, c, e.node, slot, g + slot_cost(p->s, slot), 0, c->next, gl))
+        if (goal >= 0)
+            break;
+        /* The admitted modules of the nodes that may expand (none once the
+         * budget is spent: it only grows). */
+        l->n_item = 0;
+        if (room && !over_budget(p))
+            for (size_t i = 0; i < l->n; i++) {
+                if (c->node[l->node[i]].h + 1 > p->cfg->window)
+                    continue;
+                am_expand_item *it = layer_item(l, ss);
+                if (!it)
+                    return am_fail(err, AM_ERR_NOMEM, "out of memory");
+                it->state = c->state + (size_t)l->node[i] * ss;
+                it->admit = 1;
+                it->admitted = l->adm + i * n_slots;
+                it->slot = (uint32_t)i; /* which node */
+            }
+        if ((st = am_search_expand(p->s, l->n_item, l->item, err)) != AM_OK)
+            return st;
+        for (size_t i = 0; i < l->n; i++)
+            l->expands[i] = -1; /* no admitted set: does not expand */
+        for (size_t k = 0; k < l->n_item; k++)
+            l->expands[l->item[k].slot] = (int)l->item[k].n_admitted;
+        /* Which steps the one-at-a-time search would take, with its
+         * budget: each node's plan step, then its own modules while the
+         * budget lasts. */
+        l->n_item = 0;
+        for (size_t i = 0; i < l->n; i++) {
+            const cnode *x = &c->node[l->node[i]];
+            const unsigned char *state = c->state + (size_t)l->node[i] * ss;
+            if (x->plan_j >= 0 && (size_t)x->plan_j < p->n) {
+                am_expand_item *it = layer_item(l, ss);
+                if (!it)
+                    return am_fail(err, AM_ERR_NOMEM, "out of memory");
+                it->state = state;
+                it->slot = p->plan[x->plan_j];
+                p->steps += slot_cost(p->s, it->slot);
+            }
+            if (l->expands[i] < 0 || over_budget(p)) {
+                l->expands[i] = 0;
+                continue;
+            }
+            size_t first = l->n_item;
+            const uint32_t *adm = l->adm + i * n_slots;
+            for (int a = 0; a < l->expands[i]; a++) {
+                if (adm[a] >= n_prim)
+                    continue; /* macros have their own lengths; primitives suffice */
+                am_expand_item *it = layer_item(l, ss);
+                if (!it)
+                    return am_fail(err, AM_ERR_NOMEM, "out of memory");
+                it->state = state;
+                it->slot = adm[a];
+                p->steps += slot_cost(p->s, it->slot);
+            }
+            l->expands[i] = (int)(l->n_item - first);
+        }
+        for (size_t k = 0; k < l->n_item; k++)
+            l->item[k].next = l->next + k * ss;
+        if ((st = am_search_expand(p->s, l->n_item, l->item, err)) != AM_OK)
+            return st;
+        /* Offer the results in the same order. */
+        size_t k = 0;
+        for (size_t i = 0; i < l->n; i++) {
+            const long v = l->node[i];
+            const size_t gv = c->node[v].g;
+            const uint32_t h = c->node[v].h;
+            const long plan_j = c->node[v].plan_j;
+            if (plan_j >= 0 && (size_t)plan_j < p->n) {
+                const am_expand_item *it = &l->item[k++];
+                if (it->ok) {
+                    api->key(p->s, it->next, c->key);
+                    if (!reach(p, c, v, it->slot, gv + slot_cost(p->s, it->slot), 0, it->next,
+                               it->goal))
+                        room = 0;
+                }
+            }
+            for (int a = 0; a < l->expands[i]; a++) {
+                const am_expand_item *it = &l->item[k++];
+                if (!room || !it->ok || it->peak > p->peak0)
+                    continue;
+                api->key(p->s, it->next, c->key);
+                long j = map_get(&c->target, c->key);
+                if (j < 0 && !it->goal && h + 1 >= p->cfg->window)
+                    continue; /* would have to stop off the plan */
+                if (!reach(p, c, v, it->slot, gv + 1, h + 1, it->next, it->goal))
                     room = 0;
             }
-        }
-        if (!room || h + 1 > p->cfg->window || over_budget(p))
-            continue;
-        size_t na = api->admitted(p->s, c->state + (size_t)e.node * ss, c->admitted);
-        for (size_t a = 0; a < na && room; a++) {
-            uint32_t slot = c->admitted[a];
-            if (slot >= n_prim)
-                continue; /* macros have their own lengths; primitives suffice */
-            int ok, gl;
-            double peak;
-            if ((st = step_peak(p, c->state + (size_t)e.node * ss, slot, c->next, &ok, &gl, &peak,
-                                err)) != AM_OK)
-                return st;
-            if (!ok || peak > p->peak0)
-                continue;
-            api->key(p->s, c->next, c->key);
-            long j = map_get(&c->target, c->key);
-            if (j < 0 && !gl && h + 1 >= p->cfg->window)
-                continue; /* would have to stop off the plan */
-            if (!reach(p, c, e.node, slot, g + 1, h + 1, c->next, gl))
-                room = 0;
         }
     }
     if (goal < 0 || c->node[goal].g >= p->pc[p->n])
@@ -459,6 +576,7 @@ static am_status corridor_search(simp *p, corridor *c, size_t *m, am_error *err)
 static am_status shortcuts(simp *p, am_error *err)
 {
     corridor c = {0};
+    layer l = {0};
     am_status st = AM_OK;
     c.cap = 4096 + p->cap;
     c.node = malloc(c.cap * sizeof *c.node);
@@ -474,7 +592,7 @@ static am_status shortcuts(simp *p, am_error *err)
     /* Again on the shorter plan (a new corridor) until one changes nothing. */
     while (!over_budget(p)) {
         size_t m = 0, before = p->pc[p->n];
-        if ((st = corridor_search(p, &c, &m, err)) != AM_OK)
+        if ((st = corridor_search(p, &c, &l, &m, err)) != AM_OK)
             goto out;
         if (!m)
             break;
@@ -524,6 +642,7 @@ out:
     free(c.heap);
     map_free(&c.seen);
     map_free(&c.target);
+    layer_free(&l);
     return st;
 }
 
