@@ -317,7 +317,6 @@ static const am_search_api mock_api = {
     NULL, /* ABI 1.6's grow: absent, as from an older core, so the GA grows one by one */
     NULL, /* ABI 1.6's simplify: the memetic step is off without it */
 };
-    NULL, /* ABI 1.6's grow: absent, as from an older core, so the GA grows one by one */
 
 /* The memetic step's simplifier: drops every no-op of a plan that reaches
  * the goal (a loop of one module). */
