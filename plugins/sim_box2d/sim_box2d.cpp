@@ -29,6 +29,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <string>
@@ -304,6 +305,23 @@ struct box2d_sim {
     std::vector<b2Transform> xf;
     std::vector<b2AABB> aabb;
     std::vector<uint32_t> near; /* obstacles near the robot; capacity reserved, never grows */
+    /* What the last queries computed, reused while a body stays where it
+     * was (a robot's checks move a few bodies at a time: a leg's swing is
+     * checked at several samples with the rest of the robot still). A body's
+     * pose, compared bit for bit, keeps its transform and box; its version
+     * changes whenever its pose does, and a pair's narrow-phase verdict
+     * (b2TestOverlap, a pure function of the two shapes and transforms)
+     * holds while both versions are those it was computed at. */
+    std::vector<am_pose> placed;   /* the pose xf and aabb are of */
+    std::vector<uint64_t> version; /* per body; 0: not placed yet */
+    uint64_t next_version = 1;
+    struct verdict {
+        uint64_t va = 0, vb = 0; /* versions it holds for (obstacles: vb unused) */
+        uint8_t hit = 0;
+    };
+    bool memo = false;                 /* the tables below exist (small models) */
+    std::vector<verdict> body_pair;    /* n_bodies^2, [i * nb + j] for i < j */
+    std::vector<verdict> body_obstacle; /* n_bodies * n_obstacles */
 };
 
 am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *err)
@@ -458,6 +476,16 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     s.xf.resize(nb);
     s.aabb.resize(nb);
     s.near.reserve(s.obstacles.size()); /* so overlaps() never allocates */
+    s.placed.resize(nb);
+    s.version.assign(nb, 0);
+    /* The verdict tables only where they are small (a robot on a board);
+     * a larger model is queried without them, with the same answers. */
+    const size_t cells = nb * nb + nb * s.obstacles.size();
+    s.memo = cells <= (1u << 16);
+    if (s.memo) {
+        s.body_pair.resize(nb * nb);
+        s.body_obstacle.resize(nb * s.obstacles.size());
+    }
     return AM_OK;
 }
 
@@ -498,17 +526,61 @@ bool box2d_ignored(const am_sim_pair *ignore, size_t n, uint32_t a, uint32_t b)
     return false;
 }
 
-/* Transforms and AABBs of every body at poses; false if a pose is not finite. */
+/* Transforms and AABBs of every body at poses (kept for a body whose pose
+ * is bit for bit the one they were computed at); false if a pose is not
+ * finite. */
 bool box2d_place(box2d_sim &s, const am_pose *poses)
 {
     for (size_t i = 0; i < s.bodies.size(); i++) {
         const am_pose &p = poses[i];
+        if (s.version[i] && std::memcmp(&s.placed[i], &p, sizeof p) == 0)
+            continue;
         if (!box2d_finite(p.x) || !box2d_finite(p.y) || !std::isfinite(p.theta))
             return false;
         s.xf[i] = box2d_xf(p);
         s.bodies[i].geom.shape->ComputeAABB(&s.aabb[i], s.xf[i], 0);
+        s.placed[i] = p;
+        s.version[i] = s.next_version++;
     }
     return true;
+}
+
+/* b2TestOverlap of bodies i < j at their placed transforms, or the verdict
+ * kept from when both were where they are now. */
+bool box2d_bodies_overlap(box2d_sim &s, uint32_t i, uint32_t j)
+{
+    const uint32_t nb = (uint32_t)s.bodies.size();
+    box2d_sim::verdict *v = s.memo ? &s.body_pair[i * nb + j] : nullptr;
+    if (v && v->va == s.version[i] && v->vb == s.version[j])
+        return v->hit;
+    bool hit = b2TestOverlap(s.bodies[i].geom.shape, 0, s.bodies[j].geom.shape, 0, s.xf[i],
+                             s.xf[j]);
+    if (v)
+        *v = {s.version[i], s.version[j], (uint8_t)hit};
+    return hit;
+}
+
+/* Body i against obstacle k, the part boxes and narrow phase of each child;
+ * or the verdict kept from when body i was where it is now. */
+bool box2d_body_hits_obstacle(box2d_sim &s, uint32_t i, uint32_t k)
+{
+    box2d_sim::verdict *v = s.memo ? &s.body_obstacle[(size_t)i * s.obstacles.size() + k] : nullptr;
+    if (v && v->va == s.version[i])
+        return v->hit;
+    const box2d_obstacle &o = s.obstacles[k];
+    const b2Shape *si = s.bodies[i].geom.shape;
+    const b2AABB &ai = s.aabb[i];
+    b2Transform id;
+    id.SetIdentity();
+    bool hit = false;
+    for (int32 c = 0; c < o.geom.children && !hit; c++) {
+        if (o.geom.children > 1 && !b2TestOverlap(ai, s.part_aabb[o.part0 + c]))
+            continue;
+        hit = b2TestOverlap(si, 0, o.geom.shape, c, s.xf[i], id);
+    }
+    if (v)
+        *v = {s.version[i], 0, (uint8_t)hit};
+    return hit;
 }
 
 am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ignore,
@@ -524,8 +596,6 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
         return AM_ERR_INPUT;
     const uint32_t nb = (uint32_t)s->bodies.size();
     const uint32_t no = (uint32_t)s->obstacles.size();
-    b2Transform id;
-    id.SetIdentity();
     size_t found = 0;
     /* The obstacles near the robot at all: an obstacle whose box misses the
      * box around every body misses each body's box, so the others need no
@@ -542,31 +612,25 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
     }
     /* Bodies in index order, partners in index order: pairs come out sorted. */
     for (uint32_t i = 0; i < nb; i++) {
-        const b2Shape *si = s->bodies[i].geom.shape;
         const b2AABB &ai = s->aabb[i];
         for (uint32_t j = i + 1; j < nb; j++) {
             if (s->jointed[i * nb + j] || !b2TestOverlap(ai, s->aabb[j]) ||
                 box2d_ignored(ignore, n_ignore, i, j))
                 continue;
-            if (b2TestOverlap(si, 0, s->bodies[j].geom.shape, 0, s->xf[i], s->xf[j])) {
+            if (box2d_bodies_overlap(*s, i, j)) {
                 if (found < cap)
                     out[found] = am_sim_pair{i, j};
                 found++;
             }
         }
         for (uint32_t k : near) {
-            const box2d_obstacle &o = s->obstacles[k];
-            if (!b2TestOverlap(ai, o.aabb) || box2d_ignored(ignore, n_ignore, i, nb + k))
+            if (!b2TestOverlap(ai, s->obstacles[k].aabb) ||
+                box2d_ignored(ignore, n_ignore, i, nb + k))
                 continue;
-            for (int32 c = 0; c < o.geom.children; c++) {
-                if (o.geom.children > 1 && !b2TestOverlap(ai, s->part_aabb[o.part0 + c]))
-                    continue;
-                if (b2TestOverlap(si, 0, o.geom.shape, c, s->xf[i], id)) {
-                    if (found < cap)
-                        out[found] = am_sim_pair{i, nb + k};
-                    found++;
-                    break;
-                }
+            if (box2d_body_hits_obstacle(*s, i, k)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, nb + k};
+                found++;
             }
         }
     }

@@ -84,9 +84,17 @@ void libra_geometry_poses(const libra_model *m, const am_pose *body,
                           double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                           am_pose poses[LIBRA_N_BODIES])
 {
-    poses[0] = *body;
     libra_leg_points pts[LIBRA_N_LEGS];
     libra_fk_legs(m, body, (const double(*)[LIBRA_N_JOINTS])q, pts);
+    libra_geometry_poses_fk(m, body, (const double(*)[LIBRA_N_JOINTS])q, pts, poses);
+}
+
+void libra_geometry_poses_fk(const libra_model *m, const am_pose *body,
+                             const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
+                             const libra_leg_points pts[LIBRA_N_LEGS],
+                             am_pose poses[LIBRA_N_BODIES])
+{
+    poses[0] = *body;
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
         const libra_leg_points p = pts[leg];
         double a1 = body->theta + m->leg[leg].hip_direction + q[leg][0];

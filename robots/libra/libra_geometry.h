@@ -31,6 +31,13 @@ void libra_geometry_poses(const libra_model *m, const am_pose *body,
                           double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                           am_pose poses[LIBRA_N_BODIES]);
 
+/* libra_geometry_poses with the legs' forward kinematics given: pt[leg]
+ * must be libra_fk_legs(m, body, q) (the same bits). */
+void libra_geometry_poses_fk(const libra_model *m, const am_pose *body,
+                             const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
+                             const libra_leg_points pt[LIBRA_N_LEGS],
+                             am_pose poses[LIBRA_N_BODIES]);
+
 /* Name item for a person: "body", "leg 2 link 1", "peg 17". */
 const char *libra_item_name(const libra_task *task, uint32_t item, char *buf, size_t size);
 

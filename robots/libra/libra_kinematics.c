@@ -19,9 +19,15 @@ static void hip_at(const libra_model *m, int leg, const am_pose *body, double c,
     out[1] = body->y + s * h[0] + c * h[1];
 }
 
+libra_rot libra_rot_of(const am_pose *body)
+{
+    return (libra_rot){cos(body->theta), sin(body->theta)};
+}
+
 void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2])
 {
-    hip_at(m, leg, body, cos(body->theta), sin(body->theta), out);
+    libra_rot r = libra_rot_of(body);
+    hip_at(m, leg, body, r.c, r.s, out);
 }
 
 /* Forward kinematics with the body's cos and sin of theta given. */
@@ -40,7 +46,14 @@ static void fk_at(const libra_model *m, int leg, const am_pose *body, double c, 
 void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
               libra_leg_points *out)
 {
-    fk_at(m, leg, body, cos(body->theta), sin(body->theta), q1, q2, out);
+    libra_rot r = libra_rot_of(body);
+    fk_at(m, leg, body, r.c, r.s, q1, q2, out);
+}
+
+void libra_fk_rot(const libra_model *m, int leg, const am_pose *body, libra_rot rot, double q1,
+                  double q2, libra_leg_points *out)
+{
+    fk_at(m, leg, body, rot.c, rot.s, q1, q2, out);
 }
 
 void libra_fk_legs(const libra_model *m, const am_pose *body,
@@ -48,19 +61,25 @@ void libra_fk_legs(const libra_model *m, const am_pose *body,
 {
     /* The same operations as libra_fk leg by leg, so the same bits, with the
      * body's rotation computed once instead of once a leg. */
-    double c = cos(body->theta), s = sin(body->theta);
+    libra_rot r = libra_rot_of(body);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
-        fk_at(m, leg, body, c, s, q[leg][0], q[leg][1], &out[leg]);
+        fk_at(m, leg, body, r.c, r.s, q[leg][0], q[leg][1], &out[leg]);
 }
 
 libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
                        const double foot[2], libra_ik_result *out)
 {
+    return libra_ik_rot(m, leg, body, libra_rot_of(body), foot, out);
+}
+
+libra_ik_code libra_ik_rot(const libra_model *m, int leg, const am_pose *body, libra_rot rot,
+                           const double foot[2], libra_ik_result *out)
+{
     assert(leg >= 0 && leg < LIBRA_N_LEGS);
     const libra_leg_model *g = &m->leg[leg];
     const double l1 = m->link_length[0], l2 = m->link_length[1];
     double hip[2];
-    libra_hip_point(m, leg, body, hip);
+    hip_at(m, leg, body, rot.c, rot.s, hip);
     double dx = foot[0] - hip[0], dy = foot[1] - hip[1];
     double d = hypot(dx, dy);
     *out = (libra_ik_result){.code = LIBRA_IK_OK, .value = d, .lo = m->min_reach,

@@ -19,6 +19,15 @@ typedef struct libra_leg_points {
     double foot[2];
 } libra_leg_points;
 
+/* The cosine and sine of a body's orientation: computed once per pose and
+ * handed to the _rot functions below, which give the same bits as their
+ * plain versions (these compute exactly this pair themselves). */
+typedef struct libra_rot {
+    double c, s;
+} libra_rot;
+
+libra_rot libra_rot_of(const am_pose *body);
+
 /* Hip of leg (0-based) for the body at pose: world point in out. */
 void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double out[2]);
 
@@ -26,6 +35,9 @@ void libra_hip_point(const libra_model *m, int leg, const am_pose *body, double 
  * (rad). Fills *out. Joint ranges are not checked. */
 void libra_fk(const libra_model *m, int leg, const am_pose *body, double q1, double q2,
               libra_leg_points *out);
+/* libra_fk with the body's rotation given (rot = libra_rot_of(body)). */
+void libra_fk_rot(const libra_model *m, int leg, const am_pose *body, libra_rot rot, double q1,
+                  double q2, libra_leg_points *out);
 /* libra_fk of every leg, q[leg] its joint angles, into out[leg]: the same
  * results, for less work (the body's rotation once). */
 void libra_fk_legs(const libra_model *m, const am_pose *body,
@@ -60,6 +72,9 @@ typedef struct libra_ik_result {
  * treated as on it. */
 libra_ik_code libra_ik(const libra_model *m, int leg, const am_pose *body,
                        const double foot[2], libra_ik_result *out);
+/* libra_ik with the body's rotation given (rot = libra_rot_of(body)). */
+libra_ik_code libra_ik_rot(const libra_model *m, int leg, const am_pose *body, libra_rot rot,
+                           const double foot[2], libra_ik_result *out);
 
 /* A person-readable reason for a failed IK, naming the foot's target (e.g.
  * "peg 17"): "leg 2 cannot reach peg 17: 0.341 m > 0.320 m" or "leg 1 knee

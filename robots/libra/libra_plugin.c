@@ -169,15 +169,69 @@ static const char *when_text(const libra_when *w, char *buf, size_t size)
     return buf;
 }
 
+/* The trigonometry of one module application, computed once: the body's
+ * rotation and each leg's forward kinematics, remembered with the pose and
+ * angles they are of (compared bit for bit, so a hit gives exactly the bits
+ * a fresh computation would). The checks of one application look at the
+ * same body again and again (inverse kinematics of every held leg, the
+ * interference query, the statics, a swing's samples, which move one leg),
+ * and sin and cos were the largest cost of an application. One per apply,
+ * on its stack: nothing shared between threads. */
+typedef struct libra_fk_cache {
+    int have_rot;
+    double rot_theta; /* the angle rot is of */
+    libra_rot rot;
+    int have_pt[LIBRA_N_LEGS];
+    am_pose pt_body[LIBRA_N_LEGS];
+    double pt_q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
+    libra_leg_points pt[LIBRA_N_LEGS];
+} libra_fk_cache;
+
+static libra_rot fkc_rot(libra_fk_cache *c, const am_pose *body)
+{
+    if (!c->have_rot || memcmp(&c->rot_theta, &body->theta, sizeof body->theta)) {
+        c->rot = libra_rot_of(body);
+        c->rot_theta = body->theta;
+        c->have_rot = 1;
+    }
+    return c->rot;
+}
+
+/* libra_fk of leg at (body, q1, q2). */
+static const libra_leg_points *fkc_leg(const libra *r, libra_fk_cache *c, int leg,
+                                       const am_pose *body, double q1, double q2)
+{
+    const double q[2] = {q1, q2};
+    if (!c->have_pt[leg] || memcmp(&c->pt_body[leg], body, sizeof *body) ||
+        memcmp(c->pt_q[leg], q, sizeof q)) {
+        libra_fk_rot(&r->model, leg, body, fkc_rot(c, body), q1, q2, &c->pt[leg]);
+        c->pt_body[leg] = *body;
+        memcpy(c->pt_q[leg], q, sizeof q);
+        c->have_pt[leg] = 1;
+    }
+    return &c->pt[leg];
+}
+
+/* libra_fk_legs of (body, q) into pts. */
+static void fkc_legs(const libra *r, libra_fk_cache *c, const am_pose *body,
+                     const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
+                     libra_leg_points pts[LIBRA_N_LEGS])
+{
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        pts[leg] = *fkc_leg(r, c, leg, body, q[leg][0], q[leg][1]);
+}
+
 /* Interference at configuration (body, q) with the legs' held pegs; the
  * swinging leg (or -1) may touch peg_near while its foot is on it. */
-static int check_interference(libra *r, const am_pose *body,
+static int check_interference(libra *r, libra_fk_cache *fkc, const am_pose *body,
                               double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                               const int32_t peg[LIBRA_N_LEGS], int swing_leg,
                               const int32_t near[2], am_step *step, const libra_when *when)
 {
     am_pose poses[LIBRA_N_BODIES];
-    libra_geometry_poses(&r->model, body, q, poses);
+    libra_leg_points pts[LIBRA_N_LEGS];
+    fkc_legs(r, fkc, body, (const double(*)[LIBRA_N_JOINTS])q, pts);
+    libra_geometry_poses_fk(&r->model, body, (const double(*)[LIBRA_N_JOINTS])q, pts, poses);
     am_sim_pair ignore[LIBRA_N_LEGS + 2];
     size_t n_ignore = 0;
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
@@ -187,8 +241,7 @@ static int check_interference(libra *r, const am_pose *body,
     if (swing_leg >= 0) {
         /* A foot leaving or reaching a peg touches it; that is the grasp,
          * not a collision, while the foot is within the peg's clearance. */
-        libra_leg_points p;
-        libra_fk(&r->model, swing_leg, body, q[swing_leg][0], q[swing_leg][1], &p);
+        const libra_leg_points p = pts[swing_leg];
         double clear = r->model.peg_radius + r->model.link_radius;
         for (int k = 0; k < 2; k++)
             if (near[k] >= 0 && hypot(p.foot[0] - r->task.peg[near[k]].at[0],
@@ -210,12 +263,15 @@ static int check_interference(libra *r, const am_pose *body,
 }
 
 /* Static support and torque limits of state s; fills the step's terms. */
-static int check_statics(libra *r, const libra_state *s, am_step *step, const libra_when *when)
+static int check_statics(libra *r, libra_fk_cache *fkc, const libra_state *s, am_step *step,
+                         const libra_when *when)
 {
     libra_stance st = libra_stance_of(s);
     libra_statics out;
     char w[64];
-    if (libra_statics_solve(&r->model, &st, &out) != AM_OK)
+    libra_leg_points pts[LIBRA_N_LEGS];
+    fkc_legs(r, fkc, &s->body, (const double(*)[LIBRA_N_JOINTS])s->q, pts);
+    if (libra_statics_solve_fk(&r->model, &st, pts, &out) != AM_OK)
         return fail(step, "%sthe statics solver failed", when_text(when, w, sizeof w));
     if (!out.supported)
         return fail(step, "%sonly %d leg%s on pegs; at least two must hold the robot",
@@ -239,10 +295,12 @@ static int check_statics(libra *r, const libra_state *s, am_step *step, const li
 }
 
 /* Solve leg's joint angles to hold peg p with the body at pose. */
-static int reach_peg(libra *r, int leg, const am_pose *body, int p, double q[2], am_step *step)
+static int reach_peg(libra *r, libra_fk_cache *fkc, int leg, const am_pose *body, int p,
+                     double q[2], am_step *step)
 {
     libra_ik_result ik;
-    if (libra_ik(&r->model, leg, body, r->task.peg[p].at, &ik) == LIBRA_IK_OK) {
+    if (libra_ik_rot(&r->model, leg, body, fkc_rot(fkc, body), r->task.peg[p].at, &ik) ==
+        LIBRA_IK_OK) {
         q[0] = ik.q1;
         q[1] = ik.q2;
         return 1;
@@ -325,8 +383,8 @@ static int random_open(libra *r, const libra_state *s, int leg)
 }
 
 /* Leg swings from its current joint angles to q_to at the fixed body. */
-static int check_swing(libra *r, const libra_state *from, int leg, int target,
-                       const double q_to[2], am_step *step)
+static int check_swing(libra *r, libra_fk_cache *fkc, const libra_state *from, int leg,
+                       int target, const double q_to[2], am_step *step)
 {
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
     memcpy(q, from->q, sizeof q);
@@ -339,27 +397,27 @@ static int check_swing(libra *r, const libra_state *from, int leg, int target,
         double s = (double)i / r->swing_samples;
         q[leg][0] = from->q[leg][0] + s * (q_to[0] - from->q[leg][0]);
         q[leg][1] = from->q[leg][1] + s * (q_to[1] - from->q[leg][1]);
-        if (!check_interference(r, &from->body, q, held, leg, near, step, &when))
+        if (!check_interference(r, fkc, &from->body, q, held, leg, near, step, &when))
             return 0;
     }
     return 1;
 }
 
-static int do_grab(libra *r, const libra_state *s, int leg, int target, libra_state *n,
-                   am_step *step)
+static int do_grab(libra *r, libra_fk_cache *fkc, const libra_state *s, int leg, int target,
+                   libra_state *n, am_step *step)
 {
     double q_to[2];
-    if (!reach_peg(r, leg, &s->body, target, q_to, step))
+    if (!reach_peg(r, fkc, leg, &s->body, target, q_to, step))
         return 0;
     if (s->peg[leg] >= 0) {
         /* The leg lets go first: the others hold the robot while it swings. */
         libra_state mid = *s;
         mid.peg[leg] = -1;
         const libra_when when = {LIBRA_WHEN_LET_GO, leg, -1};
-        if (!check_statics(r, &mid, step, &when))
+        if (!check_statics(r, fkc, &mid, step, &when))
             return 0;
     }
-    if (!check_swing(r, s, leg, target, q_to, step))
+    if (!check_swing(r, fkc, s, leg, target, q_to, step))
         return 0;
     n->peg[leg] = target;
     n->q[leg][0] = q_to[0];
@@ -367,8 +425,8 @@ static int do_grab(libra *r, const libra_state *s, int leg, int target, libra_st
     return 1;
 }
 
-static int apply_module(libra *r, const libra_state *s, const libra_module *m, libra_state *n,
-                        am_step *step)
+static int apply_module(libra *r, libra_fk_cache *fkc, const libra_state *s,
+                        const libra_module *m, libra_state *n, am_step *step)
 {
     *n = *s;
     switch (m->kind) {
@@ -379,7 +437,8 @@ static int apply_module(libra *r, const libra_state *s, const libra_module *m, l
         libra_lattice_wrap(&r->lat, n->cell);
         n->body = libra_lattice_pose(&r->lat, n->cell);
         for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
-            if (n->peg[leg] >= 0 && !reach_peg(r, leg, &n->body, n->peg[leg], n->q[leg], step))
+            if (n->peg[leg] >= 0 &&
+                !reach_peg(r, fkc, leg, &n->body, n->peg[leg], n->q[leg], step))
                 return 0;
         return 1;
     case LIBRA_RELEASE:
@@ -394,13 +453,13 @@ static int apply_module(libra *r, const libra_state *s, const libra_module *m, l
         if (p < 0)
             return fail(step, "leg %d has no %s open peg", m->leg + 1,
                         m->arg == 0 ? "nearest" : m->arg == 1 ? "2nd nearest" : "3rd nearest");
-        return do_grab(r, s, m->leg, p, n, step);
+        return do_grab(r, fkc, s, m->leg, p, n, step);
     }
     case LIBRA_GRAB_RANDOM: {
         int p = random_open(r, s, m->leg);
         if (p < 0)
             return fail(step, "leg %d has no open peg", m->leg + 1);
-        return do_grab(r, s, m->leg, p, n, step);
+        return do_grab(r, fkc, s, m->leg, p, n, step);
     }
     case LIBRA_GRAB_PEG:
         if (s->peg[m->leg] == m->arg)
@@ -408,21 +467,21 @@ static int apply_module(libra *r, const libra_state *s, const libra_module *m, l
                         r->task.peg[m->arg].id);
         if (!peg_open(s, m->arg))
             return fail(step, "peg %d is held by another leg", r->task.peg[m->arg].id);
-        return do_grab(r, s, m->leg, m->arg, n, step);
+        return do_grab(r, fkc, s, m->leg, m->arg, n, step);
     }
     return fail(step, "unknown module");
 }
 
 /* The checks every resulting state passes. */
-static int check_state(libra *r, const libra_state *n, am_step *step)
+static int check_state(libra *r, libra_fk_cache *fkc, const libra_state *n, am_step *step)
 {
     static const int32_t none[2] = {-1, -1};
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
     memcpy(q, n->q, sizeof q);
     static const libra_when in_state = {LIBRA_WHEN_STATE, -1, -1};
-    if (!check_interference(r, &n->body, q, n->peg, -1, none, step, &in_state))
+    if (!check_interference(r, fkc, &n->body, q, n->peg, -1, none, step, &in_state))
         return 0;
-    return check_statics(r, n, step, &in_state);
+    return check_statics(r, fkc, n, step, &in_state);
 }
 
 /* ---- the start frame ------------------------------------------------------------ */
@@ -549,15 +608,17 @@ static am_status libra_start_state(void *inst, void *state, am_error *err)
     s.body = r->task.start; /* cell (0, 0, 0) */
     am_step step = {0};
     step.ok = 1;
+    libra_fk_cache fkc;
+    memset(&fkc, 0, sizeof fkc);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
         s.peg[leg] = r->task.start_peg[leg];
         s.q[leg][0] = r->model.leg[leg].stowed[0];
         s.q[leg][1] = r->model.leg[leg].stowed[1];
-        if (s.peg[leg] >= 0 && !reach_peg(r, leg, &s.body, s.peg[leg], s.q[leg], &step))
+        if (s.peg[leg] >= 0 && !reach_peg(r, &fkc, leg, &s.body, s.peg[leg], s.q[leg], &step))
             break;
     }
     if (step.ok)
-        check_state(r, &s, &step);
+        check_state(r, &fkc, &s, &step);
     if (!step.ok)
         return r->host->tree->fail(r->task.start_node, err, "the start state is not valid: %s",
                                    step.reason);
@@ -575,8 +636,12 @@ static am_status libra_apply(void *inst, const void *state, size_t module, void 
     memcpy(&s, state, sizeof s);
     memset(step, 0, sizeof *step);
     step->ok = 1;
-    if (apply_module(r, &s, &r->module[module], &n, step))
-        check_state(r, &n, step);
+    libra_fk_cache fkc;
+    fkc.have_rot = 0;
+    for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
+        fkc.have_pt[leg] = 0;
+    if (apply_module(r, &fkc, &s, &r->module[module], &n, step))
+        check_state(r, &fkc, &n, step);
     if (!step->ok)
         n = s; /* a failed module leaves the state as it was */
     memcpy(next, &n, sizeof n);

@@ -27,11 +27,11 @@ typedef struct geom {
     double com[2];
 } geom;
 
-static void geometry(const libra_model *m, const libra_stance *s, geom *g)
+/* The rest of geometry() once g->pt holds the legs' forward kinematics. */
+static void geometry_of_points(const libra_model *m, const libra_stance *s, geom *g)
 {
     const double w1 = m->link_mass[0] * m->gravity, w2 = m->link_mass[1] * m->gravity;
     double mx = m->body_mass * s->body.x, my = m->body_mass * s->body.y;
-    libra_fk_legs(m, &s->body, s->q, g->pt);
     for (int i = 0; i < LIBRA_N_LEGS; i++) {
         libra_leg_points *p = &g->pt[i];
         double (*c)[2] = g->mid[i];
@@ -47,6 +47,12 @@ static void geometry(const libra_model *m, const libra_stance *s, geom *g)
     }
     g->com[0] = mx / m->total_mass;
     g->com[1] = my / m->total_mass;
+}
+
+static void geometry(const libra_model *m, const libra_stance *s, geom *g)
+{
+    libra_fk_legs(m, &s->body, s->q, g->pt);
+    geometry_of_points(m, s, g);
 }
 
 /* The lever of joint j of leg i: foot minus joint point. The contact part
@@ -316,14 +322,32 @@ static void unsupported(libra_statics *out)
     memset(out->force, 0, sizeof(out->force));
 }
 
+static am_status solve(const libra_model *m, const libra_stance *s, const geom *gp,
+                       libra_statics *out);
+
 am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
                               libra_statics *out)
 {
     geom g;
     geometry(m, s, &g);
+    return solve(m, s, &g, out);
+}
+
+am_status libra_statics_solve_fk(const libra_model *m, const libra_stance *s,
+                                 const libra_leg_points pt[LIBRA_N_LEGS], libra_statics *out)
+{
+    geom g;
+    memcpy(g.pt, pt, sizeof g.pt);
+    geometry_of_points(m, s, &g);
+    return solve(m, s, &g, out);
+}
+
+static am_status solve(const libra_model *m, const libra_stance *s, const geom *g,
+                       libra_statics *out)
+{
     memset(out, 0, sizeof(*out));
-    out->com[0] = g.com[0];
-    out->com[1] = g.com[1];
+    out->com[0] = g->com[0];
+    out->com[1] = g->com[1];
 
     int legs[LIBRA_N_LEGS], k = 0;
     for (int i = 0; i < LIBRA_N_LEGS; i++)
@@ -334,7 +358,7 @@ am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
     for (int i = 0; i < LIBRA_N_LEGS; i++)
         if (!s->grasp[i])
             for (int j = 0; j < LIBRA_N_JOINTS; j++)
-                out->torque[i][j] = g.grav[i][j];
+                out->torque[i][j] = g->grav[i][j];
     if (k < 2) {
         unsupported(out);
         return AM_OK;
@@ -342,10 +366,10 @@ am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
 
     /* The moment equation e . u = r on the free forces u. */
     const int L = legs[k - 1], nu = 2 * (k - 1), nz = nu - 1;
-    const double *pl = g.pt[L].foot;
+    const double *pl = g->pt[L].foot;
     double e[MAXU], ee = 0;
     for (int a = 0; a < k - 1; a++) {
-        const double *pa = g.pt[legs[a]].foot;
+        const double *pa = g->pt[legs[a]].foot;
         e[2 * a] = -(pa[1] - pl[1]);
         e[2 * a + 1] = pa[0] - pl[0];
         ee += e[2 * a] * e[2 * a] + e[2 * a + 1] * e[2 * a + 1];
@@ -355,7 +379,7 @@ am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
         return AM_OK;
     }
     const double weight = m->total_weight;
-    const double r = -(pl[0] - g.com[0]) * weight;
+    const double r = -(pl[0] - g->com[0]) * weight;
     double u0[MAXU], N[MAXU][MAXZ];
     for (int a = 0; a < nu; a++)
         u0[a] = r * e[a] / ee;
@@ -392,9 +416,9 @@ am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
         const double *f0 = a < k - 1 ? &u0[2 * a] : fl0;
         for (int j = 0; j < LIBRA_N_JOINTS; j++, nj++) {
             double lv[2];
-            lever(&g, i, j, lv);
+            lever(g, i, j, lv);
             const double inv = 1.0 / m->actuator[j].torque_limit;
-            b[nj] = (g.grav[i][j] + contact_torque(lv, f0)) * inv;
+            b[nj] = (g->grav[i][j] + contact_torque(lv, f0)) * inv;
             for (int c = 0; c < nz; c++) {
                 double nx = a < k - 1 ? N[2 * a][c] : nl[0][c];
                 double ny = a < k - 1 ? N[2 * a + 1][c] : nl[1][c];
@@ -440,7 +464,7 @@ am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
             out->force[i][x] = f;
         }
     }
-    torques_at(&g, &out->force[0][0], out->torque);
+    torques_at(g, &out->force[0][0], out->torque);
 
     out->supported = 1;
     out->ratio = -1;

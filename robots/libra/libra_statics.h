@@ -67,6 +67,12 @@ typedef struct libra_statics {
 am_status libra_statics_solve(const libra_model *m, const libra_stance *s,
                               libra_statics *out);
 
+/* libra_statics_solve with the stance's forward kinematics given: pt[leg]
+ * must be libra_fk_legs(m, &s->body, s->q) (the same bits), so a caller
+ * that already has them does not compute them again. */
+am_status libra_statics_solve_fk(const libra_model *m, const libra_stance *s,
+                                 const libra_leg_points pt[LIBRA_N_LEGS], libra_statics *out);
+
 /* Joint torques of every leg of stance s when foot i receives the force
  * (force[2 i], force[2 i + 1]) (pass zeros for free legs; &st.force[0][0]
  * of a libra_statics fits): weight plus contact, in the sign convention

@@ -6,6 +6,9 @@
  * never a test.
  *
  *   bench_libra [TASK [JSON]]      (default tasks/modified_ladder.yaml)
+ *
+ * BENCH_REPEATS (environment, 1..25, default 5) sets the repeats: 1 under a
+ * profiler such as callgrind.
  */
 #include <math.h>
 #include <stdio.h>
@@ -20,7 +23,7 @@
 #include "support/rng.h"
 #include "tree.h"
 
-#define REPEATS 5
+#define MAX_REPEATS 25 /* BENCH_REPEATS may ask for up to this many; default 5 */
 #define N_RANDOM 200000L /* random applications a repeat */
 #define NF 20000         /* feasible applications collected */
 #define FEASIBLE_REPS 5  /* passes over them a repeat */
@@ -34,7 +37,30 @@ typedef struct feasible_set {
     libra_stance *stance;                 /* of each result state */
     am_pose (*poses)[LIBRA_N_BODIES];     /* of each result state */
     double statics_per_app;               /* mean statics solves an application makes */
+    uint64_t digest;                      /* of every try's outcome (see collect) */
 } feasible_set;
+
+/* FNV-1a over n bytes, continuing from h. */
+static uint64_t fnv(uint64_t h, const void *p, size_t n)
+{
+    const unsigned char *b = p;
+    for (size_t i = 0; i < n; i++)
+        h = (h ^ b[i]) * 0x100000001b3ull;
+    return h;
+}
+
+/* A try's whole outcome: feasible or not, the reason, the step's figures
+ * and the next state, bit for bit. */
+static uint64_t digest_step(uint64_t h, const am_step *st, const void *next, size_t size)
+{
+    h = fnv(h, &st->ok, sizeof st->ok);
+    h = fnv(h, st->reason, strlen(st->reason));
+    h = fnv(h, &st->peak_torque, sizeof st->peak_torque);
+    h = fnv(h, &st->torque_ratio, sizeof st->torque_ratio);
+    h = fnv(h, &st->power, sizeof st->power);
+    h = fnv(h, &st->stability, sizeof st->stability);
+    return fnv(h, next, size);
+}
 
 static void stance_of_desc(const am_state_desc *d, libra_stance *st)
 {
@@ -47,7 +73,9 @@ static void stance_of_desc(const am_state_desc *d, libra_stance *st)
     }
 }
 
-/* Random walks from the start; every feasible application is kept. The walk
+/* Random walks from the start; every feasible application is kept, and
+ * every try (feasible or not) enters fs->digest, so two builds can be shown
+ * to give the same results bit for bit. The walk
  * restarts every 64 steps, so it stays near reachable states. A regrasp (a
  * leg moving from one peg to another) solves the statics twice, once with the
  * leg let go (libra_plugin.c, do_grab); every other feasible application
@@ -69,11 +97,13 @@ static void collect(am_session *s, const libra_model *m, uint64_t *rng, feasible
     fs->n = 0;
     size_t solves = 0;
     am_step step;
+    fs->digest = 0xcbf29ce484222325ull;
     for (long i = 0; fs->n < NF && i < 50L * NF; i++) {
         if (i % 64 == 0)
             memcpy(a, start, size);
         size_t mod = splitmix64(rng) % s->n_modules;
         d->apply(s->robot, a, mod, b, &step);
+        fs->digest = digest_step(fs->digest, &step, b, size);
         if (!step.ok)
             continue;
         am_state_desc before, after;
@@ -95,6 +125,18 @@ static void collect(am_session *s, const libra_model *m, uint64_t *rng, feasible
     free(a);
     free(b);
     free(start);
+}
+
+/* Every feasible application once: the loop the "feasible" figure times,
+ * apart so that a profiler can count it alone (callgrind
+ * --toggle-collect=feasible_pass). */
+__attribute__((noinline)) static void feasible_pass(am_session *s, const feasible_set *fs,
+                                                    unsigned char *b)
+{
+    const am_robot_def *d = s->robot_def;
+    am_step step;
+    for (size_t i = 0; i < fs->n; i++)
+        d->apply(s->robot, fs->from + i * fs->size, fs->module[i], b, &step);
 }
 
 static void line(const char *what, bench_spread rate)
@@ -156,8 +198,12 @@ int main(int argc, char **argv)
     if (s.sim_api.def->create(NULL, NULL, &g.model, &sim, &err) != AM_OK)
         return 3;
 
-    double r_random[REPEATS], r_feasible[REPEATS], r_statics[REPEATS], r_overlap[REPEATS],
-        ratio[REPEATS];
+    const char *rep_env = getenv("BENCH_REPEATS");
+    const int REPEATS = rep_env && atoi(rep_env) >= 1 && atoi(rep_env) <= MAX_REPEATS
+                            ? atoi(rep_env)
+                            : 5;
+    double r_random[MAX_REPEATS], r_feasible[MAX_REPEATS], r_statics[MAX_REPEATS],
+        r_overlap[MAX_REPEATS], ratio[MAX_REPEATS];
     long ok = 0;
     for (int rep = 0; rep < REPEATS; rep++) {
         /* Random modules: most fail at their first check (inverse
@@ -179,8 +225,7 @@ int main(int argc, char **argv)
         /* Feasible ones run every check: IK, interference, statics. */
         t0 = bench_now();
         for (int k = 0; k < FEASIBLE_REPS; k++)
-            for (size_t i = 0; i < fs.n; i++)
-                d->apply(s.robot, fs.from + i * size, fs.module[i], b, &step);
+            feasible_pass(&s, &fs, b);
         double t_app = (bench_now() - t0) / (double)(FEASIBLE_REPS * fs.n);
         r_feasible[rep] = 1 / t_app;
 
@@ -205,9 +250,9 @@ int main(int argc, char **argv)
     }
     s.sim_api.def->destroy(sim);
 
-    bench_spread sr = bench_spread_of(r_random, REPEATS), sf = bench_spread_of(r_feasible, REPEATS),
-                 ss = bench_spread_of(r_statics, REPEATS), so = bench_spread_of(r_overlap, REPEATS),
-                 sq = bench_spread_of(ratio, REPEATS);
+    bench_spread sr = bench_spread_of(r_random, (size_t)REPEATS), sf = bench_spread_of(r_feasible, (size_t)REPEATS),
+                 ss = bench_spread_of(r_statics, (size_t)REPEATS), so = bench_spread_of(r_overlap, (size_t)REPEATS),
+                 sq = bench_spread_of(ratio, (size_t)REPEATS);
     printf("LIBRA module applications on %s, one core, median of %d (min..max)\n", task,
            REPEATS);
     line("module applications (random modules)", sr);
@@ -218,6 +263,8 @@ int main(int argc, char **argv)
     printf("  a feasible application makes %.2f overlap queries and %.2f statics solves\n",
            overlaps_per_app, fs.statics_per_app);
     printf("  and costs %.2f x (min %.2f, max %.2f) that bare work\n", sq.median, sq.min, sq.max);
+    printf("  outcome digest of the %zu feasible applications' walk: %016llx\n", fs.n,
+           (unsigned long long)fs.digest);
 
     bench_json j;
     if (!bench_json_open(&j, json)) {
