@@ -296,44 +296,6 @@ static void test_ik_hip_range(void **state)
 
 /* ---- checking models built in code ------------------------------------------ */
 
-/* libra_fmt_fixed writes what printf's %.*f writes: random values, exact
- * ties (ties to even on the exact binary value), their neighbours, tiny
- * negatives ("-0.000"), signed zeros, large values. */
-static void check_fixed(double v, int d)
-{
-    char want[64], got[LIBRA_FMT_FIXED_SIZE];
-    snprintf(want, sizeof want, "%.*f", d, v);
-    libra_fmt_fixed(v, d, got);
-    if (strcmp(want, got) != 0)
-        fail_msg("libra_fmt_fixed(%.17g, %d) gave \"%s\", printf \"%s\"", v, d, got, want);
-}
-
-static void test_fmt_fixed_matches_printf(void **state)
-{
-    (void)state;
-    uint64_t x = 12345;
-    for (int i = 0; i < 200000; i++) {
-        x = x * 6364136223846793005ull + 1442695040888963407ull;
-        double u = (double)(x >> 11) * 0x1.0p-53;
-        double span = i % 3 == 0 ? 1.0 : i % 3 == 1 ? 20.0 : 400.0;
-        double v = (2 * u - 1) * span;
-        for (int d = 0; d <= 3; d++)
-            check_fixed(v, d);
-    }
-    for (int k = -3000; k <= 3000; k++)
-        for (int d = 0; d <= 3; d++) {
-            double t = (k + 0.5) / (d == 0 ? 1 : d == 1 ? 10 : d == 2 ? 100 : 1000);
-            check_fixed(t, d);
-            check_fixed(nextafter(t, INFINITY), d);
-            check_fixed(nextafter(t, -INFINITY), d);
-        }
-    const double odd[] = {0.0, -0.0, -0.0001, 0.0004999, -0.0005, 0.0005, 1e-300, -1e-300,
-                          123456789.9995, -999999999.5, 1e9, -2e12, 0.1, 0.35, 2.5, -2.5};
-    for (size_t i = 0; i < sizeof odd / sizeof odd[0]; i++)
-        for (int d = 0; d <= 3; d++)
-            check_fixed(odd[i], d);
-}
-
 /* libra_ik_describe writes what the printf formats of its documentation
  * would, truncation included. */
 static void test_ik_describe_matches_printf(void **state)
@@ -624,7 +586,6 @@ int main(void)
         cmocka_unit_test(test_ik_too_close),
         cmocka_unit_test(test_ik_knee_range),
         cmocka_unit_test(test_ik_hip_range),
-        cmocka_unit_test(test_fmt_fixed_matches_printf),
         cmocka_unit_test(test_ik_describe_matches_printf),
         cmocka_unit_test(test_model_finish_refuses),
         cmocka_unit_test(test_model_file_matches),

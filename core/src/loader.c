@@ -80,7 +80,7 @@ size_t am_kind_min_size(am_kind kind)
     switch (kind) {
     case AM_KIND_ROBOT: return offsetof(am_robot_def, draw); /* 1.1 appended draw */
     case AM_KIND_SIM: return offsetof(am_sim_def, replay_drive_ff); /* 1.4 appended it */
-    case AM_KIND_FILTER: return sizeof(am_filter_def);
+    case AM_KIND_FILTER: return offsetof(am_filter_def, reads); /* 1.6 appended reads */
     case AM_KIND_FITNESS: return sizeof(am_fitness_def);
     case AM_KIND_PLANNER: return offsetof(am_planner_def, caps); /* caps came in 1.2 */
     }

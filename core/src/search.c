@@ -59,6 +59,10 @@ void am_search_add_step(const am_search *s, void *robot, const void *rs, const a
     am_search_advance(s, robot, rs, acc);
 }
 
+/* A field of an ABI 1.6 robot descriptor, or NULL in an older one. */
+#define AM_ROBOT_HOOK(d, field)                                                                \
+    ((d)->header.size >= offsetof(am_robot_def, field) + sizeof(d)->field ? (d)->field : NULL)
+
 am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigned char *a,
                                unsigned char *b, am_acc *acc, int *failed, am_error *err)
 {
@@ -70,10 +74,15 @@ am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigne
                        AM_MACRO_MAX_LENGTH);
     uint64_t applied = 0;
     am_status st = AM_OK;
+    /* The search never reads a failure's reason: the robot may skip it. */
+    am_status (*apply)(void *, const void *, size_t, void *, am_step *) =
+        AM_ROBOT_HOOK(s->def, apply_quiet);
+    if (!apply)
+        apply = s->def->apply;
     for (size_t k = 0; k < n && !acc->goal; k++) {
         am_step step;
         applied++;
-        if ((st = s->def->apply(robot, a, mods[k], b, &step)) != AM_OK) {
+        if ((st = apply(robot, a, mods[k], b, &step)) != AM_OK) {
             st = am_fail(err, AM_ERR_PLUGIN, "robot '%s' failed applying module %s",
                          s->def->header.name, s->ses->modules[mods[k]].id);
             break;
@@ -205,8 +214,20 @@ static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
     am_session *ses = s->ses;
     uint8_t *keep = s->work_keep;
     memcpy(keep, ses->keep, ses->n_modules);
+    /* Without the statics when no configuration filter reads torques. */
+    void (*describe)(void *, const void *, am_state_desc *) =
+        AM_ROBOT_HOOK(s->def, describe_geometry);
+    for (size_t f = 0; f < ses->n_filters && describe; f++) {
+        const am_filter_def *fd = ses->filter_def[f];
+        if (fd->stage == AM_FILTER_CONFIG &&
+            !(fd->header.size >= offsetof(am_filter_def, reads) + sizeof fd->reads &&
+              (fd->reads & AM_FILTER_READS_GEOMETRY)))
+            describe = NULL;
+    }
+    if (!describe)
+        describe = s->def->describe;
     am_state_desc desc;
-    s->def->describe(s->robot[0], state, &desc);
+    describe(s->robot[0], state, &desc);
     am_robot_view view = {s->def, s->robot[0], ses->start};
     for (size_t f = 0; f < ses->n_filters; f++)
         if (ses->filter_def[f]->stage == AM_FILTER_CONFIG)

@@ -9,21 +9,30 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "limb_modules.h"
+
 static am_status reach_create(const am_host *host, const am_params *params,
                               const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)params, (void)task;
-    /* No settings; a non-NULL instance keeps "created" distinct from "not". */
-    void *inst = malloc(1);
-    if (!inst) {
+    /* No settings: the instance holds what the robot says of the task. */
+    limb_modules *t = malloc(sizeof *t);
+    if (!t || limb_modules_init(t) != 0) {
+        free(t);
         snprintf(err->msg, sizeof err->msg, "reach filter: out of memory");
         return err->code = AM_ERR_NOMEM;
     }
-    *out = inst;
+    *out = t;
     return AM_OK;
 }
 
-static void reach_destroy(void *inst) { free(inst); }
+static void reach_destroy(void *inst)
+{
+    if (!inst)
+        return;
+    limb_modules_free(inst);
+    free(inst);
+}
 
 /* hypot(dx, dy) in [min, max]. The squared distance settles the clear
  * cases first (hypot costs several times more, and this runs for every
@@ -47,24 +56,23 @@ static int within_reach(double dx, double dy, const am_limb_reach *r)
 static void reach_configure(void *inst, const am_robot_view *robot, const void *state,
                             const am_state_desc *desc, uint8_t *keep)
 {
-    (void)inst, (void)state;
+    (void)state;
     const am_robot_def *d = robot->def;
     if (!d->module_action || !d->n_contacts || !d->contact_at || !d->reach)
         return;
-    am_robot_reach reach;
-    d->reach(robot->inst, &reach);
-    uint32_t n_limbs = desc->n_limbs < reach.n_limbs ? desc->n_limbs : reach.n_limbs;
+    /* The reach, the grasps and the contacts' places: once per task. */
+    const limb_modules *t = limb_modules_get(inst, robot);
+    if (!t)
+        return;
+    const am_robot_reach *rl = &t->reach;
+    uint32_t n_limbs = desc->n_limbs < rl->n_limbs ? desc->n_limbs : rl->n_limbs;
     if (n_limbs > AM_ROBOT_MAX_LIMBS)
         n_limbs = AM_ROBOT_MAX_LIMBS;
-    size_t n_contacts = d->n_contacts(robot->inst);
-    size_t n = d->n_modules(robot->inst);
-    for (size_t i = 0; i < n; i++) {
-        if (!keep[i])
-            continue;
-        am_module_action a;
-        d->module_action(robot->inst, i, &a);
-        if (a.kind != AM_ACTION_GRASP || a.contact < 0 || (size_t)a.contact >= n_contacts ||
-            a.limb < 0 || (uint32_t)a.limb >= n_limbs)
+    for (size_t e = 0; e < t->n; e++) {
+        const limb_module *lm = &t->m[e];
+        const size_t i = lm->module;
+        const am_module_action a = lm->action;
+        if (!keep[i] || !lm->has_at || a.limb < 0 || (uint32_t)a.limb >= n_limbs)
             continue;
         /* Held by any limb, this one included: the grasp cannot take it. */
         int held = 0;
@@ -77,10 +85,8 @@ static void reach_configure(void *inst, const am_robot_view *robot, const void *
         const am_limb_desc *limb = &desc->limb[a.limb];
         if (limb->n_points < 1)
             continue;
-        double at[2];
-        d->contact_at(robot->inst, (size_t)a.contact, at);
-        const am_limb_reach *r = &reach.limb[a.limb];
-        if (!within_reach(at[0] - limb->point[0][0], at[1] - limb->point[0][1], r))
+        const am_limb_reach *r = &rl->limb[a.limb];
+        if (!within_reach(lm->at[0] - limb->point[0][0], lm->at[1] - limb->point[0][1], r))
             keep[i] = 0;
     }
 }
@@ -94,6 +100,7 @@ static const am_filter_def reach_def = {
     reach_destroy,
     NULL,
     reach_configure,
+    AM_FILTER_READS_GEOMETRY, /* contacts and limb roots only */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -11,47 +11,52 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "limb_modules.h"
+
 static am_status support_create(const am_host *host, const am_params *params,
                                 const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)params, (void)task;
-    void *inst = malloc(1); /* no settings */
-    if (!inst) {
+    /* No settings: the instance holds what the robot says of the task. */
+    limb_modules *t = malloc(sizeof *t);
+    if (!t || limb_modules_init(t) != 0) {
+        free(t);
         snprintf(err->msg, sizeof err->msg, "support filter: out of memory");
         return err->code = AM_ERR_NOMEM;
     }
-    *out = inst;
+    *out = t;
     return AM_OK;
 }
 
-static void support_destroy(void *inst) { free(inst); }
+static void support_destroy(void *inst)
+{
+    if (!inst)
+        return;
+    limb_modules_free(inst);
+    free(inst);
+}
 
 static void support_configure(void *inst, const am_robot_view *robot, const void *state,
                               const am_state_desc *desc, uint8_t *keep)
 {
-    (void)inst, (void)state;
-    const am_robot_def *d = robot->def;
-    if (!d->module_action || !d->reach)
+    (void)state;
+    /* min_support and the releases and grasps: once per task. */
+    const limb_modules *t = limb_modules_get(inst, robot);
+    if (!t)
         return;
-    am_robot_reach reach;
-    d->reach(robot->inst, &reach);
     uint32_t n_limbs = desc->n_limbs < AM_ROBOT_MAX_LIMBS ? desc->n_limbs : AM_ROBOT_MAX_LIMBS;
     uint32_t held = 0;
     for (uint32_t l = 0; l < n_limbs; l++)
         held += desc->limb[l].contact >= 0;
-    size_t n = d->n_modules(robot->inst);
-    for (size_t i = 0; i < n; i++) {
-        if (!keep[i])
-            continue;
-        am_module_action a;
-        d->module_action(robot->inst, i, &a);
-        if ((a.kind != AM_ACTION_RELEASE && a.kind != AM_ACTION_GRASP) || a.limb < 0 ||
-            (uint32_t)a.limb >= n_limbs)
+    for (size_t e = 0; e < t->n; e++) {
+        const size_t i = t->m[e].module;
+        const am_module_action a = t->m[e].action;
+        if (!keep[i] || a.limb < 0 || (uint32_t)a.limb >= n_limbs)
             continue;
         int holds = desc->limb[a.limb].contact >= 0;
         if (a.kind == AM_ACTION_RELEASE && !holds)
             keep[i] = 0;
-        else if (holds && held - 1 < reach.min_support)
+        else if (holds && held - 1 < t->reach.min_support)
             keep[i] = 0; /* a release, or a grasp that lets go first */
     }
 }
@@ -65,6 +70,7 @@ static const am_filter_def support_def = {
     support_destroy,
     NULL,
     support_configure,
+    AM_FILTER_READS_GEOMETRY, /* which limbs hold: contacts only */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

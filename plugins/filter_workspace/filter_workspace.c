@@ -116,6 +116,7 @@ static const am_filter_def workspace_def = {
     workspace_destroy,
     workspace_task,
     NULL,
+    0, /* reads: a task filter has no configure */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -116,133 +116,35 @@ libra_ik_code libra_ik_rot(const libra_model *m, int leg, const am_pose *body, l
     return LIBRA_IK_OK;
 }
 
-/* Decimal digits of k into the end of buf (which ends at end); returns the
- * first digit. */
-static char *put_digits(unsigned long long k, char *end, int min_digits)
-{
-    int n = 0;
-    do {
-        *--end = (char)('0' + k % 10);
-        k /= 10;
-        n++;
-    } while (k || n < min_digits);
-    return end;
-}
-
-const char *libra_fmt_fixed(double v, int decimals, char out[LIBRA_FMT_FIXED_SIZE])
-{
-    static const double scale_of[] = {1, 10, 100, 1000};
-    if (decimals < 0 || decimals > 3 || !(fabs(v) < 1e9)) {
-        snprintf(out, LIBRA_FMT_FIXED_SIZE, "%.*f", decimals, v);
-        return out;
-    }
-    /* printf rounds the exact value to nearest, ties to even: p + e is
-     * v * scale exactly (fma gives the product's rounding error), n the
-     * integer nearest p, and only an exact half in p lets e decide. */
-    const double scale = scale_of[decimals];
-    double p = v * scale, e = fma(v, scale, -p), n = nearbyint(p);
-    if (p - n == 0.5 && e > 0)
-        n += 1;
-    else if (p - n == -0.5 && e < 0)
-        n -= 1;
-    unsigned long long k = (unsigned long long)fabs(n);
-    char tmp[LIBRA_FMT_FIXED_SIZE], *end = tmp + sizeof tmp, *at = end;
-    at = put_digits(k, at, decimals + 1); /* at least one digit before the point */
-    char *o = out;
-    if (signbit(v)) /* printf keeps v's sign: -0.0001 gives "-0.000" */
-        *o++ = '-';
-    size_t whole = (size_t)(end - at) - (size_t)decimals;
-    memcpy(o, at, whole);
-    o += whole;
-    if (decimals) {
-        *o++ = '.';
-        memcpy(o, at + whole, (size_t)decimals);
-        o += decimals;
-    }
-    *o = '\0';
-    return out;
-}
-
-/* A message built piece by piece into buf (size bytes, NUL-terminated,
- * truncated like snprintf). */
-typedef struct msg {
-    char *buf;
-    size_t size, len;
-} msg;
-
-static void put(msg *m, const char *s)
-{
-    size_t n = strlen(s);
-    if (m->len + 1 < m->size) {
-        size_t room = m->size - 1 - m->len;
-        memcpy(m->buf + m->len, s, n < room ? n : room);
-        m->buf[m->len + (n < room ? n : room)] = '\0';
-    }
-    m->len += n;
-}
-
-static void put_int(msg *m, int v)
-{
-    char tmp[24], *end = tmp + sizeof tmp - 1;
-    *end = '\0';
-    char *at = put_digits((unsigned long long)(v < 0 ? -(long long)v : v), end, 1);
-    if (v < 0)
-        *--at = '-';
-    put(m, at);
-}
-
-static void put_fixed(msg *m, double v, int decimals)
-{
-    char tmp[LIBRA_FMT_FIXED_SIZE];
-    put(m, libra_fmt_fixed(v, decimals, tmp));
-}
-
 const char *libra_ik_describe(const libra_ik_result *r, int leg, const char *target, char *buf,
                               size_t size)
 {
-    /* Built by hand, not by snprintf: a search describes every failed
-     * try, and printf is most of that cost. The same text as
-     * "leg %d cannot reach %s: %.3f m > %.3f m" and so on. */
+    /* Called only when someone reads the reason: a search applies its
+     * modules with apply_quiet (robot.h), which writes none. */
     const double deg = 180.0 / M_PI;
     if (size == 0)
         return buf;
-    msg m = {buf, size, 0};
-    buf[0] = '\0';
-    put(&m, "leg ");
-    put_int(&m, leg + 1);
     switch (r->code) {
     case LIBRA_IK_OK:
-        put(&m, " reaches ");
-        put(&m, target);
-        put(&m, " (q1 ");
-        put_fixed(&m, r->q1 * deg, 1);
-        put(&m, " deg, q2 ");
-        put_fixed(&m, r->q2 * deg, 1);
-        put(&m, " deg)");
+        snprintf(buf, size, "leg %d reaches %s (q1 %.1f deg, q2 %.1f deg)", leg + 1, target,
+                 r->q1 * deg, r->q2 * deg);
         break;
     case LIBRA_IK_TOO_FAR:
+        snprintf(buf, size, "leg %d cannot reach %s: %.3f m > %.3f m", leg + 1, target, r->value,
+                 r->hi);
+        break;
     case LIBRA_IK_TOO_CLOSE:
-        put(&m, " cannot reach ");
-        put(&m, target);
-        put(&m, ": ");
-        put_fixed(&m, r->value, 3);
-        put(&m, r->code == LIBRA_IK_TOO_FAR ? " m > " : " m < ");
-        put_fixed(&m, r->code == LIBRA_IK_TOO_FAR ? r->hi : r->lo, 3);
-        put(&m, r->code == LIBRA_IK_TOO_FAR ? " m" : " m (too close)");
+        snprintf(buf, size, "leg %d cannot reach %s: %.3f m < %.3f m (too close)", leg + 1,
+                 target, r->value, r->lo);
         break;
     case LIBRA_IK_KNEE_RANGE:
     case LIBRA_IK_HIP_RANGE:
-        put(&m, r->code == LIBRA_IK_KNEE_RANGE ? " knee" : " hip");
-        put(&m, " would be at ");
-        put_fixed(&m, r->value * deg, 1);
-        put(&m, " deg for ");
-        put(&m, target);
-        put(&m, ", outside [");
-        put_fixed(&m, r->lo * deg, 1);
-        put(&m, ", ");
-        put_fixed(&m, r->hi * deg, 1);
-        put(&m, "] deg");
+        snprintf(buf, size, "leg %d %s would be at %.1f deg for %s, outside [%.1f, %.1f] deg",
+                 leg + 1, r->code == LIBRA_IK_KNEE_RANGE ? "knee" : "hip", r->value * deg, target,
+                 r->lo * deg, r->hi * deg);
         break;
+    default:
+        buf[0] = '\0';
     }
     return buf;
 }

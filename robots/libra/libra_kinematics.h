@@ -84,10 +84,4 @@ libra_ik_code libra_ik_rot(const libra_model *m, int leg, const am_pose *body, l
 const char *libra_ik_describe(const libra_ik_result *r, int leg, const char *target, char *buf,
                               size_t size);
 
-/* v with decimals (0..3) digits after the point into out, exactly as
- * printf's "%.*f" writes it (the same rounding and sign), for less work;
- * returns out. Values of 1e9 or more, and other decimals, go to snprintf. */
-#define LIBRA_FMT_FIXED_SIZE 48
-const char *libra_fmt_fixed(double v, int decimals, char out[LIBRA_FMT_FIXED_SIZE]);
-
 #endif /* LIBRA_KINEMATICS_H */

@@ -143,6 +143,17 @@ static int fail(am_step *step, const char *fmt, ...)
     return 0;
 }
 
+static int fail_quiet(am_step *step)
+{
+    step->reason[0] = '\0';
+    step->ok = 0;
+    return 0;
+}
+
+/* fail, unless the application is quiet: then the reason's arguments are
+ * not even computed (a search makes millions of failed tries). */
+#define FAIL(tr, step, ...) ((tr)->quiet ? fail_quiet(step) : fail(step, __VA_ARGS__))
+
 /* When a check runs, for its failure message: in the resulting state, while
  * a leg swings with its peg let go, or during a leg's swing to a peg.
  * Formatted only when the check fails, since most checks pass and a search
@@ -169,7 +180,8 @@ static const char *when_text(const libra_when *w, char *buf, size_t size)
     return buf;
 }
 
-/* The trigonometry of one module application, computed once: the body's
+/* One module application's scratch: whether its reason is wanted (not by
+ * apply_quiet), and its trigonometry, computed once: the body's
  * rotation and each leg's forward kinematics, remembered with the pose and
  * angles they are of (compared bit for bit, so a hit gives exactly the bits
  * a fresh computation would). The checks of one application look at the
@@ -177,7 +189,8 @@ static const char *when_text(const libra_when *w, char *buf, size_t size)
  * interference query, the statics, a swing's samples, which move one leg),
  * and sin and cos were the largest cost of an application. One per apply,
  * on its stack: nothing shared between threads. */
-typedef struct libra_fk_cache {
+typedef struct libra_try {
+    int quiet; /* apply_quiet: a failure leaves step->reason empty */
     int have_rot;
     double rot_theta; /* the angle rot is of */
     libra_rot rot;
@@ -185,9 +198,9 @@ typedef struct libra_fk_cache {
     am_pose pt_body[LIBRA_N_LEGS];
     double pt_q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
     libra_leg_points pt[LIBRA_N_LEGS];
-} libra_fk_cache;
+} libra_try;
 
-static libra_rot fkc_rot(libra_fk_cache *c, const am_pose *body)
+static libra_rot fkc_rot(libra_try *c, const am_pose *body)
 {
     if (!c->have_rot || memcmp(&c->rot_theta, &body->theta, sizeof body->theta)) {
         c->rot = libra_rot_of(body);
@@ -198,7 +211,7 @@ static libra_rot fkc_rot(libra_fk_cache *c, const am_pose *body)
 }
 
 /* libra_fk of leg at (body, q1, q2). */
-static const libra_leg_points *fkc_leg(const libra *r, libra_fk_cache *c, int leg,
+static const libra_leg_points *fkc_leg(const libra *r, libra_try *c, int leg,
                                        const am_pose *body, double q1, double q2)
 {
     const double q[2] = {q1, q2};
@@ -213,7 +226,7 @@ static const libra_leg_points *fkc_leg(const libra *r, libra_fk_cache *c, int le
 }
 
 /* libra_fk_legs of (body, q) into pts. */
-static void fkc_legs(const libra *r, libra_fk_cache *c, const am_pose *body,
+static void fkc_legs(const libra *r, libra_try *c, const am_pose *body,
                      const double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                      libra_leg_points pts[LIBRA_N_LEGS])
 {
@@ -223,14 +236,14 @@ static void fkc_legs(const libra *r, libra_fk_cache *c, const am_pose *body,
 
 /* Interference at configuration (body, q) with the legs' held pegs; the
  * swinging leg (or -1) may touch peg_near while its foot is on it. */
-static int check_interference(libra *r, libra_fk_cache *fkc, const am_pose *body,
+static int check_interference(libra *r, libra_try *tr, const am_pose *body,
                               double q[LIBRA_N_LEGS][LIBRA_N_JOINTS],
                               const int32_t peg[LIBRA_N_LEGS], int swing_leg,
                               const int32_t near[2], am_step *step, const libra_when *when)
 {
     am_pose poses[LIBRA_N_BODIES];
     libra_leg_points pts[LIBRA_N_LEGS];
-    fkc_legs(r, fkc, body, (const double(*)[LIBRA_N_JOINTS])q, pts);
+    fkc_legs(r, tr, body, (const double(*)[LIBRA_N_JOINTS])q, pts);
     libra_geometry_poses_fk(&r->model, body, (const double(*)[LIBRA_N_JOINTS])q, pts, poses);
     am_sim_pair ignore[LIBRA_N_LEGS + 2];
     size_t n_ignore = 0;
@@ -253,28 +266,28 @@ static int check_interference(libra *r, libra_fk_cache *fkc, const am_pose *body
     size_t n_hit = 0;
     if (r->sim->overlaps(r->sim_inst, poses, ignore, n_ignore, hit, LIBRA_MAX_PAIRS, &n_hit) !=
         AM_OK)
-        return fail(step, "the simulation's interference query failed");
+        return FAIL(tr, step, "the simulation's interference query failed");
     if (n_hit == 0)
         return 1;
     char a[32], b[32], w[64];
-    return fail(step, "%s%s hits %s", when_text(when, w, sizeof w),
+    return FAIL(tr, step, "%s%s hits %s", when_text(when, w, sizeof w),
                 libra_item_name(&r->task, hit[0].a, a, sizeof a),
                 libra_item_name(&r->task, hit[0].b, b, sizeof b));
 }
 
 /* Static support and torque limits of state s; fills the step's terms. */
-static int check_statics(libra *r, libra_fk_cache *fkc, const libra_state *s, am_step *step,
+static int check_statics(libra *r, libra_try *tr, const libra_state *s, am_step *step,
                          const libra_when *when)
 {
     libra_stance st = libra_stance_of(s);
     libra_statics out;
     char w[64];
     libra_leg_points pts[LIBRA_N_LEGS];
-    fkc_legs(r, fkc, &s->body, (const double(*)[LIBRA_N_JOINTS])s->q, pts);
+    fkc_legs(r, tr, &s->body, (const double(*)[LIBRA_N_JOINTS])s->q, pts);
     if (libra_statics_solve_fk(&r->model, &st, pts, &out) != AM_OK)
-        return fail(step, "%sthe statics solver failed", when_text(when, w, sizeof w));
+        return FAIL(tr, step, "%sthe statics solver failed", when_text(when, w, sizeof w));
     if (!out.supported)
-        return fail(step, "%sonly %d leg%s on pegs; at least two must hold the robot",
+        return FAIL(tr, step, "%sonly %d leg%s on pegs; at least two must hold the robot",
                     when_text(when, w, sizeof w),
                     out.n_grasp, out.n_grasp == 1 ? "" : "s");
     if (!out.within_limits) {
@@ -282,7 +295,7 @@ static int check_statics(libra *r, libra_fk_cache *fkc, const libra_state *s, am
         /* The torque that failed: a report plots it where the plan breaks. */
         step->peak_torque = out.peak_torque;
         step->torque_ratio = out.ratio;
-        return fail(step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m",
+        return FAIL(tr, step, "%sleg %d %s torque %.2f N*m exceeds the limit %.2f N*m",
                     when_text(when, w, sizeof w),
                     leg + 1, j == 0 ? "hip" : "knee", fabs(out.torque[leg][j]),
                     r->model.actuator[j].torque_limit);
@@ -295,16 +308,18 @@ static int check_statics(libra *r, libra_fk_cache *fkc, const libra_state *s, am
 }
 
 /* Solve leg's joint angles to hold peg p with the body at pose. */
-static int reach_peg(libra *r, libra_fk_cache *fkc, int leg, const am_pose *body, int p,
+static int reach_peg(libra *r, libra_try *tr, int leg, const am_pose *body, int p,
                      double q[2], am_step *step)
 {
     libra_ik_result ik;
-    if (libra_ik_rot(&r->model, leg, body, fkc_rot(fkc, body), r->task.peg[p].at, &ik) ==
+    if (libra_ik_rot(&r->model, leg, body, fkc_rot(tr, body), r->task.peg[p].at, &ik) ==
         LIBRA_IK_OK) {
         q[0] = ik.q1;
         q[1] = ik.q2;
         return 1;
     }
+    if (tr->quiet)
+        return fail_quiet(step);
     char target[16];
     snprintf(target, sizeof target, "peg %d", r->task.peg[p].id);
     libra_ik_describe(&ik, leg, target, step->reason, sizeof step->reason);
@@ -383,7 +398,7 @@ static int random_open(libra *r, const libra_state *s, int leg)
 }
 
 /* Leg swings from its current joint angles to q_to at the fixed body. */
-static int check_swing(libra *r, libra_fk_cache *fkc, const libra_state *from, int leg,
+static int check_swing(libra *r, libra_try *tr, const libra_state *from, int leg,
                        int target, const double q_to[2], am_step *step)
 {
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
@@ -397,27 +412,27 @@ static int check_swing(libra *r, libra_fk_cache *fkc, const libra_state *from, i
         double s = (double)i / r->swing_samples;
         q[leg][0] = from->q[leg][0] + s * (q_to[0] - from->q[leg][0]);
         q[leg][1] = from->q[leg][1] + s * (q_to[1] - from->q[leg][1]);
-        if (!check_interference(r, fkc, &from->body, q, held, leg, near, step, &when))
+        if (!check_interference(r, tr, &from->body, q, held, leg, near, step, &when))
             return 0;
     }
     return 1;
 }
 
-static int do_grab(libra *r, libra_fk_cache *fkc, const libra_state *s, int leg, int target,
+static int do_grab(libra *r, libra_try *tr, const libra_state *s, int leg, int target,
                    libra_state *n, am_step *step)
 {
     double q_to[2];
-    if (!reach_peg(r, fkc, leg, &s->body, target, q_to, step))
+    if (!reach_peg(r, tr, leg, &s->body, target, q_to, step))
         return 0;
     if (s->peg[leg] >= 0) {
         /* The leg lets go first: the others hold the robot while it swings. */
         libra_state mid = *s;
         mid.peg[leg] = -1;
         const libra_when when = {LIBRA_WHEN_LET_GO, leg, -1};
-        if (!check_statics(r, fkc, &mid, step, &when))
+        if (!check_statics(r, tr, &mid, step, &when))
             return 0;
     }
-    if (!check_swing(r, fkc, s, leg, target, q_to, step))
+    if (!check_swing(r, tr, s, leg, target, q_to, step))
         return 0;
     n->peg[leg] = target;
     n->q[leg][0] = q_to[0];
@@ -425,7 +440,7 @@ static int do_grab(libra *r, libra_fk_cache *fkc, const libra_state *s, int leg,
     return 1;
 }
 
-static int apply_module(libra *r, libra_fk_cache *fkc, const libra_state *s,
+static int apply_module(libra *r, libra_try *tr, const libra_state *s,
                         const libra_module *m, libra_state *n, am_step *step)
 {
     *n = *s;
@@ -438,12 +453,12 @@ static int apply_module(libra *r, libra_fk_cache *fkc, const libra_state *s,
         n->body = libra_lattice_pose(&r->lat, n->cell);
         for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
             if (n->peg[leg] >= 0 &&
-                !reach_peg(r, fkc, leg, &n->body, n->peg[leg], n->q[leg], step))
+                !reach_peg(r, tr, leg, &n->body, n->peg[leg], n->q[leg], step))
                 return 0;
         return 1;
     case LIBRA_RELEASE:
         if (s->peg[m->leg] < 0)
-            return fail(step, "leg %d holds no peg to release", m->leg + 1);
+            return FAIL(tr, step, "leg %d holds no peg to release", m->leg + 1);
         n->peg[m->leg] = -1;
         n->q[m->leg][0] = r->model.leg[m->leg].stowed[0];
         n->q[m->leg][1] = r->model.leg[m->leg].stowed[1];
@@ -451,37 +466,37 @@ static int apply_module(libra *r, libra_fk_cache *fkc, const libra_state *s,
     case LIBRA_GRAB_NEAREST: {
         int p = nth_nearest(r, s, m->leg, m->arg);
         if (p < 0)
-            return fail(step, "leg %d has no %s open peg", m->leg + 1,
+            return FAIL(tr, step, "leg %d has no %s open peg", m->leg + 1,
                         m->arg == 0 ? "nearest" : m->arg == 1 ? "2nd nearest" : "3rd nearest");
-        return do_grab(r, fkc, s, m->leg, p, n, step);
+        return do_grab(r, tr, s, m->leg, p, n, step);
     }
     case LIBRA_GRAB_RANDOM: {
         int p = random_open(r, s, m->leg);
         if (p < 0)
-            return fail(step, "leg %d has no open peg", m->leg + 1);
-        return do_grab(r, fkc, s, m->leg, p, n, step);
+            return FAIL(tr, step, "leg %d has no open peg", m->leg + 1);
+        return do_grab(r, tr, s, m->leg, p, n, step);
     }
     case LIBRA_GRAB_PEG:
         if (s->peg[m->leg] == m->arg)
-            return fail(step, "leg %d already holds peg %d", m->leg + 1,
+            return FAIL(tr, step, "leg %d already holds peg %d", m->leg + 1,
                         r->task.peg[m->arg].id);
         if (!peg_open(s, m->arg))
-            return fail(step, "peg %d is held by another leg", r->task.peg[m->arg].id);
-        return do_grab(r, fkc, s, m->leg, m->arg, n, step);
+            return FAIL(tr, step, "peg %d is held by another leg", r->task.peg[m->arg].id);
+        return do_grab(r, tr, s, m->leg, m->arg, n, step);
     }
-    return fail(step, "unknown module");
+    return FAIL(tr, step, "unknown module");
 }
 
 /* The checks every resulting state passes. */
-static int check_state(libra *r, libra_fk_cache *fkc, const libra_state *n, am_step *step)
+static int check_state(libra *r, libra_try *tr, const libra_state *n, am_step *step)
 {
     static const int32_t none[2] = {-1, -1};
     double q[LIBRA_N_LEGS][LIBRA_N_JOINTS];
     memcpy(q, n->q, sizeof q);
     static const libra_when in_state = {LIBRA_WHEN_STATE, -1, -1};
-    if (!check_interference(r, fkc, &n->body, q, n->peg, -1, none, step, &in_state))
+    if (!check_interference(r, tr, &n->body, q, n->peg, -1, none, step, &in_state))
         return 0;
-    return check_statics(r, fkc, n, step, &in_state);
+    return check_statics(r, tr, n, step, &in_state);
 }
 
 /* ---- the start frame ------------------------------------------------------------ */
@@ -608,17 +623,17 @@ static am_status libra_start_state(void *inst, void *state, am_error *err)
     s.body = r->task.start; /* cell (0, 0, 0) */
     am_step step = {0};
     step.ok = 1;
-    libra_fk_cache fkc;
-    memset(&fkc, 0, sizeof fkc);
+    libra_try tr;
+    memset(&tr, 0, sizeof tr);
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
         s.peg[leg] = r->task.start_peg[leg];
         s.q[leg][0] = r->model.leg[leg].stowed[0];
         s.q[leg][1] = r->model.leg[leg].stowed[1];
-        if (s.peg[leg] >= 0 && !reach_peg(r, &fkc, leg, &s.body, s.peg[leg], s.q[leg], &step))
+        if (s.peg[leg] >= 0 && !reach_peg(r, &tr, leg, &s.body, s.peg[leg], s.q[leg], &step))
             break;
     }
     if (step.ok)
-        check_state(r, &fkc, &s, &step);
+        check_state(r, &tr, &s, &step);
     if (!step.ok)
         return r->host->tree->fail(r->task.start_node, err, "the start state is not valid: %s",
                                    step.reason);
@@ -626,26 +641,38 @@ static am_status libra_start_state(void *inst, void *state, am_error *err)
     return AM_OK;
 }
 
-static am_status libra_apply(void *inst, const void *state, size_t module, void *next,
-                             am_step *step)
+/* apply and apply_quiet: the same checks; quiet formats no reason. */
+static am_status apply_step(libra *r, const void *state, size_t module, void *next,
+                            am_step *step, int quiet)
 {
-    libra *r = inst;
     if (module >= r->n_modules)
         return AM_ERR_INTERNAL;
     libra_state s, n;
     memcpy(&s, state, sizeof s);
-    memset(step, 0, sizeof *step);
-    step->ok = 1;
-    libra_fk_cache fkc;
-    fkc.have_rot = 0;
+    *step = (am_step){.ok = 1}; /* zeroes the rest, as the ABI asks */
+    libra_try tr;
+    tr.quiet = quiet;
+    tr.have_rot = 0;
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++)
-        fkc.have_pt[leg] = 0;
-    if (apply_module(r, &fkc, &s, &r->module[module], &n, step))
-        check_state(r, &fkc, &n, step);
+        tr.have_pt[leg] = 0;
+    if (apply_module(r, &tr, &s, &r->module[module], &n, step))
+        check_state(r, &tr, &n, step);
     if (!step->ok)
         n = s; /* a failed module leaves the state as it was */
     memcpy(next, &n, sizeof n);
     return AM_OK;
+}
+
+static am_status libra_apply(void *inst, const void *state, size_t module, void *next,
+                             am_step *step)
+{
+    return apply_step(inst, state, module, next, step, 0);
+}
+
+static am_status libra_apply_quiet(void *inst, const void *state, size_t module, void *next,
+                                   am_step *step)
+{
+    return apply_step(inst, state, module, next, step, 1);
 }
 
 static size_t libra_n_stages(void *inst) { return ((libra *)inst)->task.n_stages; }
@@ -694,7 +721,8 @@ static void libra_state_key(void *inst, const void *state, void *key)
     memcpy(key, &k, sizeof k);
 }
 
-static void libra_describe(void *inst, const void *state, am_state_desc *out)
+/* describe, with the statics' torques or (describe_geometry) without. */
+static void describe_state(void *inst, const void *state, am_state_desc *out, int statics)
 {
     libra *r = inst;
     libra_state s;
@@ -705,11 +733,14 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
     out->body.x += o[0];
     out->body.y += o[1];
     out->n_limbs = LIBRA_N_LEGS;
-    libra_stance st = libra_stance_of(&s);
-    libra_statics sx;
-    libra_statics_solve(&r->model, &st, &sx);
     libra_leg_points pts[LIBRA_N_LEGS];
     libra_fk_legs(&r->model, &s.body, (const double(*)[LIBRA_N_JOINTS])s.q, pts);
+    libra_statics sx;
+    sx.supported = 0;
+    if (statics) {
+        libra_stance st = libra_stance_of(&s);
+        libra_statics_solve_fk(&r->model, &st, pts, &sx);
+    }
     for (int leg = 0; leg < LIBRA_N_LEGS; leg++) {
         const libra_leg_points p = pts[leg];
         am_limb_desc *l = &out->limb[leg];
@@ -728,6 +759,16 @@ static void libra_describe(void *inst, const void *state, am_state_desc *out)
         }
     }
     out->peak_torque = sx.supported ? sx.peak_torque : 0;
+}
+
+static void libra_describe(void *inst, const void *state, am_state_desc *out)
+{
+    describe_state(inst, state, out, 1);
+}
+
+static void libra_describe_geometry(void *inst, const void *state, am_state_desc *out)
+{
+    describe_state(inst, state, out, 0);
 }
 
 /* ---- queries for filters ------------------------------------------------------ */
@@ -906,6 +947,8 @@ static const am_robot_def libra_def = {
     libra_draw,
     libra_heuristic_hook,
     libra_dynamic_detail,
+    libra_apply_quiet,
+    libra_describe_geometry,
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -790,6 +790,8 @@ static const am_robot_def rover_def = {
     rover_draw,
     NULL, /* no search heuristic: astar searches it by uniform cost */
     NULL, /* nor its detail */
+    NULL, /* apply_quiet: apply serves */
+    NULL, /* describe_geometry: describe serves */
 };
 
 AM_PLUGIN_EXPORT const am_plugin_header *amplan_plugin(uint32_t index)

@@ -11,6 +11,7 @@
  * profiler such as callgrind.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -130,13 +131,25 @@ static void collect(am_session *s, const libra_model *m, uint64_t *rng, feasible
 /* Every feasible application once: the loop the "feasible" figure times,
  * apart so that a profiler can count it alone (callgrind
  * --toggle-collect=feasible_pass). */
+typedef am_status (*apply_fn)(void *, const void *, size_t, void *, am_step *);
+
+/* The application a search makes: apply_quiet (robot ABI 1.6, no reason
+ * text) where the robot has it, as core/src/search.c does. */
+static apply_fn search_apply(const am_robot_def *d)
+{
+    if (d->header.size >= offsetof(am_robot_def, apply_quiet) + sizeof d->apply_quiet &&
+        d->apply_quiet)
+        return d->apply_quiet;
+    return d->apply;
+}
+
 __attribute__((noinline)) static void feasible_pass(am_session *s, const feasible_set *fs,
                                                     unsigned char *b)
 {
-    const am_robot_def *d = s->robot_def;
+    const apply_fn apply = search_apply(s->robot_def);
     am_step step;
     for (size_t i = 0; i < fs->n; i++)
-        d->apply(s->robot, fs->from + i * fs->size, fs->module[i], b, &step);
+        apply(s->robot, fs->from + i * fs->size, fs->module[i], b, &step);
 }
 
 static void line(const char *what, bench_spread rate)
@@ -214,7 +227,7 @@ int main(int argc, char **argv)
         for (long i = 0; i < N_RANDOM; i++) {
             if (i % 64 == 0)
                 memcpy(a, start, size);
-            d->apply(s.robot, a, splitmix64(&rng) % s.n_modules, b, &step);
+            search_apply(d)(s.robot, a, splitmix64(&rng) % s.n_modules, b, &step);
             if (step.ok) {
                 memcpy(a, b, size);
                 ok++;

@@ -53,7 +53,17 @@ typedef struct am_filter_def {
      * threads at once, with one instance). */
     void (*configure)(void *inst, const am_robot_view *robot, const void *state,
                       const am_state_desc *desc, uint8_t *keep);
+
+    /* ---- ABI 1.6 (absent from older descriptors, whose header.size ends
+     * before it: read as 0) ---- */
+
+    /* What configure reads of desc: 0, everything; AM_FILTER_READS_GEOMETRY,
+     * nothing of limb[].torque and peak_torque, so the caller may hand it
+     * the robot's describe_geometry (robot.h) instead of describe. */
+    uint32_t reads;
 } am_filter_def;
+
+#define AM_FILTER_READS_GEOMETRY 1u
 
 #ifdef __cplusplus
 }

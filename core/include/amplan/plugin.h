@@ -30,9 +30,11 @@ extern "C" {
  * search: am_robot_def.heuristic (robot.h), am_search_api's heuristic and
  * step_peak (planner.h); 1.4 appended am_sim_def.replay_drive_ff (sim.h, a
  * torque-commanded drive) and am_robot_def.dynamic_replay_detail (robot.h);
- * 1.5 appended am_search_api's migrate (GA islands, planner.h). */
+ * 1.5 appended am_search_api's migrate (GA islands, planner.h); 1.6 appended
+ * the hot path's cheaper calls: am_robot_def's apply_quiet and
+ * describe_geometry (robot.h) and am_filter_def's reads (filter.h). */
 #define AM_ABI_MAJOR 1
-#define AM_ABI_MINOR 5
+#define AM_ABI_MINOR 6
 
 /* Mark the one exported symbol; build plugins with -fvisibility=hidden. */
 #define AM_PLUGIN_EXPORT __attribute__((visibility("default")))

@@ -218,6 +218,23 @@ typedef struct am_robot_def {
      * entries) for state i. Fails on a simulation error. */
     am_status (*dynamic_replay_detail)(void *inst, const void *const *states, size_t n,
                                        am_dynamic_state *out, am_error *err);
+
+    /* ---- ABI 1.6: the hot path's cheaper calls (each may be NULL; absent
+     * from older descriptors, whose header.size ends before them; the core
+     * then uses apply and describe) ---- */
+
+    /* apply, except that step->reason is left empty: the same next state,
+     * ok and figures, bit for bit. For the searches' own applications,
+     * which never read the reason; whoever shows one (a plan's trace)
+     * applies that step with apply. */
+    am_status (*apply_quiet)(void *inst, const void *state, size_t module, void *next,
+                             am_step *step);
+    /* describe without what the statics give: every field as describe
+     * writes it, but limb[].torque and peak_torque are 0. For configuration
+     * filters that read only the geometry and the contacts (filter.h,
+     * AM_FILTER_READS_GEOMETRY), so a state they look at costs no statics
+     * solve. */
+    void (*describe_geometry)(void *inst, const void *state, am_state_desc *out);
 } am_robot_def;
 
 #ifdef __cplusplus
