@@ -113,6 +113,22 @@ static void configure(fx *f, const flt *x, const am_robot_view *view, const void
 
 /* ---- (a) soundness: a removed module really fails ------------------------------ */
 
+/* Step cur on with a random feasible module (next is scratch); 0 if none
+ * of 500 tries was feasible. */
+static int step_on(fx *f, void *cur, void *next, uint64_t *seed)
+{
+    for (int tries = 0; tries < 500; tries++) {
+        am_step st;
+        size_t m = splitmix64(seed) % f->s.n_modules;
+        assert_int_equal(f->d->apply(f->r, cur, m, next, &st), AM_OK);
+        if (st.ok) {
+            memcpy(cur, next, f->size);
+            return 1;
+        }
+    }
+    return 0;
+}
+
 static void test_config_filters_remove_only_failures(void **state)
 {
     (void)state;
@@ -153,18 +169,7 @@ static void test_config_filters_remove_only_failures(void **state)
                 }
             }
             states++;
-            /* Step on with a random feasible module. */
-            int moved = 0;
-            for (int tries = 0; tries < 500 && !moved; tries++) {
-                am_step st;
-                size_t m = splitmix64(&seed) % n;
-                assert_int_equal(f.d->apply(f.r, cur, m, next, &st), AM_OK);
-                if (st.ok) {
-                    memcpy(cur, next, f.size);
-                    moved = 1;
-                }
-            }
-            if (!moved)
+            if (!step_on(&f, cur, next, &seed))
                 break;
         }
     }
@@ -178,6 +183,90 @@ static void test_config_filters_remove_only_failures(void **state)
     free(ks);
     free(cur);
     free(next);
+    close_filter(&reach);
+    close_filter(&support);
+    close_task(&f);
+}
+
+/* ---- (a2) the hot path's cheaper calls (ABI 1.6) --------------------------------- */
+
+/* On random reachable states: describe_geometry is describe without the
+ * torques; reach and support, which say they read only geometry, remove the
+ * same modules from either description; apply_quiet gives apply's next
+ * state, verdict and figures bit for bit, with an empty reason. */
+static void test_geometry_description_and_quiet_apply(void **state)
+{
+    (void)state;
+    fx f;
+    open_task(&f, "tests/fixtures/tasks/libra_ladder12.yaml");
+    flt reach, support;
+    open_filter(&f, "reach", NULL, &reach);
+    open_filter(&f, "support", NULL, &support);
+    assert_int_equal(am_filter_reads(reach.d), AM_FILTER_READS_GEOMETRY);
+    assert_int_equal(am_filter_reads(support.d), AM_FILTER_READS_GEOMETRY);
+    assert_true(f.d->header.size >= offsetof(am_robot_def, describe_geometry) +
+                                        sizeof f.d->describe_geometry);
+    assert_non_null(f.d->apply_quiet);
+    assert_non_null(f.d->describe_geometry);
+
+    const size_t n = f.s.n_modules;
+    uint8_t *k_full = malloc(n), *k_geom = malloc(n);
+    void *cur = calloc(1, f.size), *na = calloc(1, f.size), *nq = calloc(1, f.size);
+    uint64_t seed = 20261217;
+    size_t states = 0, torqued = 0, failures = 0;
+    while (states < 300) {
+        memcpy(cur, f.start, f.size);
+        for (int step_no = 0; step_no < 40 && states < 300; step_no++, states++) {
+            am_state_desc full, geom;
+            f.d->describe(f.r, cur, &full);
+            f.d->describe_geometry(f.r, cur, &geom);
+            torqued += full.peak_torque > 0;
+            assert_true(geom.peak_torque == 0);
+            for (uint32_t l = 0; l < full.n_limbs; l++)
+                for (uint32_t j = 0; j < full.limb[l].n_joints; j++) {
+                    assert_true(geom.limb[l].torque[j] == 0);
+                    full.limb[l].torque[j] = 0;
+                }
+            full.peak_torque = 0;
+            assert_memory_equal(&full, &geom, sizeof full);
+            const flt *fl[2] = {&reach, &support};
+            for (int k = 0; k < 2; k++) {
+                f.d->describe(f.r, cur, &full);
+                memset(k_full, 1, n);
+                memset(k_geom, 1, n);
+                fl[k]->d->configure(fl[k]->inst, &f.view, cur, &full, k_full);
+                fl[k]->d->configure(fl[k]->inst, &f.view, cur, &geom, k_geom);
+                assert_memory_equal(k_full, k_geom, n);
+            }
+            for (size_t m = 0; m < n; m++) {
+                am_step sa, sq;
+                memset(&sq, 0x5a, sizeof sq); /* whatever was there goes */
+                assert_int_equal(f.d->apply(f.r, cur, m, na, &sa), AM_OK);
+                assert_int_equal(f.d->apply_quiet(f.r, cur, m, nq, &sq), AM_OK);
+                assert_memory_equal(na, nq, f.size);
+                assert_int_equal(sa.ok, sq.ok);
+                assert_string_equal(sq.reason, "");
+                assert_memory_equal(&sa.peak_torque, &sq.peak_torque, sizeof sa.peak_torque);
+                assert_memory_equal(&sa.torque_ratio, &sq.torque_ratio, sizeof sa.torque_ratio);
+                assert_memory_equal(&sa.power, &sq.power, sizeof sa.power);
+                assert_memory_equal(&sa.stability, &sq.stability, sizeof sa.stability);
+                if (!sa.ok) {
+                    assert_true(sa.reason[0] != '\0');
+                    failures++;
+                }
+            }
+            if (!step_on(&f, cur, na, &seed))
+                break;
+        }
+    }
+    /* Not vacuous: the states bear torques, and most tries fail. */
+    assert_true(torqued > states / 2);
+    assert_true(failures > states * n / 2);
+    free(k_full);
+    free(k_geom);
+    free(cur);
+    free(na);
+    free(nq);
     close_filter(&reach);
     close_filter(&support);
     close_task(&f);
@@ -434,6 +523,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_config_filters_remove_only_failures),
+        cmocka_unit_test(test_geometry_description_and_quiet_apply),
         cmocka_unit_test(test_workspace_removes_far_pegs),
         cmocka_unit_test(test_workspace_margin),
         cmocka_unit_test(test_filters_without_queries_remove_nothing),

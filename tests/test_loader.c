@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include <amplan/filter.h>
 #include <amplan/robot.h>
 
 #include "loader.h"
@@ -144,6 +145,14 @@ static void test_older_minor_abi(void **state)
     assert_int_equal(am_loader_open(l, FIXTURES "/abi12_sim.so", AM_KIND_SIM, &p, &err), AM_OK);
     assert_int_equal(p->header->abi_minor, 2);
     assert_null(am_sim_drive_ff_of((const am_sim_def *)p->header));
+    am_plugin_release(p);
+    /* A 1.5 configuration filter, without 1.6's `reads`: it loads, and reads
+     * as "everything", whatever lies past its descriptor. */
+    assert_int_equal(am_loader_open(l, FIXTURES "/abi15_filter.so", AM_KIND_FILTER, &p, &err),
+                     AM_OK);
+    assert_int_equal(p->header->abi_minor, 5);
+    assert_true(p->header->size < sizeof(am_filter_def));
+    assert_int_equal(am_filter_reads((const am_filter_def *)p->header), 0);
     am_plugin_release(p);
     am_loader_free(l);
 }
@@ -306,7 +315,8 @@ static void test_scan(void **state)
     assert_int_equal(am_loader_new(NULL, &l2, &err), AM_OK);
     scan_count base = {0, 0};
     am_loader_scan(l2, count_visit, &base);
-    assert_int_equal(c.good - base.good, 7); /* toy, failing, fixplan, fixfit, older, oldsim, older12 */
+    /* toy, failing, fixplan, fixfit, older, oldsim, older12, older15 */
+    assert_int_equal(c.good - base.good, 8);
     assert_int_equal(c.refused - base.refused, 7); /* the seven broken fixtures */
     am_loader_free(l2);
     am_loader_free(l);

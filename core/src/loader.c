@@ -93,6 +93,11 @@ uint32_t am_planner_caps(const am_plugin *p)
     return d->header.size >= offsetof(am_planner_def, caps) + sizeof d->caps ? d->caps : 0;
 }
 
+uint32_t am_filter_reads(const am_filter_def *d)
+{
+    return d->header.size >= offsetof(am_filter_def, reads) + sizeof d->reads ? d->reads : 0;
+}
+
 static int add_dir(am_loader *l, const char *dir)
 {
     if (!dir || !*dir || l->n_dirs >= LOADER_MAX_DIRS)

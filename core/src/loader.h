@@ -83,6 +83,10 @@ void am_plugin_release(am_plugin *p); /* NULL is a no-op */
 
 /* A planner plugin's AM_PLANNER_* caps (0 for a descriptor older than ABI 1.2). */
 uint32_t am_planner_caps(const am_plugin *planner);
+/* A filter's AM_FILTER_READS_* flags (filter.h; 0, "reads everything", for
+ * a descriptor older than ABI 1.6). */
+struct am_filter_def;
+uint32_t am_filter_reads(const struct am_filter_def *filter);
 
 /* The kind's name ("robot", ...) and the minimum descriptor size the ABI
  * needs for it (0 for an unknown kind). */

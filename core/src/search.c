@@ -219,9 +219,7 @@ static size_t api_admitted(am_search *s, const void *state, uint32_t *out)
         AM_ROBOT_HOOK(s->def, describe_geometry);
     for (size_t f = 0; f < ses->n_filters && describe; f++) {
         const am_filter_def *fd = ses->filter_def[f];
-        if (fd->stage == AM_FILTER_CONFIG &&
-            !(fd->header.size >= offsetof(am_filter_def, reads) + sizeof fd->reads &&
-              (fd->reads & AM_FILTER_READS_GEOMETRY)))
+        if (fd->stage == AM_FILTER_CONFIG && !(am_filter_reads(fd) & AM_FILTER_READS_GEOMETRY))
             describe = NULL;
     }
     if (!describe)

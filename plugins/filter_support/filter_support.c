@@ -40,6 +40,9 @@ static void support_configure(void *inst, const am_robot_view *robot, const void
                               const am_state_desc *desc, uint8_t *keep)
 {
     (void)state;
+    const am_robot_def *d = robot->def;
+    if (!d->module_action || !d->reach)
+        return;
     /* min_support and the releases and grasps: once per task. */
     const limb_modules *t = limb_modules_get(inst, robot);
     if (!t)

@@ -386,7 +386,7 @@ static am_status solve(const libra_model *m, const libra_stance *s, const geom *
     {
         /* Householder H = I - 2 v v^T / v.v maps e onto the first axis; its
          * other columns span e's orthogonal complement. */
-        double v[MAXU], norm = sqrt(ee);
+        double v[MAXU] = {0}, norm = sqrt(ee); /* = {0}: -O1 cannot see nu >= 2 */
         for (int a = 0; a < nu; a++)
             v[a] = e[a];
         v[0] += e[0] >= 0 ? norm : -norm;
