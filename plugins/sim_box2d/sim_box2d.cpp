@@ -317,12 +317,20 @@ struct box2d_sim {
     uint64_t next_version = 1;
     struct verdict {
         uint64_t va = 0, vb = 0; /* versions it holds for (obstacles: vb unused) */
-        uint8_t hit = 0;
+        uint8_t boxes = 0;       /* body pairs: the two AABBs overlap */
+        uint8_t hit = 0;         /* 0, 1, or VERDICT_UNKNOWN: not tested yet */
     };
     bool memo = false;                 /* the tables below exist (small models) */
     std::vector<verdict> body_pair;    /* n_bodies^2, [i * nb + j] for i < j */
     std::vector<verdict> body_obstacle; /* n_bodies * n_obstacles */
+    /* Per body, the obstacles whose AABB overlaps its AABB, in index order,
+     * as of version near_version[i]: n_near[i] of them at
+     * near_of[i * n_obstacles]. */
+    std::vector<uint32_t> near_of, n_near;
+    std::vector<uint64_t> near_version;
 };
+
+constexpr uint8_t VERDICT_UNKNOWN = 2;
 
 am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *err)
 {
@@ -485,6 +493,9 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     if (s.memo) {
         s.body_pair.resize(nb * nb);
         s.body_obstacle.resize(nb * s.obstacles.size());
+        s.near_of.resize(nb * s.obstacles.size());
+        s.n_near.assign(nb, 0);
+        s.near_version.assign(nb, 0);
     }
     return AM_OK;
 }
@@ -551,12 +562,12 @@ bool box2d_bodies_overlap(box2d_sim &s, uint32_t i, uint32_t j)
 {
     const uint32_t nb = (uint32_t)s.bodies.size();
     box2d_sim::verdict *v = s.memo ? &s.body_pair[i * nb + j] : nullptr;
-    if (v && v->va == s.version[i] && v->vb == s.version[j])
+    if (v && v->va == s.version[i] && v->vb == s.version[j] && v->hit != VERDICT_UNKNOWN)
         return v->hit;
     bool hit = b2TestOverlap(s.bodies[i].geom.shape, 0, s.bodies[j].geom.shape, 0, s.xf[i],
                              s.xf[j]);
     if (v)
-        *v = {s.version[i], s.version[j], (uint8_t)hit};
+        v->hit = (uint8_t)hit; /* box2d_overlaps_memo set the versions */
     return hit;
 }
 
@@ -579,8 +590,81 @@ bool box2d_body_hits_obstacle(box2d_sim &s, uint32_t i, uint32_t k)
         hit = b2TestOverlap(si, 0, o.geom.shape, c, s.xf[i], id);
     }
     if (v)
-        *v = {s.version[i], 0, (uint8_t)hit};
+        *v = {s.version[i], 0, 0, (uint8_t)hit};
     return hit;
+}
+
+/* b2TestOverlap(a, b) for boxes: the same comparisons, without branches. */
+inline bool box2d_boxes_overlap(const b2AABB &a, const b2AABB &b)
+{
+    return !((b.lowerBound.x - a.upperBound.x > 0.0f) | (b.lowerBound.y - a.upperBound.y > 0.0f) |
+             (a.lowerBound.x - b.upperBound.x > 0.0f) | (a.lowerBound.y - b.upperBound.y > 0.0f));
+}
+
+/* box2d_overlaps on a small model: what a body's last pose gave is kept
+ * (its obstacle boxes, its pair boxes, its narrow-phase verdicts), so a
+ * query costs the bodies that moved. The same pairs, in the same order, as
+ * the plain loop below: a body's box overlaps an obstacle's only if the
+ * box around all bodies does, so the near list is only a shortcut. */
+size_t box2d_overlaps_memo(box2d_sim &s, const am_sim_pair *ignore, size_t n_ignore,
+                           am_sim_pair *out, size_t cap)
+{
+    const uint32_t nb = (uint32_t)s.bodies.size();
+    const uint32_t no = (uint32_t)s.obstacles.size();
+    size_t found = 0;
+    /* The obstacles near the moved bodies, for their lists. */
+    std::vector<uint32_t> &near = s.near;
+    near.clear();
+    bool moved = false;
+    b2AABB all;
+    for (uint32_t i = 0; i < nb; i++)
+        if (s.near_version[i] != s.version[i]) {
+            all = moved ? (all.Combine(s.aabb[i]), all) : s.aabb[i];
+            moved = true;
+        }
+    if (moved)
+        for (uint32_t k = 0; k < no; k++)
+            if (box2d_boxes_overlap(all, s.obstacles[k].aabb))
+                near.push_back(k);
+    for (uint32_t i = 0; i < nb; i++) {
+        const b2AABB &ai = s.aabb[i];
+        uint32_t *list = &s.near_of[(size_t)i * no];
+        if (s.near_version[i] != s.version[i]) {
+            uint32_t n = 0;
+            for (uint32_t k : near)
+                if (box2d_boxes_overlap(ai, s.obstacles[k].aabb))
+                    list[n++] = k;
+            s.n_near[i] = n;
+            s.near_version[i] = s.version[i];
+        }
+        for (uint32_t j = i + 1; j < nb; j++) {
+            if (s.jointed[i * nb + j])
+                continue;
+            box2d_sim::verdict &v = s.body_pair[i * nb + j];
+            if (v.va != s.version[i] || v.vb != s.version[j]) {
+                v = {s.version[i], s.version[j], (uint8_t)box2d_boxes_overlap(ai, s.aabb[j]),
+                     VERDICT_UNKNOWN};
+            }
+            if (!v.boxes || box2d_ignored(ignore, n_ignore, i, j))
+                continue;
+            if (box2d_bodies_overlap(s, i, j)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, j};
+                found++;
+            }
+        }
+        for (uint32_t e = 0; e < s.n_near[i]; e++) {
+            const uint32_t k = list[e];
+            if (box2d_ignored(ignore, n_ignore, i, nb + k))
+                continue;
+            if (box2d_body_hits_obstacle(s, i, k)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, nb + k};
+                found++;
+            }
+        }
+    }
+    return found;
 }
 
 am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ignore,
@@ -594,6 +678,10 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
         return AM_ERR_INPUT;
     if (!box2d_place(*s, poses))
         return AM_ERR_INPUT;
+    if (s->memo) {
+        *n_found = box2d_overlaps_memo(*s, ignore, n_ignore, out, cap);
+        return AM_OK;
+    }
     const uint32_t nb = (uint32_t)s->bodies.size();
     const uint32_t no = (uint32_t)s->obstacles.size();
     size_t found = 0;

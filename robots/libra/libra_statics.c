@@ -182,6 +182,20 @@ typedef struct lp {
     int iter;
 } lp;
 
+/* Two doubles at a time (GCC's vector extension: SSE2 on x86-64). Each
+ * lane is the same IEEE multiply and subtract as the scalar loop, so the
+ * tableau's bits do not change; only the instruction count does. */
+typedef double lp_v2 __attribute__((vector_size(2 * sizeof(double))));
+
+static inline lp_v2 lp_load(const double *a)
+{
+    lp_v2 v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
+
+static inline void lp_store(double *a, lp_v2 v) { memcpy(a, &v, sizeof v); }
+
 static void lp_pivot(lp *p, int r, int k)
 {
     const int ncol = p->rhs + 1;
@@ -197,7 +211,11 @@ static void lp_pivot(lp *p, int r, int k)
         if (f == 0)
             continue;
         double *ri = p->t[i];
-        for (int c = 0; c < ncol; c++)
+        const lp_v2 fv = {f, f};
+        int c = 0;
+        for (; c + 2 <= ncol; c += 2)
+            lp_store(ri + c, lp_load(ri + c) - fv * lp_load(pr + c));
+        for (; c < ncol; c++)
             ri[c] -= f * pr[c];
         ri[k] = 0.0;
     }
