@@ -315,6 +315,7 @@ struct box2d_sim {
     std::vector<am_pose> placed;   /* the pose xf and aabb are of */
     std::vector<uint64_t> version; /* per body; 0: not placed yet */
     uint64_t next_version = 1;
+    std::vector<uint64_t> moved_at; /* per body: its version if the last placing moved it */
     struct verdict {
         uint64_t va = 0, vb = 0; /* versions it holds for (obstacles: vb unused) */
         uint8_t boxes = 0;       /* body pairs: the two AABBs overlap */
@@ -486,6 +487,7 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     s.near.reserve(s.obstacles.size()); /* so overlaps() never allocates */
     s.placed.resize(nb);
     s.version.assign(nb, 0);
+    s.moved_at.assign(nb, 0);
     /* The verdict tables only where they are small (a robot on a board);
      * a larger model is queried without them, with the same answers. */
     const size_t cells = nb * nb + nb * s.obstacles.size();
@@ -544,14 +546,17 @@ bool box2d_place(box2d_sim &s, const am_pose *poses)
 {
     for (size_t i = 0; i < s.bodies.size(); i++) {
         const am_pose &p = poses[i];
-        if (s.version[i] && std::memcmp(&s.placed[i], &p, sizeof p) == 0)
+        if (s.version[i] && std::memcmp(&s.placed[i], &p, sizeof p) == 0) {
+            s.moved_at[i] = 0; /* stayed */
             continue;
+        }
         if (!box2d_finite(p.x) || !box2d_finite(p.y) || !std::isfinite(p.theta))
             return false;
         s.xf[i] = box2d_xf(p);
         s.bodies[i].geom.shape->ComputeAABB(&s.aabb[i], s.xf[i], 0);
         s.placed[i] = p;
         s.version[i] = s.next_version++;
+        s.moved_at[i] = s.version[i];
     }
     return true;
 }
@@ -678,7 +683,14 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
         return AM_ERR_INPUT;
     if (!box2d_place(*s, poses))
         return AM_ERR_INPUT;
-    if (s->memo) {
+    /* The kept verdicts pay only when some body stayed where it was (a
+     * leg's swing); when every body moved (a body move), keeping them
+     * costs more than it saves, and the plain loop gives the same pairs
+     * (what it does not keep is keyed to versions that no longer hold). */
+    bool some_stayed = false;
+    for (size_t i = 0; i < s->bodies.size() && !some_stayed; i++)
+        some_stayed = s->version[i] != s->moved_at[i];
+    if (s->memo && some_stayed) {
         *n_found = box2d_overlaps_memo(*s, ignore, n_ignore, out, cap);
         return AM_OK;
     }
