@@ -48,7 +48,8 @@ typedef struct am_filter_def {
 
     /* AM_FILTER_CONFIG (else NULL): clear keep[i] for every module i that
      * cannot succeed in state; desc is robot->def->describe(state), computed
-     * once by the caller for all configuration filters. keep has n_modules()
+     * once by the caller for all configuration filters (describe_geometry's,
+     * torques 0, when every one of them declares AM_FILTER_READS_GEOMETRY). keep has n_modules()
      * entries. Must be a pure function of its inputs (it runs on several
      * threads at once, with one instance). */
     void (*configure)(void *inst, const am_robot_view *robot, const void *state,
