@@ -7,12 +7,16 @@
 #include <amplan/sdk/filter_util.h>
 
 #include <math.h>
+#include <stdlib.h>
+
+#include "limb_modules.h"
+
 static am_status reach_create(const am_host *host, const am_params *params,
                               const am_task_view *task, void **out, am_error *err)
 {
     (void)host, (void)params, (void)task;
-    /* No settings; a non-NULL instance keeps "created" distinct from "not". */
-    return am_sdk_new(1, out, err, "reach filter");
+    /* No settings: the instance holds what the robot says of the task. */
+    return limb_modules_new(out, err, "reach filter");
 }
 
 /* hypot(dx, dy) in [min, max]. The squared distance settles the clear
@@ -37,19 +41,23 @@ static int within_reach(double dx, double dy, const am_limb_reach *r)
 static void reach_configure(void *inst, const am_robot_view *robot, const void *state,
                             const am_state_desc *desc, uint8_t *keep)
 {
-    (void)inst, (void)state;
+    (void)state;
     const am_robot_def *d = robot->def;
     if (!d->module_action || !d->n_contacts || !d->contact_at || !d->reach)
         return;
-    am_robot_reach reach;
-    d->reach(robot->inst, &reach);
-    uint32_t n_limbs = am_sdk_limbs(desc, reach.n_limbs);
-    size_t n_contacts = d->n_contacts(robot->inst);
-    size_t n = d->n_modules(robot->inst);
-    for (size_t i = 0; i < n; i++) {
-        am_module_action a;
-        if (!am_sdk_kept_action(robot, keep, i, &a) || !am_sdk_named_grasp(&a, n_contacts) ||
-            a.limb < 0 || (uint32_t)a.limb >= n_limbs)
+    /* The reach, the grasps and the contacts' places: once per task. */
+    const limb_modules *t = limb_modules_get(inst, robot);
+    if (!t)
+        return;
+    const am_robot_reach *rl = &t->reach;
+    uint32_t n_limbs = desc->n_limbs < rl->n_limbs ? desc->n_limbs : rl->n_limbs;
+    if (n_limbs > AM_ROBOT_MAX_LIMBS)
+        n_limbs = AM_ROBOT_MAX_LIMBS;
+    for (size_t e = 0; e < t->n; e++) {
+        const limb_module *lm = &t->m[e];
+        const size_t i = lm->module;
+        const am_module_action a = lm->action;
+        if (!keep[i] || !lm->has_at || a.limb < 0 || (uint32_t)a.limb >= n_limbs)
             continue;
         /* Held by any limb, this one included: the grasp cannot take it. */
         int held = 0;
@@ -62,14 +70,22 @@ static void reach_configure(void *inst, const am_robot_view *robot, const void *
         const am_limb_desc *limb = &desc->limb[a.limb];
         if (limb->n_points < 1)
             continue;
-        double at[2];
-        d->contact_at(robot->inst, (size_t)a.contact, at);
-        const am_limb_reach *r = &reach.limb[a.limb];
-        if (!within_reach(at[0] - limb->point[0][0], at[1] - limb->point[0][1], r))
+        const am_limb_reach *r = &rl->limb[a.limb];
+        if (!within_reach(lm->at[0] - limb->point[0][0], lm->at[1] - limb->point[0][1], r))
             keep[i] = 0;
     }
 }
 
-AM_SDK_FILTER(reach_def, "reach", "0.1.0",
-              "configuration filter: drop grasps out of a limb's reach or of held contacts", NULL,
-              0, AM_FILTER_CONFIG, reach_create, NULL, reach_configure)
+static const am_filter_def reach_def = {
+    .header = AM_PLUGIN_HEADER(AM_KIND_FILTER, am_filter_def, "reach", "0.1.0",
+                               "configuration filter: drop grasps out of a limb's reach or of "
+                               "held contacts",
+                               NULL, 0),
+    .stage = AM_FILTER_CONFIG,
+    .create = reach_create,
+    .destroy = limb_modules_delete,
+    .configure = reach_configure,
+    .reads = AM_FILTER_READS_GEOMETRY, /* contacts and limb roots only */
+};
+
+AM_SDK_ENTRY(reach_def)

@@ -29,6 +29,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <string>
@@ -286,9 +287,35 @@ struct box2d_sim {
     std::vector<b2Transform> xf;
     std::vector<b2AABB> aabb;
     std::vector<uint32_t> near; /* obstacles near the robot; capacity reserved, never grows */
+    /* What the last queries computed, reused while a body stays where it
+     * was (a robot's checks move a few bodies at a time: a leg's swing is
+     * checked at several samples with the rest of the robot still). A body's
+     * pose, compared bit for bit, keeps its transform and box; its version
+     * changes whenever its pose does, and a pair's narrow-phase verdict
+     * (b2TestOverlap, a pure function of the two shapes and transforms)
+     * holds while both versions are those it was computed at. */
+    std::vector<am_pose> placed;   /* the pose xf and aabb are of */
+    std::vector<uint64_t> version; /* per body; 0: not placed yet */
+    uint64_t next_version = 1;
+    std::vector<uint64_t> moved_at; /* per body: its version if the last placing moved it */
+    struct verdict {
+        uint64_t va = 0, vb = 0; /* versions it holds for (obstacles: vb unused) */
+        uint8_t boxes = 0;       /* body pairs: the two AABBs overlap */
+        uint8_t hit = 0;         /* 0, 1, or VERDICT_UNKNOWN: not tested yet */
+    };
+    bool memo = false;                 /* the tables below exist (small models) */
+    std::vector<verdict> body_pair;    /* n_bodies^2, [i * nb + j] for i < j */
+    std::vector<verdict> body_obstacle; /* n_bodies * n_obstacles */
+    /* Per body, the obstacles whose AABB overlaps its AABB, in index order,
+     * as of version near_version[i]: n_near[i] of them at
+     * near_of[i * n_obstacles]. */
+    std::vector<uint32_t> near_of, n_near;
+    std::vector<uint64_t> near_version;
 };
 
 extern const am_sim_def box2d_def;
+
+constexpr uint8_t VERDICT_UNKNOWN = 2;
 
 am_status box2d_read_params(const am_params *params, box2d_params &p, am_error *err)
 {
@@ -426,6 +453,20 @@ am_status box2d_build(box2d_sim &s, const am_sim_model *m, am_error *err)
     s.xf.resize(nb);
     s.aabb.resize(nb);
     s.near.reserve(s.obstacles.size()); /* so overlaps() never allocates */
+    s.placed.resize(nb);
+    s.version.assign(nb, 0);
+    s.moved_at.assign(nb, 0);
+    /* The verdict tables only where they are small (a robot on a board);
+     * a larger model is queried without them, with the same answers. */
+    const size_t cells = nb * nb + nb * s.obstacles.size();
+    s.memo = cells <= (1u << 16);
+    if (s.memo) {
+        s.body_pair.resize(nb * nb);
+        s.body_obstacle.resize(nb * s.obstacles.size());
+        s.near_of.resize(nb * s.obstacles.size());
+        s.n_near.assign(nb, 0);
+        s.near_version.assign(nb, 0);
+    }
     return AM_OK;
 }
 
@@ -466,17 +507,137 @@ bool box2d_ignored(const am_sim_pair *ignore, size_t n, uint32_t a, uint32_t b)
     return false;
 }
 
-/* Transforms and AABBs of every body at poses; false if a pose is not finite. */
+/* Transforms and AABBs of every body at poses (kept for a body whose pose
+ * is bit for bit the one they were computed at); false if a pose is not
+ * finite. */
 bool box2d_place(box2d_sim &s, const am_pose *poses)
 {
     for (size_t i = 0; i < s.bodies.size(); i++) {
         const am_pose &p = poses[i];
+        if (s.version[i] && std::memcmp(&s.placed[i], &p, sizeof p) == 0) {
+            s.moved_at[i] = 0; /* stayed */
+            continue;
+        }
         if (!box2d_finite(p.x) || !box2d_finite(p.y) || !std::isfinite(p.theta))
             return false;
         s.xf[i] = box2d_xf(p);
         s.bodies[i].geom.shape->ComputeAABB(&s.aabb[i], s.xf[i], 0);
+        s.placed[i] = p;
+        s.version[i] = s.next_version++;
+        s.moved_at[i] = s.version[i];
     }
     return true;
+}
+
+/* b2TestOverlap of bodies i < j at their placed transforms, or the verdict
+ * kept from when both were where they are now. */
+bool box2d_bodies_overlap(box2d_sim &s, uint32_t i, uint32_t j)
+{
+    const uint32_t nb = (uint32_t)s.bodies.size();
+    box2d_sim::verdict *v = s.memo ? &s.body_pair[i * nb + j] : nullptr;
+    if (v && v->va == s.version[i] && v->vb == s.version[j] && v->hit != VERDICT_UNKNOWN)
+        return v->hit;
+    bool hit = b2TestOverlap(s.bodies[i].geom.shape, 0, s.bodies[j].geom.shape, 0, s.xf[i],
+                             s.xf[j]);
+    if (v)
+        v->hit = (uint8_t)hit; /* box2d_overlaps_memo set the versions */
+    return hit;
+}
+
+/* Body i against obstacle k, the part boxes and narrow phase of each child;
+ * or the verdict kept from when body i was where it is now. */
+bool box2d_body_hits_obstacle(box2d_sim &s, uint32_t i, uint32_t k)
+{
+    box2d_sim::verdict *v = s.memo ? &s.body_obstacle[(size_t)i * s.obstacles.size() + k] : nullptr;
+    if (v && v->va == s.version[i])
+        return v->hit;
+    const box2d_obstacle &o = s.obstacles[k];
+    const b2Shape *si = s.bodies[i].geom.shape;
+    const b2AABB &ai = s.aabb[i];
+    b2Transform id;
+    id.SetIdentity();
+    bool hit = false;
+    for (int32 c = 0; c < o.geom.children && !hit; c++) {
+        if (o.geom.children > 1 && !b2TestOverlap(ai, s.part_aabb[o.part0 + c]))
+            continue;
+        hit = b2TestOverlap(si, 0, o.geom.shape, c, s.xf[i], id);
+    }
+    if (v)
+        *v = {s.version[i], 0, 0, (uint8_t)hit};
+    return hit;
+}
+
+/* b2TestOverlap(a, b) for boxes: the same comparisons, without branches. */
+inline bool box2d_boxes_overlap(const b2AABB &a, const b2AABB &b)
+{
+    return !((b.lowerBound.x - a.upperBound.x > 0.0f) | (b.lowerBound.y - a.upperBound.y > 0.0f) |
+             (a.lowerBound.x - b.upperBound.x > 0.0f) | (a.lowerBound.y - b.upperBound.y > 0.0f));
+}
+
+/* box2d_overlaps on a small model: what a body's last pose gave is kept
+ * (its obstacle boxes, its pair boxes, its narrow-phase verdicts), so a
+ * query costs the bodies that moved. The same pairs, in the same order, as
+ * the plain loop below: a body's box overlaps an obstacle's only if the
+ * box around all bodies does, so the near list is only a shortcut. */
+size_t box2d_overlaps_memo(box2d_sim &s, const am_sim_pair *ignore, size_t n_ignore,
+                           am_sim_pair *out, size_t cap)
+{
+    const uint32_t nb = (uint32_t)s.bodies.size();
+    const uint32_t no = (uint32_t)s.obstacles.size();
+    size_t found = 0;
+    /* The obstacles near the moved bodies, for their lists. */
+    std::vector<uint32_t> &near = s.near;
+    near.clear();
+    bool moved = false;
+    b2AABB all;
+    for (uint32_t i = 0; i < nb; i++)
+        if (s.near_version[i] != s.version[i]) {
+            all = moved ? (all.Combine(s.aabb[i]), all) : s.aabb[i];
+            moved = true;
+        }
+    if (moved)
+        for (uint32_t k = 0; k < no; k++)
+            if (box2d_boxes_overlap(all, s.obstacles[k].aabb))
+                near.push_back(k);
+    for (uint32_t i = 0; i < nb; i++) {
+        const b2AABB &ai = s.aabb[i];
+        uint32_t *list = &s.near_of[(size_t)i * no];
+        if (s.near_version[i] != s.version[i]) {
+            uint32_t n = 0;
+            for (uint32_t k : near)
+                if (box2d_boxes_overlap(ai, s.obstacles[k].aabb))
+                    list[n++] = k;
+            s.n_near[i] = n;
+            s.near_version[i] = s.version[i];
+        }
+        for (uint32_t j = i + 1; j < nb; j++) {
+            if (s.jointed[i * nb + j])
+                continue;
+            box2d_sim::verdict &v = s.body_pair[i * nb + j];
+            if (v.va != s.version[i] || v.vb != s.version[j]) {
+                v = {s.version[i], s.version[j], (uint8_t)box2d_boxes_overlap(ai, s.aabb[j]),
+                     VERDICT_UNKNOWN};
+            }
+            if (!v.boxes || box2d_ignored(ignore, n_ignore, i, j))
+                continue;
+            if (box2d_bodies_overlap(s, i, j)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, j};
+                found++;
+            }
+        }
+        for (uint32_t e = 0; e < s.n_near[i]; e++) {
+            const uint32_t k = list[e];
+            if (box2d_ignored(ignore, n_ignore, i, nb + k))
+                continue;
+            if (box2d_body_hits_obstacle(s, i, k)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, nb + k};
+                found++;
+            }
+        }
+    }
+    return found;
 }
 
 am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ignore,
@@ -490,10 +651,19 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
         return AM_ERR_INPUT;
     if (!box2d_place(*s, poses))
         return AM_ERR_INPUT;
+    /* The kept verdicts pay only when some body stayed where it was (a
+     * leg's swing); when every body moved (a body move), keeping them
+     * costs more than it saves, and the plain loop gives the same pairs
+     * (what it does not keep is keyed to versions that no longer hold). */
+    bool some_stayed = false;
+    for (size_t i = 0; i < s->bodies.size() && !some_stayed; i++)
+        some_stayed = s->version[i] != s->moved_at[i];
+    if (s->memo && some_stayed) {
+        *n_found = box2d_overlaps_memo(*s, ignore, n_ignore, out, cap);
+        return AM_OK;
+    }
     const uint32_t nb = (uint32_t)s->bodies.size();
     const uint32_t no = (uint32_t)s->obstacles.size();
-    b2Transform id;
-    id.SetIdentity();
     size_t found = 0;
     /* The obstacles near the robot at all: an obstacle whose box misses the
      * box around every body misses each body's box, so the others need no
@@ -510,31 +680,25 @@ am_status box2d_overlaps(void *inst, const am_pose *poses, const am_sim_pair *ig
     }
     /* Bodies in index order, partners in index order: pairs come out sorted. */
     for (uint32_t i = 0; i < nb; i++) {
-        const b2Shape *si = s->bodies[i].geom.shape;
         const b2AABB &ai = s->aabb[i];
         for (uint32_t j = i + 1; j < nb; j++) {
             if (s->jointed[i * nb + j] || !b2TestOverlap(ai, s->aabb[j]) ||
                 box2d_ignored(ignore, n_ignore, i, j))
                 continue;
-            if (b2TestOverlap(si, 0, s->bodies[j].geom.shape, 0, s->xf[i], s->xf[j])) {
+            if (box2d_bodies_overlap(*s, i, j)) {
                 if (found < cap)
                     out[found] = am_sim_pair{i, j};
                 found++;
             }
         }
         for (uint32_t k : near) {
-            const box2d_obstacle &o = s->obstacles[k];
-            if (!b2TestOverlap(ai, o.aabb) || box2d_ignored(ignore, n_ignore, i, nb + k))
+            if (!b2TestOverlap(ai, s->obstacles[k].aabb) ||
+                box2d_ignored(ignore, n_ignore, i, nb + k))
                 continue;
-            for (int32 c = 0; c < o.geom.children; c++) {
-                if (o.geom.children > 1 && !b2TestOverlap(ai, s->part_aabb[o.part0 + c]))
-                    continue;
-                if (b2TestOverlap(si, 0, o.geom.shape, c, s->xf[i], id)) {
-                    if (found < cap)
-                        out[found] = am_sim_pair{i, nb + k};
-                    found++;
-                    break;
-                }
+            if (box2d_body_hits_obstacle(*s, i, k)) {
+                if (found < cap)
+                    out[found] = am_sim_pair{i, nb + k};
+                found++;
             }
         }
     }

@@ -790,6 +790,8 @@ static const am_robot_def rover_def = {
     NULL, /* nor its detail */
     "arm", "arms", "rock", "rocks", rover_point_names, /* output words (ABI 1.6) */
     0,    /* output_flags: it reports its arm's hold torques */
+    NULL, /* apply_quiet: apply serves */
+    NULL, /* describe_geometry: describe serves */
 };
 
 AM_SDK_ENTRY(rover_def)

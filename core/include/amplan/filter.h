@@ -48,12 +48,23 @@ typedef struct am_filter_def {
 
     /* AM_FILTER_CONFIG (else NULL): clear keep[i] for every module i that
      * cannot succeed in state; desc is robot->def->describe(state), computed
-     * once by the caller for all configuration filters. keep has n_modules()
+     * once by the caller for all configuration filters (describe_geometry's,
+     * torques 0, when every one of them declares AM_FILTER_READS_GEOMETRY). keep has n_modules()
      * entries. Must be a pure function of its inputs (it runs on several
      * threads at once, with one instance). */
     void (*configure)(void *inst, const am_robot_view *robot, const void *state,
                       const am_state_desc *desc, uint8_t *keep);
+
+    /* ---- ABI 1.6 (absent from older descriptors, whose header.size ends
+     * before it: read as 0) ---- */
+
+    /* What configure reads of desc: 0, everything; AM_FILTER_READS_GEOMETRY,
+     * nothing of limb[].torque and peak_torque, so the caller may hand it
+     * the robot's describe_geometry (robot.h) instead of describe. */
+    uint32_t reads;
 } am_filter_def;
+
+#define AM_FILTER_READS_GEOMETRY 1u
 
 #ifdef __cplusplus
 }

@@ -31,7 +31,10 @@ extern "C" {
  * step_peak (planner.h); 1.4 appended am_sim_def.replay_drive_ff (sim.h, a
  * torque-commanded drive) and am_robot_def.dynamic_replay_detail (robot.h);
  * 1.5 appended am_search_api's migrate (GA islands, planner.h); 1.6 appended
- * am_robot_def's output words (limb_name .. output_flags, robot.h). */
+ * am_robot_def's output words (limb_name .. output_flags, robot.h), the hot
+ * path's cheaper calls (am_robot_def's apply_quiet and describe_geometry,
+ * robot.h; am_filter_def's reads, filter.h), and the search API's grow and
+ * simplify (planner.h). */
 #define AM_ABI_MAJOR 1
 #define AM_ABI_MINOR 6
 
