@@ -134,7 +134,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install uninstall tests-build \
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper geometry-study clean install uninstall tests-build \
         plugins fixtures mutate \
         fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind deps-mpi
 .DEFAULT_GOAL := all
@@ -274,6 +274,20 @@ paper: deps-run
 	$(MAKE) all
 	tests/paper/paper.sh $(BUILD)/amplan results
 
+# The geometry study (robots/libra/README.md, "The geometry study"): STUDY_N
+# sampled LIBRA geometries, every paper question asked of each by the complete
+# / informed searches as one sweep; tables, plots and the OMPL database under
+# STUDY_OUT. About 25 minutes on 2 shared cores; STUDY_N=4 for a quick look.
+STUDY_N ?= 512
+STUDY_OUT ?= results/geometry_study
+$(BUILD)/tools/study_plot: tools/geometry_study/study_plot.c core/src/report_plot.h $(CORE_LIB) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Icore/src -o $@ $< $(CORE_LIB) $(LDFLAGS_ALL) $(CORE_LIBS)
+
+geometry-study: deps-run
+	$(MAKE) all $(BUILD)/tools/study_plot
+	tools/geometry_study/study.sh $(BUILD) $(STUDY_OUT) $(STUDY_N)
+
 # The learned-module experiment (README, "Learned modules"): minutes, not a test.
 bench-learned: deps-run
 	$(MAKE) all
@@ -359,7 +373,7 @@ test-valgrind: deps-valgrind
 LCM_INSTALL_DIR := $(DATA_INSTALL_DIR)/lcm
 PC_INSTALL_DIR := $(pkgconfigdir)
 HEADERS := $(wildcard core/include/amplan/*.h)
-MODEL_FILES := $(wildcard robots/*/*.yaml)
+MODEL_FILES := $(wildcard robots/*/*.yaml robots/*/models/*.yaml)
 TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
 EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
 # amplan.pc names its folders relative to ${prefix} where they lie under it.

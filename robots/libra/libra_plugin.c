@@ -62,7 +62,7 @@ enum { PARAM_MODEL, PARAM_SWING_SAMPLES, PARAM_FEEDFORWARD, PARAM_REPLAY_RATE, N
 
 static const am_param_spec libra_params[N_PARAMS] = {
     {"model", AM_PARAM_STRING, 0, "robots/libra/libra.yaml", 0, 0, "",
-     "the robot model file (every number of the model)"},
+     "the robot model: a file, or a name (robots/libra/models/NAME.yaml)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference along a leg's swing to a peg"},
     {"feedforward", AM_PARAM_BOOL, 1, NULL, 0, 1, "",
@@ -495,7 +495,9 @@ static am_status libra_create(const am_host *host, const am_params *params,
     r->replay_rate = params->value[PARAM_REPLAY_RATE].num;
     const am_tree *t = host->tree;
     const am_node *root = NULL;
-    am_status st = t->load(params->value[PARAM_MODEL].str, &root, err);
+    char named[128];
+    const char *model = libra_model_file(params->value[PARAM_MODEL].str, named, sizeof named, err);
+    am_status st = model ? t->load(model, &root, err) : err->code;
     if (st == AM_OK)
         st = libra_model_load(t, root, &r->model, err);
     t->release(root);
