@@ -229,7 +229,7 @@ $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJS) $$(TEST_DEPS
 	$(CXX) $(LDFLAGS_ALL) -rdynamic -o $@ $< $(TEST_SUPPORT_OBJS) $(TEST_DEPS_test_$*) $(CORE_LIB) \
 	    $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) $(CORE_LIBS)
 
-tests-build: all $(FIXTURES) $(TESTS)
+tests-build: all $(FIXTURES) $(TESTS) $(BUILD)/tools/study_plot
 plugins: $(PLUGINS)
 fixtures: $(FIXTURES)
 

@@ -11,6 +11,7 @@ TEST_DEPS_test_libra_statics := $(BUILD)/robots/libra/liblibra.a
 TEST_LIBS_test_libra_statics := -lglpk
 TEST_DEPS_test_libra_queries := $(BUILD)/robots/libra/liblibra.a
 TEST_DEPS_test_libra_dynamic := $(BUILD)/robots/libra/liblibra.a
+TEST_DEPS_test_libra_model_names := $(BUILD)/robots/libra/liblibra.a
 
 # --- plugins/sim_box2d ---
 

@@ -195,7 +195,10 @@ def plot(out, plotter, fid, title, known, a, b):
                  "%d = %s" % (j, lv) for j, lv in enumerate(ba)) + ")"),
              "ylabel % of the samples where it holds"]
     for jb in range(max(1, len(bb) - 1) if numeric(b) else len(bb)):
-        label = ("%s %g..%g" % (b, bb[jb], bb[jb + 1]) if numeric(b) else "%s = %s" % (b, bb[jb]))
+        if not numeric(b) or len(bb) == 1:
+            label = "%s = %s" % (b, bb[jb])
+        else:
+            label = "%s %g..%g" % (b, bb[jb], bb[jb + 1])
         pts = {}
         for (r, y), x, w in zip(known, va, vb):
             if bin_index(b, w, bb) != jb:
@@ -267,7 +270,7 @@ def main():
         pct = 100.0 * h / len(known) if known else float("nan")
         lo = 100.0 * h / len(vals) if vals else float("nan")
         hi = 100.0 * (h + unk) / len(vals) if vals else float("nan")
-        svg = plot(out, plotter, fid, title, known, s1[0][1], s1[1][1]) if len(known) > 1 else ""
+        svg = plot(out, plotter, fid, title, known, s1[0][1], s1[1][1]) if known else ""
         summary[fid] = (pct, lo, hi)
         md.append("| %s | %.1f %% (%.1f-%.1f %% if every unknown went either way) | %d / %d / %d / %d | %s | %s |" % (
             title, pct, lo, hi, h, n_no, unk, unposed,
