@@ -256,7 +256,7 @@ QUESTIONS = ["ladder", "ladder_norot", "mod", "mod_norot", "mod_step6", "mod_ste
 def main():
     amplan, n, out = sys.argv[1], int(sys.argv[2]), sys.argv[3]
     budget = int(sys.argv[4]) if len(sys.argv) > 4 else 200000
-    h_budget = int(sys.argv[5]) if len(sys.argv) > 5 else 100000
+    h_budget = int(sys.argv[5]) if len(sys.argv) > 5 else 60000
     os.makedirs(out + "/models", exist_ok=True)
     os.makedirs(out + "/tasks", exist_ok=True)
     samples = sample(n)
@@ -335,7 +335,7 @@ def main():
             f.write("\t".join(str(r[k]) for k in ["sample"] + names + ["ladder_start", "h_start"]) + "\n")
     with open(out + "/study_sweep.yaml", "w") as f:
         f.write("# The geometry study's searches (tools/geometry_study/generate.py writes this file).\n")
-        f.write("sweep: geometry_study\nrobot: libra\njobs: 1\ntime_limit: 60\n")
+        f.write("sweep: geometry_study\nrobot: libra\njobs: 1\ntime_limit: 40\n")
         f.write("tasks: [%s]\n" % ", ".join(tasks))
         f.write("planners:\n" + "\n".join(entries) + "\n")
     posed = sum(1 for r in rows if r["ladder_start"] != "none")
