@@ -8,7 +8,8 @@ OUT/sweep/runs/, and writes:
   OUT/geometries.tsv   one row per sample: its parameters, every question's answer
                        (plan / none / unknown / unposed) and the plans' figures
   OUT/findings.md      per finding: where it holds, of the posed samples, and the
-                       parameters that decide it (first-order sensitivity)
+                       parameters that decide it (first-order sensitivity); the
+                       same figures as TSV in OUT/findings.tsv
   OUT/plots/F*.svg     per finding: the share holding over its two most decisive
                        parameters (STUDY_PLOT, the report's plotting code)
   OUT/choice.md        the default model by the rule, and today's, side by side
@@ -29,6 +30,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import generate as G  # noqa: E402
 
 OZIN = 141.6119  # oz-in per N*m
+UNITS = {"l1": "m", "R": "m", "spread": "deg", "hip_off": "deg", "knee_off": "deg",
+         "stow": "of the knee's travel", "m_link": "kg", "r_link": "m", "r_peg": "in",
+         "cols": "in", "pitch": "in"}
 
 
 def record(path):
@@ -135,6 +139,11 @@ FINDINGS = [
 ]
 
 
+def plausible(row):
+    """Posed on the ladder and climbing it (robots/libra/README.md, "plausible")."""
+    return row["ladder_start"] != "none" and row["ladder"] == "plan"
+
+
 def posed(row, fid):
     need = "h_start" if fid == "F6" else "ladder_start"
     return row[need] != "none"
@@ -191,7 +200,7 @@ def plot(out, plotter, fid, title, known, a, b):
     vb = [value(r, b) for r, _ in known]
     ba, bb = bins_of(a, va, 5), bins_of(b, vb, 3)
     lines = ["title %s: %s" % (fid, title[:110]),
-             "xlabel %s%s" % (a, "" if numeric(a) else " (" + ", ".join(
+             "xlabel %s%s" % (a, " (%s)" % UNITS[a] if numeric(a) else " (" + ", ".join(
                  "%d = %s" % (j, lv) for j, lv in enumerate(ba)) + ")"),
              "ylabel % of the samples where it holds"]
     for jb in range(max(1, len(bb) - 1) if numeric(b) else len(bb)):
@@ -256,25 +265,50 @@ def main():
         db.commit()
         db.close()
     names = [p[0] for p in G.PARAMS]
-    md = ["| finding | holds in (of the posed samples with an answer) | holds / no / unknown / unposed | "
-          "most decisive parameters (first-order index) | plot |", "| --- | --- | --- | --- | --- |"]
+    md = ["| finding | holds in X % of plausible samples (range if the unknowns went either way) | "
+          "of every posed sample | plausible: holds / no / unknown (unposed) | "
+          "most decisive parameters (first-order index, plausible samples) | plot |",
+          "| --- | --- | --- | --- | --- | --- |"]
     summary = {}
-    for fid, title, fn in FINDINGS:
-        vals = [(r, fn(r)) for r in rows if posed(r, fid)]
+
+    def share(vals):
         known = [(r, 1.0 if v else 0.0) for r, v in vals if v is not None]
         h = sum(1 for _, v in vals if v is True)
-        n_no = sum(1 for _, v in vals if v is False)
         unk = sum(1 for _, v in vals if v is None)
-        unposed = len(rows) - len(vals)
-        s1 = sorted(((sensitivity(known, p), p) for p in names), reverse=True)
         pct = 100.0 * h / len(known) if known else float("nan")
         lo = 100.0 * h / len(vals) if vals else float("nan")
         hi = 100.0 * (h + unk) / len(vals) if vals else float("nan")
+        return known, h, len(known) - h, unk, pct, lo, hi
+
+    plaus = [r for r in rows if plausible(r)]
+    # Two rows of context first, over their own populations: which samples can
+    # stand on the ladder at all (every sample), and which climb it (the posed).
+    context = [("A", "(context) the ladder can be posed: a valid start stance, over every sample",
+                lambda r: r["ladder_start"] != "none", rows),
+               ("B", "(context) the plain ladder is climbed (rotation allowed), over the posed samples",
+                lambda r: yes(r, "ladder"), [r for r in rows if r["ladder_start"] != "none"])]
+    for fid, title, fn, pop in context:
+        known, h, n_no, unk, pct, lo, hi = share([(r, fn(r)) for r in pop])
+        s1 = sorted(((sensitivity(known, p), p) for p in names), reverse=True)
         svg = plot(out, plotter, fid, title, known, s1[0][1], s1[1][1]) if known else ""
-        summary[fid] = (pct, lo, hi)
-        md.append("| %s | %.1f %% (%.1f-%.1f %% if every unknown went either way) | %d / %d / %d / %d | %s | %s |" % (
-            title, pct, lo, hi, h, n_no, unk, unposed,
+        md.append("| %s | %.1f %% (%.1f-%.1f %%) | | %d / %d / %d | %s | %s |" % (
+            title, pct, lo, hi, h, n_no, unk, ", ".join("%s %.2f" % (p, v) for v, p in s1[:3]), svg))
+    for fid, title, fn in FINDINGS:
+        vals = [(r, fn(r)) for r in plaus if posed(r, fid)]
+        known, h, n_no, unk, pct, lo, hi = share(vals)
+        unposed = len(plaus) - len(vals)
+        _, _, _, _, all_pct, _, _ = share([(r, fn(r)) for r in rows if posed(r, fid)])
+        s1 = sorted(((sensitivity(known, p), p) for p in names), reverse=True)
+        svg = plot(out, plotter, fid, title, known, s1[0][1], s1[1][1]) if known else ""
+        summary[fid] = (pct, lo, hi, all_pct, h, n_no, unk, unposed, s1[0][1], s1[1][1])
+        md.append("| %s | %.1f %% (%.1f-%.1f %%) | %.1f %% | %d / %d / %d (%d) | %s | %s |" % (
+            title, pct, lo, hi, all_pct, h, n_no, unk, unposed,
             ", ".join("%s %.2f" % (p, v) for v, p in s1[:3]), svg))
+    n_posed = sum(1 for r in rows if r["ladder_start"] != "none")
+    n_unk = sum(1 for r in rows if r["ladder_start"] != "none" and r["ladder"] == "unknown")
+    md.append("")
+    md.append("%d samples: %d posed on the ladder, %d of them plausible (climb the plain ladder), "
+              "%d whose ladder climb is unknown." % (len(rows), n_posed, len(plaus), n_unk))
     # The rule (robots/libra/README.md): the premise, every task posed, nearest today's.
     def posed_all(r):
         return r["ladder_start"] != "none" and r["h_start"] != "none"
@@ -297,6 +331,10 @@ def main():
             for c in names + G.QUESTIONS + ["h_peak_ozin"]) + " |")
     with open(out + "/findings.md", "w") as f:
         f.write("\n".join(md) + "\n")
+    with open(out + "/findings.tsv", "w") as f:
+        f.write("finding\tholds_pct\tlow_pct\thigh_pct\tposed_pct\tholds\tno\tunknown\tunposed\tfirst\tsecond\n")
+        for fid, v in summary.items():
+            f.write("%s\t%.1f\t%.1f\t%.1f\t%.1f\t%d\t%d\t%d\t%d\t%s\t%s\n" % ((fid,) + v))
     with open(out + "/choice.md", "w") as f:
         f.write("The rule's step used: %s; %d samples meet it.\n\n" % (step, len(ok)))
         f.write("\n".join(cm) + "\n")
