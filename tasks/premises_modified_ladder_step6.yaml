@@ -1,0 +1,35 @@
+# The geometry study's layout for the model "premises" (robots/libra/models/premises.yaml;
+# run with --param libra.model=premises): tasks/modified_ladder.yaml's layout with the
+# ladder's columns 22 in apart (tools/geometry_study/generate.py wrote it for sample 99).
+# Only the sound filters, so the complete search's "no plan" is a proof.
+task: premises_modified_ladder_step6
+description: the premises model's modified_ladder_step6 (geometry study sample 99)
+robot: libra
+units: {length: in, angle: deg, torque: oz-in}
+world:
+  pegs:
+    - {id: 1, at: [-11, 0]}
+    - {id: 2, at: [11, 0]}
+    - {id: 3, at: [-11, 6]}
+    - {id: 4, at: [11, 6]}
+    - {id: 5, at: [-11, 12]}
+    - {id: 6, at: [11, 12]}
+    - {id: 7, at: [-11, 18]}
+    - {id: 8, at: [11, 18]}
+    - {id: 9, at: [-11, 24]}
+    - {id: 11, at: [-11, 30]}
+    - {id: 13, at: [-11, 36]}
+    - {id: 15, at: [-11, 42]}
+    - {id: 17, at: [-11, 48]}
+    - {id: 18, at: [11, 48]}
+start:
+  body: {at: [0, 7], theta: 0}
+  legs: {1: 7, 2: 8, 3: 2}
+goal:
+  body: {at: [0, 43], tolerance: 1}
+inventory:
+  body_step: 6
+  rotate_step: 5
+limits:
+  joint_torque: 3000
+filters: [reach, support]
