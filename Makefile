@@ -91,7 +91,7 @@ endif
 LDFLAGS_ALL = $(SANFLAGS)
 
 # ---- Debian packages ------------------------------------------------------
-PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
+PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev python3
 PKGS_TEST := libcmocka-dev libglpk-dev binutils chromium
 PKGS_FUZZ := clang
 PKGS_VALGRIND := valgrind
@@ -277,7 +277,8 @@ paper: deps-run
 # The geometry study (robots/libra/README.md, "The geometry study"): STUDY_N
 # sampled LIBRA geometries, every paper question asked of each by the complete
 # / informed searches as one sweep; tables, plots and the OMPL database under
-# STUDY_OUT. About 25 minutes on 2 shared cores; STUDY_N=4 for a quick look.
+# STUDY_OUT. 12 minutes at load 5-8 on 2 shared cores (0.9 CPU s a sample);
+# STUDY_N=4 for a quick look.
 STUDY_N ?= 512
 STUDY_OUT ?= results/geometry_study
 $(BUILD)/tools/study_plot: tools/geometry_study/study_plot.c core/src/report_plot.h $(CORE_LIB) Makefile
