@@ -91,7 +91,7 @@ endif
 LDFLAGS_ALL = $(SANFLAGS)
 
 # ---- Debian packages ------------------------------------------------------
-PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev
+PKGS_RUN := build-essential pkg-config libyaml-dev libbox2d-dev liblcm-dev liblcm-bin libglib2.0-dev python3
 PKGS_TEST := libcmocka-dev libglpk-dev binutils chromium
 PKGS_FUZZ := clang
 PKGS_VALGRIND := valgrind
@@ -134,7 +134,7 @@ TESTS := $(TEST_SRCS:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT_SRCS := $(wildcard tests/support/*.c)
 TEST_SUPPORT_OBJS := $(TEST_SUPPORT_SRCS:%.c=$(BUILD)/%.o)
 
-.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper clean install uninstall tests-build \
+.PHONY: all run test check deps deps-run deps-test deps-spy spy bench bench-learned paper geometry-study clean install uninstall tests-build \
         plugins fixtures mutate \
         fuzz fuzz-build deps-fuzz test-valgrind deps-valgrind deps-mpi
 .DEFAULT_GOAL := all
@@ -229,7 +229,7 @@ $(BUILD)/tests/test_%: $(BUILD)/tests/test_%.o $(TEST_SUPPORT_OBJS) $$(TEST_DEPS
 	$(CXX) $(LDFLAGS_ALL) -rdynamic -o $@ $< $(TEST_SUPPORT_OBJS) $(TEST_DEPS_test_$*) $(CORE_LIB) \
 	    $(TEST_LIBS_test_$*) $(CMOCKA_LIBS) $(CORE_LIBS)
 
-tests-build: all $(FIXTURES) $(TESTS)
+tests-build: all $(FIXTURES) $(TESTS) $(BUILD)/tools/study_plot
 plugins: $(PLUGINS)
 fixtures: $(FIXTURES)
 
@@ -274,6 +274,21 @@ bench: deps-run
 paper: deps-run
 	$(MAKE) all
 	tests/paper/paper.sh $(BUILD)/amplan results
+
+# The geometry study (robots/libra/README.md, "The geometry study"): STUDY_N
+# sampled LIBRA geometries, every paper question asked of each by the complete
+# / informed searches as one sweep; tables, plots and the OMPL database under
+# STUDY_OUT. 12 minutes at load 5-8 on 2 shared cores (0.9 CPU s a sample);
+# STUDY_N=4 for a quick look.
+STUDY_N ?= 512
+STUDY_OUT ?= results/geometry_study
+$(BUILD)/tools/study_plot: tools/geometry_study/study_plot.c core/src/report_plot.h $(CORE_LIB) Makefile
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS_ALL) -Icore/src -o $@ $< $(CORE_LIB) $(LDFLAGS_ALL) $(CORE_LIBS)
+
+geometry-study: deps-run
+	$(MAKE) all $(BUILD)/tools/study_plot
+	tools/geometry_study/study.sh $(BUILD) $(STUDY_OUT) $(STUDY_N)
 
 # The learned-module experiment (README, "Learned modules"): minutes, not a test.
 bench-learned: deps-run
@@ -362,7 +377,7 @@ PC_INSTALL_DIR := $(pkgconfigdir)
 HEADERS := $(wildcard core/include/amplan/*.h)
 # The plugin SDK's header-only helpers (static inline: they link nothing).
 SDK_HEADERS := $(wildcard core/include/amplan/sdk/*.h)
-MODEL_FILES := $(wildcard robots/*/*.yaml)
+MODEL_FILES := $(wildcard robots/*/*.yaml robots/*/models/*.yaml)
 TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
 EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
 # amplan.pc names its folders relative to ${prefix} where they lie under it.
