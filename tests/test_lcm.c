@@ -86,6 +86,11 @@ typedef struct log_read {
     amplan_summary_t *start, *end; /* copies */
     amplan_state_t *states[512]; /* copies, in order */
     double min_gap;              /* smallest elapsed_s between published progress, but the last */
+    /* plan_t messages whose fitness did not beat the one before, and
+     * whether the last of them was the log's last plan_t: the plan file's
+     * plan, sent at the end when the simplifier changed the planner's (its
+     * fitness may be lower: a shorter plan's stability term can be worse) */
+    size_t n_not_better, not_better_at;
 } log_read;
 
 static void same_run(log_read *lr, int64_t run_id)
@@ -141,8 +146,10 @@ static void read_log(const char *path, const char *planner, log_read *lr)
             amplan_plan_t m;
             assert_true(amplan_plan_t_decode(ev->data, 0, ev->datalen, &m) == ev->datalen);
             same_run(lr, m.run_id);
-            if (ga)
-                assert_true(m.fitness > last_plan_fitness); /* a GA's best changes when it improves */
+            if (ga && !(m.fitness > last_plan_fitness)) { /* a GA's best changes when it improves */
+                lr->n_not_better++;
+                lr->not_better_at = lr->n_plan;
+            }
             last_plan_fitness = m.fitness;
             /* The start, then one state per feasible module. */
             int feasible = 0;
@@ -207,6 +214,9 @@ static void read_log(const char *path, const char *planner, log_read *lr)
         lcm_eventlog_free_event(ev);
     }
     lcm_eventlog_destroy(log);
+    /* A GA's plans improve, but for the plan file's plan at the very end. */
+    assert_true(lr->n_not_better == 0 ||
+                (lr->n_not_better == 1 && lr->not_better_at + 1 == lr->n_plan));
 }
 
 static void log_free(log_read *lr)
@@ -325,7 +335,11 @@ static void test_file_log_matches_the_run(void **state)
                 1e-7 * fabs(lr.end->fitness));
     assert_int_equal(lr.last_plan->reached, lr.end->reached);
     assert_true(lr.last_plan->peak_torque == lr.end->peak_torque);
-    assert_true(lr.last_prog.best_fitness == lr.last_plan->fitness);
+    /* The last progress carries the last plan's fitness, unless the
+     * simplifier changed the planner's plan after it (the plan file's plan
+     * then went out at the end). */
+    assert_true(lr.last_prog.best_fitness == lr.last_plan->fitness ||
+                lr.end->raw_length != lr.end->length);
 
     check_start_summary(lr.start, r.out);
     check_end_summary(lr.end, r.out, plan);

@@ -644,7 +644,7 @@ static am_status ga_simplify_best(ga_work *w, const am_search_api *api, am_searc
     am_eval e;
     if ((st = api->evaluate(s, 1, plans, &len, &e, err)) != AM_OK)
         return st;
-    if (!e.reached || !(e.fitness >= w->best_eval.fitness))
+    if (!e.reached || !(e.fitness > w->best_eval.fitness))
         return AM_OK; /* shorter, but not better by the fitness: keep the plan */
     memcpy(w->best, w->ext, len * sizeof *w->best);
     w->best_len = len;
