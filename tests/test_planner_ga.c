@@ -339,29 +339,20 @@ static am_status m_simplify(am_search *s, uint32_t *plan, size_t *len, size_t ca
     return AM_OK;
 }
 
-/* The same with the ABI 1.3 heuristic: the GA's extension search runs. */
-static const am_search_api informed_api = {
-    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
-    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
-    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
-    m_checkpoint_due,      m_checkpoint, m_resume_blob,
-    m_heuristic,           NULL,
-    m_migrate,
-    NULL, /* grow */
-    NULL, /* simplify */
-};
+/* The mock's table with the ABI 1.3 heuristic and ABI 1.6's grow and
+ * simplify as given. */
+#define MOCK_API(heuristic_, grow_, simplify_)                                                  \
+    {sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,              \
+     m_state_size,          m_key_size,  m_start,       m_step,        m_key,                   \
+     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,           \
+     m_checkpoint_due,      m_checkpoint, m_resume_blob, heuristic_,   NULL,                    \
+     m_migrate,             grow_,       simplify_}
 
-/* With the simplifier too (ABI 1.6): the memetic step runs. */
-static const am_search_api memetic_api = {
-    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
-    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
-    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
-    m_checkpoint_due,      m_checkpoint, m_resume_blob,
-    m_heuristic,           NULL,
-    m_migrate,
-    NULL, /* grow */
-    m_simplify,
-};
+/* With the heuristic: the GA's extension search runs. */
+static const am_search_api informed_api = MOCK_API(m_heuristic, NULL, NULL);
+
+/* With the simplifier too: the memetic step runs. */
+static const am_search_api memetic_api = MOCK_API(m_heuristic, NULL, m_simplify);
 
 /* ABI 1.6's grow on the walker: out = head, then up to max_tail modules,
  * each the first feasible of three drawn from the request's seed; no tail
