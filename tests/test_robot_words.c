@@ -14,6 +14,7 @@
 
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "robot_words.h"
 #include "support/run.h"
@@ -171,11 +172,55 @@ static void test_words_that_are_not_keys_are_refused(void **state)
     assert_false(w.own);
 }
 
+/* Its report has no torque plot: no torque.svg, no torque figure or link in
+ * the page; LIBRA's (the same replay on the ladder) has both. */
+static void test_report_without_torques_has_no_torque_plot(void **state)
+{
+    (void)state;
+    const char *robots[2] = {"worded", "libra"};
+    const char *tasks[2] = {"tests/fixtures/tasks/words_robot.yaml", "tasks/ladder.yaml"};
+    for (int k = 0; k < 2; k++) {
+        char plan[512], out[512], dir[512], svg[600], index[600];
+        am_test_tmp_path(plan, sizeof plan, "words_report_in.plan.yaml");
+        am_test_tmp_path(out, sizeof out, "words_report_out.plan.yaml");
+        am_test_tmp_path(dir, sizeof dir, "words_report");
+        FILE *f = fopen(plan, "w");
+        assert_non_null(f);
+        fprintf(f, "format: amplan-plan/1\nrobot: \"%s\"\nmodules: [\"%s\"]\n", robots[k],
+                k ? "003" : "001");
+        assert_int_equal(fclose(f), 0);
+        const char *argv[] = {am_test_amplan(), "-t", tasks[k], "--replay", plan, "--out", out,
+                              "--report", dir, "--no-lcm", "--quiet", NULL};
+        assert_int_equal(am_test_run(argv, FIXTURES, &r), 0);
+        if (r.status > 1)
+            fail_msg("replay on %s: exit %d: %s", robots[k], r.status, r.err);
+        snprintf(svg, sizeof svg, "%s/torque.svg", dir);
+        snprintf(index, sizeof index, "%s/index.html", dir);
+        char *page = am_test_slurp(index);
+        assert_non_null(page);
+        if (k == 0) {
+            assert_int_equal(access(svg, F_OK), -1);
+            assert_null(strstr(page, "torque.svg"));
+            assert_null(strstr(page, "Peak joint torque per step"));
+        } else {
+            assert_int_equal(access(svg, F_OK), 0);
+            assert_non_null(strstr(page, "<a href=\"torque.svg\">torque.svg</a>"));
+        }
+        free(page);
+        char cmd[700];
+        snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+        assert_int_equal(system(cmd), 0);
+        remove(plan);
+        remove(out);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_abi15_robot_gets_todays_words),
         cmocka_unit_test(test_robot_without_torques_gets_its_words_and_no_torque_column),
+        cmocka_unit_test(test_report_without_torques_has_no_torque_plot),
         cmocka_unit_test(test_rover_trace_in_its_words),
         cmocka_unit_test(test_words_that_are_not_keys_are_refused),
     };

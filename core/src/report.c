@@ -706,13 +706,28 @@ static void page(FILE *f, void *ctx)
         no_drawing(f, r);
     fprintf(f, "<section class=\"summary\"><h2>Summary</h2>\n");
     summary_table(f, r);
-    fprintf(f, "<figure>\n");
-    torque_svg(f, (void *)r);
-    torque_caption(f, r);
-    fprintf(f, "</figure>\n<p class=\"files\">Pictures as files: %s%s"
-               "<a href=\"torque.svg\">torque.svg</a>.</p>\n",
-            r->drawn ? "<a href=\"plan.svg\">plan.svg</a>, " : "",
-            r->in->log && r->in->log->n ? "<a href=\"fitness.svg\">fitness.svg</a>, " : "");
+    /* A robot without joint torques (robot ABI 1.6) gets no torque plot. */
+    const int torques = am_robot_torques(ses->robot_def);
+    if (torques) {
+        fprintf(f, "<figure>\n");
+        torque_svg(f, (void *)r);
+        torque_caption(f, r);
+        fprintf(f, "</figure>\n");
+    }
+    const char *files[3];
+    size_t n_files = 0;
+    if (r->drawn)
+        files[n_files++] = "plan";
+    if (r->in->log && r->in->log->n)
+        files[n_files++] = "fitness";
+    if (torques)
+        files[n_files++] = "torque";
+    if (n_files) {
+        fprintf(f, "<p class=\"files\">Pictures as files: ");
+        for (size_t i = 0; i < n_files; i++)
+            fprintf(f, "%s<a href=\"%s.svg\">%s.svg</a>", i ? ", " : "", files[i], files[i]);
+        fprintf(f, ".</p>\n");
+    }
     fprintf(f, "</section>\n</div>\n");
 
     fprintf(f, "<div class=\"plots\">\n<figure class=\"strobe\">\n");
@@ -866,7 +881,8 @@ am_status am_report_write(const char *dir, const am_report_in *in, am_error *err
         stage = NULL;
         goto out;
     }
-    int has[N_REPORT_FILES] = {r.drawn, 1, in->log && in->log->n, 1};
+    int has[N_REPORT_FILES] = {r.drawn, am_robot_torques(in->ses->robot_def),
+                               in->log && in->log->n, 1};
     void (*const bodies[N_REPORT_FILES])(FILE *, void *) = {strobe_svg, torque_svg,
                                                             fitness_svg, page};
     for (size_t i = 0; i < N_REPORT_FILES && st == AM_OK; i++) {
