@@ -501,6 +501,19 @@ static void test_learn_then_use(void **state)
     print_message("%zu macros learned; the GA's plan takes %zu steps from them, each macro "
                   "whole\n",
                   lib.n, marked);
+    /* The complete search with the same library takes macros by their own
+     * count, so more than one of them whatever the GA does (the GA's plan
+     * may take only M1): every marked run is its macro's, by name. */
+    assert_int_equal(RUN("-t", "tasks/ladder.yaml", "--planner", "bfs", "--quiet", "--out", out,
+                         "--modules", lib_path),
+                     0);
+    size_t bfs_marked = macro_steps_whole(out, &lib);
+    char *text = am_test_slurp(out);
+    assert_non_null(text);
+    assert_non_null(strstr(text, "macro: \"M1\""));
+    assert_non_null(strstr(text, "macro: \"M2\""));
+    free(text);
+    assert_true(bfs_marked > 0);
     unlink(out);
     unlink(learned);
     unlink(lib_path);
