@@ -197,8 +197,39 @@ else
     add "6 H task" "human ~1900, GA < 1500" "not run: tasks/h_task.yaml or the human plan is missing" "no"
 fi
 
-echo "| finding | paper | amplan | holds |"
-echo "| --- | --- | --- | --- |"
-printf '%s' "$rows"
+# The robustness column: the share of plausible sampled geometries in which
+# each finding holds, from the committed geometry study
+# (robots/libra/geometry_study/findings.tsv, written by make geometry-study;
+# robots/libra/README.md, "The geometry study"), not from this run.
+study=robots/libra/geometry_study/findings.tsv
+robust() { # study-finding-id: "X % (decided most by P)", or "not in the study"
+    [ -f "$study" ] || { echo "no study (make geometry-study)"; return; }
+    awk -F'\t' -v id="$1" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+        $1 == id { r = $(c["holds_pct"]) " %";
+                   if ($(c["low_pct"]) != $(c["holds_pct"]) || $(c["high_pct"]) != $(c["holds_pct"]))
+                       r = r " (" $(c["low_pct"]) "-" $(c["high_pct"]) " % with the unknowns either way)";
+                   print r " of " $(c["holds"]) + $(c["no"]) + $(c["unknown"]) " plausible; decided most by " $(c["first"]); found = 1 }
+        END { if (!found) print "not in the study" }' "$study"
+}
+echo "| finding | paper | amplan | holds | holds in X % of plausible geometries |"
+echo "| --- | --- | --- | --- | --- |"
+printf '%s' "$rows" | while IFS= read -r row; do
+    case "$row" in
+    "| 1 "*) id=F1 ;;
+    "| 2 "*) id=F2 ;;
+    "| 3 "*) id=F3 ;;
+    "| 4 "*) id=F4 ;;
+    "| 6 H task: human"*) id=F6 ;;
+    *) id=- ;;
+    esac
+    case "$id" in
+    -) printf '%s - |\n' "$row" ;;
+    F1) printf '%s %s; the premise, the plain ladder climbed without rotation by a periodic gait: %s |\n' \
+            "$row" "$(robust F1)" "$(robust P)" ;;
+    F2) printf "%s %s; with the paper's logic (the plain ladder climbable without 005/006): %s |\n" \
+            "$row" "$(robust F2)" "$(robust "F2'")" ;;
+    *) printf '%s %s |\n' "$row" "$(robust "$id")" ;;
+    esac
+done
 echo
 echo "machine: $(uname -m), $(nproc) cores; $("$amplan" --version); files under $out/"
