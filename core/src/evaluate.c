@@ -517,6 +517,34 @@ static void batch_work(void *arg, unsigned w)
     }
 }
 
+/* Run fn over n items on the pool (made at the first batch that can use two
+ * workers) or, for one item or one job, on this thread; then the first
+ * item's failure, in item order (status and errors: n entries, errors read
+ * only where status is not AM_OK). *ran: the items ran (the pool could be
+ * made), whether or not one of them failed. */
+static am_status run_items(am_search *s, size_t n, am_pool_fn fn, void *arg,
+                           const am_status *status, const am_error *errors, int *ran,
+                           am_error *err)
+{
+    *ran = 0;
+    am_status st = AM_OK;
+    if (s->jobs > 1 && n > 1 && !s->pool)
+        st = am_pool_new(s->jobs, &s->pool, err);
+    if (st != AM_OK)
+        return st;
+    *ran = 1;
+    if (s->pool && n > 1)
+        am_pool_run(s->pool, fn, arg);
+    else
+        fn(arg, 0);
+    for (size_t i = 0; i < n; i++)
+        if (status[i] != AM_OK) {
+            *err = errors[i];
+            return status[i];
+        }
+    return AM_OK;
+}
+
 /* Run the batch on the pool (made at the first batch that can use two
  * workers), then let its new states into the tree in item order. */
 static am_status run_batch(am_search *s, batch *b, am_error *err)
@@ -531,18 +559,10 @@ static am_status run_batch(am_search *s, batch *b, am_error *err)
     am_status st = AM_OK;
     if (!b->pend || !b->status || !b->errors)
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
-    if (st == AM_OK && s->jobs > 1 && b->n > 1 && !s->pool)
-        st = am_pool_new(s->jobs, &s->pool, err);
-    if (st == AM_OK) {
-        if (s->pool && b->n > 1)
-            am_pool_run(s->pool, batch_work, b);
-        else
-            batch_work(b, 0);
-        for (size_t i = 0; i < b->n && st == AM_OK; i++)
-            if (b->status[i] != AM_OK) {
-                st = b->status[i];
-                *err = b->errors[i];
-            }
+    int ran = 0;
+    if (st == AM_OK)
+        st = run_items(s, b->n, batch_work, b, b->status, b->errors, &ran, err);
+    if (ran) { /* what the items simulated enters the tree even after a failure */
         am_cache *c = s->cache;
         cache_sweep(c, b->clock);
         for (size_t i = 0; i < b->n; i++) {
@@ -637,7 +657,7 @@ typedef struct expand_batch {
     am_error *errors;
 } expand_batch;
 
-/* am_search_step_peak on worker w's robot and scratch. */
+/* One item on worker w's robot and scratch. */
 static am_status expand_one(am_search *s, unsigned w, am_expand_item *it, am_error *err)
 {
     am_worker *k = &s->workers[w];
@@ -645,28 +665,8 @@ static am_status expand_one(am_search *s, unsigned w, am_expand_item *it, am_err
         it->n_admitted = am_search_admitted(s, s->robot[w], k->keep, it->state, it->admitted);
         return AM_OK;
     }
-    it->ok = it->goal = 0;
-    it->peak = 0;
-    if (it->slot >= s->n_slots)
-        return am_fail(err, AM_ERR_INTERNAL, "the simplifier asked for module %u of %zu",
-                       it->slot, s->n_slots);
-    unsigned char *a = k->t;
-    memcpy(a, it->state, s->state_size);
-    am_acc acc;
-    memset(&acc, 0, sizeof acc);
-    acc.stage = *am_search_stage_of(s, a);
-    int failed = 0;
-    am_status st = am_search_apply_slot(s, s->robot[w], it->slot, a, k->b, &acc, &failed, err);
-    if (st == AM_OK && !failed) {
-        memcpy(it->next, a, s->state_size);
-        *am_search_stage_of(s, it->next) = acc.stage;
-        it->ok = 1;
-        it->goal = acc.stage >= s->n_stages;
-        it->peak = acc.peak;
-    } else {
-        memcpy(it->next, it->state, s->state_size);
-    }
-    return st;
+    return am_search_step_on(s, s->robot[w], k->t, k->b, it->state, it->slot, it->next, &it->ok,
+                             &it->goal, &it->peak, err);
 }
 
 static void expand_work(void *arg, unsigned w)
@@ -691,19 +691,9 @@ am_status am_search_expand(am_search *s, size_t n, am_expand_item *item, am_erro
     am_status st = AM_OK;
     if (!b.status || !b.errors)
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
-    if (st == AM_OK && s->jobs > 1 && n > 1 && !s->pool)
-        st = am_pool_new(s->jobs, &s->pool, err);
-    if (st == AM_OK) {
-        if (s->pool && n > 1)
-            am_pool_run(s->pool, expand_work, &b);
-        else
-            expand_work(&b, 0);
-        for (size_t i = 0; i < n && st == AM_OK; i++)
-            if (b.status[i] != AM_OK) {
-                st = b.status[i];
-                *err = b.errors[i];
-            }
-    }
+    int ran;
+    if (st == AM_OK)
+        st = run_items(s, n, expand_work, &b, b.status, b.errors, &ran, err);
     free(b.status);
     free(b.errors);
     return st;

@@ -150,8 +150,9 @@ static am_status api_start(am_search *s, void *state, am_error *err)
 }
 
 /* A step and the largest peak torque of the states it passed through. */
-am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
-                              int *ok, int *goal, double *peak, am_error *err)
+am_status am_search_step_on(am_search *s, void *robot, unsigned char *a, unsigned char *b,
+                            const void *state, uint32_t slot, void *next, int *ok, int *goal,
+                            double *peak, am_error *err)
 {
     *ok = 0;
     *goal = 0;
@@ -159,13 +160,12 @@ am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, vo
     if (slot >= s->n_slots)
         return am_fail(err, AM_ERR_INTERNAL, "the planner asked for module %u of %zu", slot,
                        s->n_slots);
-    unsigned char *a = s->work_a;
     memcpy(a, state, s->state_size);
     am_acc acc;
     memset(&acc, 0, sizeof acc);
     acc.stage = *am_search_stage_of(s, a);
     int failed = 0;
-    am_status st = am_search_apply_slot(s, s->robot[0], slot, a, s->work_b, &acc, &failed, err);
+    am_status st = am_search_apply_slot(s, robot, slot, a, b, &acc, &failed, err);
     if (st == AM_OK && !failed) {
         memcpy(next, a, s->state_size);
         *am_search_stage_of(s, next) = acc.stage;
@@ -176,6 +176,13 @@ am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, vo
         memcpy(next, state, s->state_size);
     }
     return st;
+}
+
+am_status am_search_step_peak(am_search *s, const void *state, uint32_t slot, void *next,
+                              int *ok, int *goal, double *peak, am_error *err)
+{
+    return am_search_step_on(s, s->robot[0], s->work_a, s->work_b, state, slot, next, ok, goal,
+                             peak, err);
 }
 
 static am_status api_step(am_search *s, const void *state, uint32_t slot, void *next, int *ok,

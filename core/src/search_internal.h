@@ -96,6 +96,16 @@ void am_search_add_step(const am_search *s, void *robot, const void *rs, const a
 am_status am_search_apply_slot(am_search *s, void *robot, uint32_t slot, unsigned char *a,
                                unsigned char *b, am_acc *acc, int *failed, am_error *err);
 
+/* One slot applied to search state state into next on robot instance robot,
+ * with a and b as scratch (state_size bytes each): ok, goal and the largest
+ * peak torque of its modules (0 when infeasible; next is then state). The
+ * step behind am_search_step_peak (robot[0] and the planner thread's work
+ * buffers) and the workers' steps (their own). Fails on a slot out of range
+ * or a plugin failure. */
+am_status am_search_step_on(am_search *s, void *robot, unsigned char *a, unsigned char *b,
+                            const void *state, uint32_t slot, void *next, int *ok, int *goal,
+                            double *peak, am_error *err);
+
 /* The search API's step (planner.h), also giving the largest peak torque of
  * the slot's modules (N*m; 0 when infeasible): the simplifier refuses a step
  * over a plan's peak with it. On the planner's thread only. */
@@ -136,6 +146,7 @@ typedef struct am_expand_item {
     double peak;
     uint32_t *admitted;
     size_t n_admitted;
+    size_t node; /* the caller's: which of its states the item is for */
 } am_expand_item;
 
 /* evaluate.c */

@@ -280,7 +280,6 @@ typedef struct corridor {
     size_t nh, hcap, seq;
     key_map seen, target;
     unsigned char *key, *next;
-    uint32_t *admitted, *path;
 } corridor;
 
 static int heap_push(corridor *c, size_t g, uint32_t h, long node)
@@ -485,14 +484,14 @@ static am_status corridor_search(simp *p, corridor *c, layer *l, size_t *m, am_e
                 it->state = c->state + (size_t)l->node[i] * ss;
                 it->admit = 1;
                 it->admitted = l->adm + i * n_slots;
-                it->slot = (uint32_t)i; /* which node */
+                it->node = i;
             }
         if ((st = am_search_expand(p->s, l->n_item, l->item, err)) != AM_OK)
             return st;
         for (size_t i = 0; i < l->n; i++)
             l->expands[i] = -1; /* no admitted set: does not expand */
         for (size_t k = 0; k < l->n_item; k++)
-            l->expands[l->item[k].slot] = (int)l->item[k].n_admitted;
+            l->expands[l->item[k].node] = (int)l->item[k].n_admitted;
         /* Which steps the one-at-a-time search would take, with its
          * budget: each node's plan step, then its own modules while the
          * budget lasts. */
@@ -583,9 +582,8 @@ static am_status shortcuts(simp *p, am_error *err)
     c.state = malloc(c.cap * p->ss);
     c.key = malloc(p->ks);
     c.next = malloc(p->ss);
-    c.admitted = malloc((p->api->n_modules(p->s) + 1) * sizeof *c.admitted);
     int maps = map_init(&c.seen, p->ks, c.cap) && map_init(&c.target, p->ks, p->cap + 1);
-    if (!c.node || !c.state || !c.key || !c.next || !c.admitted || !maps) {
+    if (!c.node || !c.state || !c.key || !c.next || !maps) {
         st = am_fail(err, AM_ERR_NOMEM, "out of memory");
         goto out;
     }
@@ -638,7 +636,6 @@ out:
     free(c.state);
     free(c.key);
     free(c.next);
-    free(c.admitted);
     free(c.heap);
     map_free(&c.seen);
     map_free(&c.target);
