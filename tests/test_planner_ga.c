@@ -307,16 +307,18 @@ static double m_heuristic(am_search *s, const void *state)
     return w.reached || w.pos >= s->goal ? 0 : ceil((s->goal - w.pos) / 2.0);
 }
 
-static const am_search_api mock_api = {
-    sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,
-    m_state_size,          m_key_size,  m_start,       m_step,        m_key,
-    m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,
-    m_checkpoint_due,      m_checkpoint, m_resume_blob,
-    NULL,                  NULL, /* ABI 1.3's heuristic and step_peak: the GA uses neither */
-    m_migrate,
-    NULL, /* ABI 1.6's grow: absent, as from an older core, so the GA grows one by one */
-    NULL, /* ABI 1.6's simplify: the memetic step is off without it */
-};
+/* The mock's table with the ABI 1.3 heuristic (step_peak: the GA uses none)
+ * and ABI 1.6's grow and simplify as given. */
+#define MOCK_API(heuristic_, grow_, simplify_)                                                  \
+    {sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,              \
+     m_state_size,          m_key_size,  m_start,       m_step,        m_key,                   \
+     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,           \
+     m_checkpoint_due,      m_checkpoint, m_resume_blob, heuristic_,   NULL,                    \
+     m_migrate,             grow_,       simplify_}
+
+/* Without them, as from an older core: the GA grows one by one, has no
+ * extension search and no memetic step. */
+static const am_search_api mock_api = MOCK_API(NULL, NULL, NULL);
 
 /* The memetic step's simplifier: drops every no-op of a plan that reaches
  * the goal (a loop of one module). */
@@ -338,15 +340,6 @@ static am_status m_simplify(am_search *s, uint32_t *plan, size_t *len, size_t ca
     *len = n;
     return AM_OK;
 }
-
-/* The mock's table with the ABI 1.3 heuristic and ABI 1.6's grow and
- * simplify as given. */
-#define MOCK_API(heuristic_, grow_, simplify_)                                                  \
-    {sizeof(am_search_api), m_n_modules, m_module_info, m_seed,        m_evaluate,              \
-     m_state_size,          m_key_size,  m_start,       m_step,        m_key,                   \
-     m_admitted,            m_report,    m_should_stop, m_evaluations, m_state_after,           \
-     m_checkpoint_due,      m_checkpoint, m_resume_blob, heuristic_,   NULL,                    \
-     m_migrate,             grow_,       simplify_}
 
 /* With the heuristic: the GA's extension search runs. */
 static const am_search_api informed_api = MOCK_API(m_heuristic, NULL, NULL);

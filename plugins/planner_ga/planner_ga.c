@@ -535,48 +535,20 @@ static am_status ga_breed(ga_work *w, const ga_config *c, ga_rng *rng, size_t n,
     return AM_OK;
 }
 
-/* New initial plans for pop[from, pop_n): through the core's growth call
- * (ABI 1.6) in one batch, each a walk from the start drawn like
- * ga_init_plan's (the length in [1, init_len], then the walk's seed); else
- * ga_init_plan one by one. */
-static am_status ga_init_plans(ga_work *w, const ga_config *c, ga_rng *rng,
-                               const am_search_api *api, am_search *s, size_t init_len,
-                               size_t from, am_error *err)
-{
-    if (!ga_api_grow(api)) {
-        ga_init_buffers buf = {w->state, w->state_next, w->admitted};
-        for (size_t k = from; k < w->pop_n; k++) {
-            am_status st = ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, w->pop[k].m,
-                                        &w->pop[k].len, err);
-            if (st != AM_OK)
-                return st;
-        }
-        return AM_OK;
-    }
-    size_t n = w->pop_n - from;
-    for (size_t i = 0; i < n; i++)
-        ga_grow_request(rng, NULL, 0, init_len, c->init_tries, init_len, w->pop[from + i].m,
-                        &w->grow_req[i]);
-    am_status st = ga_grow_batch(rng, api, s, w->grow_req, n, w->n_modules, w->grow_len, err);
-    for (size_t i = 0; i < n && st == AM_OK; i++)
-        w->pop[from + i].len = w->grow_len[i];
-    return st;
-}
-
-/* New plans for pop[from, pop_n): initial plans, or once there is a floor,
- * the floor and a feasible random walk of 1..init_length modules after it,
- * through the core's growth call when it has one (ABI 1.6). */
+/* New plans for pop[from, pop_n): feasible random walks of 1..init_len
+ * modules from the start (initial plans and restarts), or once there is a
+ * floor, the floor and such a walk after it. Through the core's growth call
+ * (ABI 1.6) in one batch, each walk's length and seed drawn in plan order;
+ * else one by one (an initial plan as ga_init_plan draws it). */
 static am_status ga_refill(ga_work *w, const ga_config *c, ga_rng *rng, size_t from,
                            size_t init_len, const am_search_api *api, am_search *s,
                            am_error *err)
 {
-    if (!w->floor_len)
-        return ga_init_plans(w, c, rng, api, s, init_len, from, err);
     if (ga_api_grow(api)) {
         size_t n = w->pop_n - from;
         for (size_t i = 0; i < n; i++)
-            ga_grow_request(rng, w->floor, w->floor_len, init_len, c->init_tries, w->max_len,
-                            w->pop[from + i].m, &w->grow_req[i]);
+            ga_grow_request(rng, w->floor_len ? w->floor : NULL, w->floor_len, init_len,
+                            c->init_tries, w->max_len, w->pop[from + i].m, &w->grow_req[i]);
         am_status st = ga_grow_batch(rng, api, s, w->grow_req, n, w->n_modules, w->grow_len,
                                      err);
         for (size_t i = 0; i < n && st == AM_OK; i++)
@@ -586,8 +558,11 @@ static am_status ga_refill(ga_work *w, const ga_config *c, ga_rng *rng, size_t f
     ga_init_buffers buf = {w->state, w->state_next, w->admitted};
     for (size_t k = from; k < w->pop_n; k++) {
         ga_plan *p = &w->pop[k];
-        am_status st = ga_grow_child(rng, api, s, w->floor, w->floor_len, init_len,
-                                     c->init_tries, w->max_len, &buf, p->m, &p->len, err);
+        am_status st = w->floor_len
+                           ? ga_grow_child(rng, api, s, w->floor, w->floor_len, init_len,
+                                           c->init_tries, w->max_len, &buf, p->m, &p->len, err)
+                           : ga_init_plan(rng, api, s, init_len, c->init_tries, &buf, p->m,
+                                          &p->len, err);
         if (st != AM_OK)
             return st;
     }
@@ -941,7 +916,7 @@ static am_status ga_run(void *inst, const am_search_api *api, am_search *s, uint
     /* With the core's growth call, every initial plan at once on its
      * threads; else one by one, checking for a stop between them. */
     if (built < w.pop_n && ga_api_grow(api)) {
-        if ((st = ga_init_plans(&w, c, &rng, api, s, init_len, built, err)) != AM_OK)
+        if ((st = ga_refill(&w, c, &rng, built, init_len, api, s, err)) != AM_OK)
             goto out;
         built = w.pop_n;
     }
