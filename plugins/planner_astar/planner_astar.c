@@ -31,7 +31,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "astar_open.h"
+#include "open_list.h"
 #include "key_set.h"
 
 enum { PARAM_MAX_STATES, PARAM_WEIGHT, PARAM_WEIGHT_STEP, PARAM_OBJECTIVE, PARAM_ANYTIME, N_PARAMS };
@@ -82,7 +82,7 @@ typedef struct astar_run {
     astar_node *node;
     unsigned char *state; /* node i's state at i * state_size */
     size_t node_cap;
-    astar_open open;
+    open_list open;
     uint32_t *incons;
     size_t n_incons, incons_cap;
     unsigned char *key, *next;
@@ -149,7 +149,7 @@ static am_status astar_create(const am_host *host, const am_params *params, void
 static void run_free(astar_run *r)
 {
     key_set_free(&r->set);
-    astar_open_free(&r->open);
+    open_list_free(&r->open);
     free(r->node);
     free(r->state);
     free(r->incons);
@@ -198,10 +198,10 @@ static unsigned char *state_of(const astar_run *r, uint32_t i)
 }
 
 /* The open list's priority of node i. */
-static astar_entry entry_of(const astar_run *r, uint32_t i, int bottleneck)
+static open_entry entry_of(const astar_run *r, uint32_t i, int bottleneck)
 {
     const astar_node *n = &r->node[i];
-    astar_entry e;
+    open_entry e;
     if (bottleneck) {
         e.key = n->peak;
         e.tie = (double)n->g + n->h;
@@ -214,7 +214,7 @@ static astar_entry entry_of(const astar_run *r, uint32_t i, int bottleneck)
     return e;
 }
 
-static int entry_live(const astar_run *r, const astar_entry *e)
+static int entry_live(const astar_run *r, const open_entry *e)
 {
     const astar_node *n = &r->node[e->node];
     return e->g == n->g && !(n->closed == r->iteration && n->closed_g == n->g);
@@ -312,7 +312,7 @@ static double lower_bound(const astar_run *r, uint32_t cur)
 {
     double lb = r->have_plan ? (double)r->plan_length : INFINITY;
     for (size_t k = 0; k < r->open.n; k++) {
-        const astar_entry *e = &r->open.e[k];
+        const open_entry *e = &r->open.e[k];
         if (!entry_live(r, e))
             continue;
         double f = (double)r->node[e->node].g + r->node[e->node].h;
@@ -458,8 +458,8 @@ static am_status expand(astar_run *r, uint32_t i, int bottleneck, search_end *en
                 continue;
             }
         }
-        astar_entry e = entry_of(r, x, bottleneck);
-        if (astar_open_push(&r->open, &e) != 0)
+        open_entry e = entry_of(r, x, bottleneck);
+        if (open_list_push(&r->open, &e) != 0)
             return nomem(r, err);
     }
     return AM_OK;
@@ -477,9 +477,9 @@ static am_status improve(astar_run *r, int bottleneck, search_end *end, am_error
 {
     *end = SEARCH_DONE;
     while (r->open.n > 0) {
-        astar_entry top = r->open.e[0];
+        open_entry top = r->open.e[0];
         if (!entry_live(r, &top)) {
-            (void)astar_open_pop(&r->open);
+            (void)open_list_pop(&r->open);
             continue;
         }
         if (r->have_plan &&
@@ -489,7 +489,7 @@ static am_status improve(astar_run *r, int bottleneck, search_end *end, am_error
             *end = SEARCH_STOPPED;
             return AM_OK;
         }
-        (void)astar_open_pop(&r->open);
+        (void)open_list_pop(&r->open);
         am_status st = expand(r, top.node, bottleneck, end, err);
         if (st != AM_OK || *end != SEARCH_DONE)
             return st;
@@ -511,12 +511,12 @@ static am_status next_iteration(astar_run *r, am_error *err)
     r->iteration++;
     for (size_t j = 0; j < r->open.n; j++)
         r->open.e[j] = entry_of(r, r->open.e[j].node, 0);
-    astar_open_heapify(&r->open);
+    open_list_heapify(&r->open);
     for (size_t j = 0; j < r->n_incons; j++) {
         uint32_t x = r->incons[j];
         r->node[x].incons = 0;
-        astar_entry e = entry_of(r, x, 0);
-        if (astar_open_push(&r->open, &e) != 0)
+        open_entry e = entry_of(r, x, 0);
+        if (open_list_push(&r->open, &e) != 0)
             return nomem(r, err);
     }
     r->n_incons = 0;
@@ -526,7 +526,7 @@ static am_status next_iteration(astar_run *r, am_error *err)
 static void reset(astar_run *r)
 {
     key_set_free(&r->set);
-    astar_open_free(&r->open);
+    open_list_free(&r->open);
     free(r->key);
     free(r->next);
     free(r->admitted);
@@ -628,8 +628,8 @@ static am_status search(const astar *a, astar_run *r, uint32_t *plan, size_t *le
     if (st != AM_OK)
         return st;
     if (!a->peak) {
-        astar_entry e = entry_of(r, 0, 0);
-        if (astar_open_push(&r->open, &e) != 0)
+        open_entry e = entry_of(r, 0, 0);
+        if (open_list_push(&r->open, &e) != 0)
             return nomem(r, err);
         if ((st = anytime(r, &end, msg, sizeof msg, err)) != AM_OK)
             return st;
@@ -639,8 +639,8 @@ static am_status search(const astar *a, astar_run *r, uint32_t *plan, size_t *le
     /* Objective peak, first search: the least peak. */
     r->w = 1;
     r->bottleneck = 1;
-    astar_entry e = entry_of(r, 0, 1);
-    if (astar_open_push(&r->open, &e) != 0)
+    open_entry e = entry_of(r, 0, 1);
+    if (open_list_push(&r->open, &e) != 0)
         return nomem(r, err);
     if ((st = improve(r, 1, &end, err)) != AM_OK)
         return st;
@@ -681,7 +681,7 @@ static am_status search(const astar *a, astar_run *r, uint32_t *plan, size_t *le
     r->plan_peak = least;
     r->plan_parent = KEY_SET_NONE;
     e = entry_of(r, 0, 0);
-    if (astar_open_push(&r->open, &e) != 0)
+    if (open_list_push(&r->open, &e) != 0)
         return nomem(r, err);
     r->w = a->weight;
     /* Until the second search improves on it, the plan is the first's:

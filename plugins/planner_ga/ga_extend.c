@@ -7,19 +7,13 @@
 
 #include "ga_fail.h"
 #include "key_set.h"
+#include "open_list.h"
 
 /* A state reached: how, and its place in the order of expansion. */
 typedef struct ext_node {
     uint32_t parent, slot, g;
     double h;
 } ext_node;
-
-/* Open-list entry: smaller f first, then smaller h, then the older node, so
- * the order is a function of the search alone. */
-typedef struct ext_open {
-    double f, h;
-    uint32_t node;
-} ext_open;
 
 typedef struct ext_run {
     const am_search_api *api;
@@ -29,57 +23,10 @@ typedef struct ext_run {
     ext_node *node;
     unsigned char *states; /* one search state per node */
     size_t cap;            /* nodes (and states) allocated */
-    ext_open *heap;
-    size_t n_heap, cap_heap;
+    open_list open; /* f = g + weight * h first, then h, then the older node */
     unsigned char *key, *next;
     uint32_t *admitted;
 } ext_run;
-
-static int open_less(const ext_open *a, const ext_open *b)
-{
-    if (a->f != b->f)
-        return a->f < b->f;
-    if (a->h != b->h)
-        return a->h < b->h;
-    return a->node < b->node;
-}
-
-static int open_push(ext_run *r, ext_open x)
-{
-    if (r->n_heap == r->cap_heap) {
-        size_t cap = r->cap_heap ? 2 * r->cap_heap : 256;
-        ext_open *h = realloc(r->heap, cap * sizeof *h);
-        if (!h)
-            return -1;
-        r->heap = h;
-        r->cap_heap = cap;
-    }
-    size_t i = r->n_heap++;
-    for (; i > 0 && open_less(&x, &r->heap[(i - 1) / 2]); i = (i - 1) / 2)
-        r->heap[i] = r->heap[(i - 1) / 2];
-    r->heap[i] = x;
-    return 0;
-}
-
-static ext_open open_pop(ext_run *r)
-{
-    ext_open top = r->heap[0], last = r->heap[--r->n_heap];
-    size_t i = 0;
-    for (;;) {
-        size_t c = 2 * i + 1;
-        if (c >= r->n_heap)
-            break;
-        if (c + 1 < r->n_heap && open_less(&r->heap[c + 1], &r->heap[c]))
-            c++;
-        if (!open_less(&r->heap[c], &last))
-            break;
-        r->heap[i] = r->heap[c];
-        i = c;
-    }
-    if (r->n_heap)
-        r->heap[i] = last;
-    return top;
-}
 
 /* Room for node number n. */
 static int node_reserve(ext_run *r, size_t n)
@@ -113,7 +60,8 @@ static uint32_t add_node(ext_run *r, const void *state, uint32_t parent, uint32_
     double h = r->api->heuristic(r->s, state);
     r->node[i] = (ext_node){parent, slot, g, h};
     memcpy(r->states + (size_t)i * r->state_size, state, r->state_size);
-    if (open_push(r, (ext_open){g + weight * h, h, i}) != 0)
+    open_entry e = {g + weight * h, h, i, g};
+    if (open_list_push(&r->open, &e) != 0)
         return KEY_SET_NONE;
     return i;
 }
@@ -123,7 +71,7 @@ static void run_free(ext_run *r)
     key_set_free(&r->set);
     free(r->node);
     free(r->states);
-    free(r->heap);
+    open_list_free(&r->open);
     free(r->key);
     free(r->next);
     free(r->admitted);
@@ -157,9 +105,9 @@ am_status ga_extend(const am_search_api *api, am_search *s, const void *start, s
     }
     res->h_from = r.node[0].h;
     uint32_t best = 0, goal = KEY_SET_NONE;
-    while (r.n_heap > 0 && res->expanded < budget && goal == KEY_SET_NONE &&
+    while (r.open.n > 0 && res->expanded < budget && goal == KEY_SET_NONE &&
            !api->should_stop(s)) {
-        ext_open e = open_pop(&r);
+        open_entry e = open_list_pop(&r.open);
         res->expanded++;
         const ext_node here = r.node[e.node];
         size_t n_adm = api->admitted(s, r.states + (size_t)e.node * r.state_size, r.admitted);
