@@ -378,7 +378,7 @@ HEADERS := $(wildcard core/include/amplan/*.h)
 # The plugin SDK's header-only helpers (static inline: they link nothing).
 SDK_HEADERS := $(wildcard core/include/amplan/sdk/*.h)
 MODEL_FILES := $(wildcard robots/*/*.yaml robots/*/models/*.yaml)
-TASK_FILES := $(wildcard tasks/*.yaml) tasks/README.md
+TASK_FILES := $(wildcard tasks/*.yaml tasks/reconstruction/*.yaml) tasks/README.md
 EXAMPLE_FILES := examples/cart/cart.c examples/cart/cart.yaml
 # amplan.pc names its folders relative to ${prefix} where they lie under it.
 pc_dir = $(patsubst $(PREFIX)/%,$${prefix}/%,$(1))
@@ -404,7 +404,8 @@ install: all
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
 	for f in $(MODEL_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
 	    install -m 644 $$f $(DESTDIR)$(DATA_INSTALL_DIR)/$$f || exit 1; done
-	install -m 644 $(TASK_FILES) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks/
+	for f in $(TASK_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
+	    install -m 644 $$f $(DESTDIR)$(DATA_INSTALL_DIR)/$$f || exit 1; done
 	install -m 644 $(EXAMPLE_FILES) $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(call pc_dir,$(PLUGIN_INSTALL_DIR))|' \
 	    -e 's|@INCLUDE_DIR@|$(call pc_dir,$(includedir))|' \
@@ -421,10 +422,10 @@ uninstall:
 	rm -f $(foreach so,$(PLUGINS),$(DESTDIR)$(PLUGIN_INSTALL_DIR)/$(notdir $(so)))
 	rm -f $(LCM_TYPES:core/lcm/%=$(DESTDIR)$(LCM_INSTALL_DIR)/%)
 	rm -f $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%)
-	rm -f $(TASK_FILES:tasks/%=$(DESTDIR)$(DATA_INSTALL_DIR)/tasks/%)
+	rm -f $(TASK_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%)
 	rm -f $(EXAMPLE_FILES:examples/%=$(DESTDIR)$(DATA_INSTALL_DIR)/examples/%)
 	-rmdir $(DESTDIR)$(includedir)/amplan/sdk $(DESTDIR)$(includedir)/amplan $(DESTDIR)$(PLUGIN_INSTALL_DIR) $(DESTDIR)$(libdir)/amplan \
-	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
+	    $(DESTDIR)$(LCM_INSTALL_DIR) $(DESTDIR)$(DATA_INSTALL_DIR)/tasks/reconstruction $(DESTDIR)$(DATA_INSTALL_DIR)/tasks \
 	    $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart $(DESTDIR)$(DATA_INSTALL_DIR)/examples \
 	    $(sort $(dir $(MODEL_FILES:%=$(DESTDIR)$(DATA_INSTALL_DIR)/%))) \
 	    $(DESTDIR)$(DATA_INSTALL_DIR)/robots $(DESTDIR)$(DATA_INSTALL_DIR) 2>/dev/null

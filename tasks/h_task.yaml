@@ -8,10 +8,10 @@
 # A reconstruction (the paper publishes no coordinates): tasks/README.md, "The
 # H task", gives the grid, why the layout is as it is and which dimensions are
 # guesses. Each stroke of the H is a pair of peg rails with the robot between
-# them; the bars' rails are tasks/ladder.yaml's (20 in apart, rows every 6 in),
+# them; the bars' rails are tasks/ladder.yaml's (22 in apart, rows every 6 in),
 # the cross bar's are rows 3 and 6 of the bars (18 in apart), pegs every 6 in.
 #
-# Peg ids: 10 * column + row; columns 1..7 at x = -32, -12, -6, 0, 6, 12, 32 in,
+# Peg ids: 10 * column + row; columns 1..7 at x = -34, -12, -6, 0, 6, 12, 34 in,
 # rows 0..9 at y = 0, 6, ..., 54 in.
 #
 #   y=54  19 29  .  .  . 69 79
@@ -24,28 +24,28 @@
 #   y=12  12 22  .  .  . 62 72
 #   y= 6  11 21  .  .  . 61 71
 #   y= 0  10 20  .  .  . 60 70
-#        x=-32 -12 -6  0  6 12 32
+#        x=-34 -12 -6  0  6 12 34
 #
-#   A: body at (-22, 7), legs on 13, 23, 20 (tasks/ladder.yaml's start, in the left bar)
-#   SG1: body at (-22, 27), the left bar's centre line at the cross bar's
-#   SG2: body at (22, 27), the same in the right bar
-#   B: body at (22, 7), A's place in the right bar
+#   A: body at (-23, 7), legs on 13, 23, 20 (tasks/ladder.yaml's start, in the left bar)
+#   SG1: body at (-23, 27), the left bar's centre line at the cross bar's
+#   SG2: body at (23, 27), the same in the right bar
+#   B: body at (23, 7), A's place in the right bar
 task: h_task
 description: A to B across an H of pegs, joint torque within 1500 oz-in, with sub-goals
 robot: libra
 units: {length: in, angle: deg, torque: oz-in}
 world:
   pegs:
-    - {id: 10, at: [-32, 0]}
-    - {id: 11, at: [-32, 6]}
-    - {id: 12, at: [-32, 12]}
-    - {id: 13, at: [-32, 18]}
-    - {id: 14, at: [-32, 24]}
-    - {id: 15, at: [-32, 30]}
-    - {id: 16, at: [-32, 36]}
-    - {id: 17, at: [-32, 42]}
-    - {id: 18, at: [-32, 48]}
-    - {id: 19, at: [-32, 54]}
+    - {id: 10, at: [-34, 0]}
+    - {id: 11, at: [-34, 6]}
+    - {id: 12, at: [-34, 12]}
+    - {id: 13, at: [-34, 18]}
+    - {id: 14, at: [-34, 24]}
+    - {id: 15, at: [-34, 30]}
+    - {id: 16, at: [-34, 36]}
+    - {id: 17, at: [-34, 42]}
+    - {id: 18, at: [-34, 48]}
+    - {id: 19, at: [-34, 54]}
     - {id: 20, at: [-12, 0]}
     - {id: 21, at: [-12, 6]}
     - {id: 22, at: [-12, 12]}
@@ -68,24 +68,24 @@ world:
     - {id: 67, at: [12, 42]}
     - {id: 68, at: [12, 48]}
     - {id: 69, at: [12, 54]}
-    - {id: 70, at: [32, 0]}
-    - {id: 71, at: [32, 6]}
-    - {id: 72, at: [32, 12]}
-    - {id: 73, at: [32, 18]}
-    - {id: 74, at: [32, 24]}
-    - {id: 75, at: [32, 30]}
-    - {id: 76, at: [32, 36]}
-    - {id: 77, at: [32, 42]}
-    - {id: 78, at: [32, 48]}
-    - {id: 79, at: [32, 54]}
+    - {id: 70, at: [34, 0]}
+    - {id: 71, at: [34, 6]}
+    - {id: 72, at: [34, 12]}
+    - {id: 73, at: [34, 18]}
+    - {id: 74, at: [34, 24]}
+    - {id: 75, at: [34, 30]}
+    - {id: 76, at: [34, 36]}
+    - {id: 77, at: [34, 42]}
+    - {id: 78, at: [34, 48]}
+    - {id: 79, at: [34, 54]}
 start:
-  body: {at: [-22, 7], theta: 0}
+  body: {at: [-23, 7], theta: 0}
   legs: {1: 13, 2: 23, 3: 20}
 subgoals:
-  - body: {at: [-22, 27], tolerance: 1}   # SG1
-  - body: {at: [22, 27], tolerance: 1}    # SG2
+  - body: {at: [-23, 27], tolerance: 1}   # SG1
+  - body: {at: [23, 27], tolerance: 1}    # SG2
 goal:
-  body: {at: [22, 7], tolerance: 1}       # B
+  body: {at: [23, 7], tolerance: 1}       # B
 inventory:
   body_step: 1
   rotate_step: 5

@@ -1,5 +1,5 @@
 # The modified ladder (paper, section 3.2, Figure 8): tasks/ladder.yaml with
-# four pegs removed from the right column (x = 10 in, y = 24..42 in: ids 10,
+# four pegs removed from the right column (x = 11 in, y = 24..42 in: ids 10,
 # 12, 14, 16). A reconstruction: tasks/README.md says which dimensions are
 # guesses.
 task: modified_ladder
@@ -8,20 +8,20 @@ robot: libra
 units: {length: in, angle: deg, torque: oz-in}
 world:
   pegs:
-    - {id: 1, at: [-10, 0]}
-    - {id: 2, at: [10, 0]}
-    - {id: 3, at: [-10, 6]}
-    - {id: 4, at: [10, 6]}
-    - {id: 5, at: [-10, 12]}
-    - {id: 6, at: [10, 12]}
-    - {id: 7, at: [-10, 18]}
-    - {id: 8, at: [10, 18]}
-    - {id: 9, at: [-10, 24]}
-    - {id: 11, at: [-10, 30]}
-    - {id: 13, at: [-10, 36]}
-    - {id: 15, at: [-10, 42]}
-    - {id: 17, at: [-10, 48]}
-    - {id: 18, at: [10, 48]}
+    - {id: 1, at: [-11, 0]}
+    - {id: 2, at: [11, 0]}
+    - {id: 3, at: [-11, 6]}
+    - {id: 4, at: [11, 6]}
+    - {id: 5, at: [-11, 12]}
+    - {id: 6, at: [11, 12]}
+    - {id: 7, at: [-11, 18]}
+    - {id: 8, at: [11, 18]}
+    - {id: 9, at: [-11, 24]}
+    - {id: 11, at: [-11, 30]}
+    - {id: 13, at: [-11, 36]}
+    - {id: 15, at: [-11, 42]}
+    - {id: 17, at: [-11, 48]}
+    - {id: 18, at: [11, 48]}
 start:
   body: {at: [0, 7], theta: 0}
   legs: {1: 7, 2: 8, 3: 2}

@@ -1,4 +1,6 @@
-/* Test support for the LIBRA tests: the libra.yaml model built in code.
+/* Test support for the LIBRA tests: the "reconstruction" model
+ * (robots/libra/models/reconstruction.yaml) built in code: the unit tests'
+ * hand values are computed for its round numbers.
  * Header-only: the functions are static, used by each LIBRA test. */
 #ifndef AMPLAN_TEST_LIBRA_FIXTURE_H
 #define AMPLAN_TEST_LIBRA_FIXTURE_H
@@ -10,8 +12,8 @@
 #include "../robots/libra/libra_model.h"
 #include "support/rng.h"
 
-/* The libra.yaml numbers, built in code (test_model_file_matches checks that
- * the file says the same). */
+/* The reconstruction's numbers, built in code (test_model_file_matches checks
+ * that the file says the same). */
 static inline void build_model(libra_model *m)
 {
     memset(m, 0, sizeof(*m));

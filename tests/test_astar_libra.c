@@ -135,13 +135,13 @@ static void check_admissible(const char *task)
 static void test_libra_admissible(void **state)
 {
     (void)state;
-    check_admissible(AM_SRC_DIR "/tests/fixtures/tasks/modified_ladder_step3.yaml");
+    check_admissible(AM_SRC_DIR "/tests/fixtures/tasks/modified_ladder_step2.yaml");
 }
 
 static void test_libra_admissible_subgoal(void **state)
 {
     (void)state;
-    check_admissible(AM_SRC_DIR "/tests/fixtures/tasks/modified_ladder_step3_subgoal.yaml");
+    check_admissible(AM_SRC_DIR "/tests/fixtures/tasks/modified_ladder_step2_subgoal.yaml");
 }
 
 static void test_abi12_robot_gets_zero(void **state)

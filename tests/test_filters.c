@@ -41,10 +41,12 @@ typedef struct flt {
     am_host host;
 } flt;
 
+/* The reconstruction model: the hand values here are its round numbers
+ * (tests/libra_fixture.h), and the libra_* fixtures are its layouts. */
 static void open_task(fx *f, const char *task)
 {
     am_error err = {0};
-    am_test_open_session(&f->s, task, 0);
+    am_test_open_session_param(&f->s, task, 0, "libra.model=reconstruction");
     f->d = f->s.robot_def;
     f->r = f->s.robot;
     f->size = f->d->state_size(f->r);

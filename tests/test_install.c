@@ -98,11 +98,13 @@ static void test_install_layout(void **state)
     assert_installed("share/amplan/examples/cart/cart.c");
     assert_installed("share/amplan/examples/cart/cart.yaml");
     /* The robot models and example tasks: an installed amplan needs no tree. */
-    assert_installed("share/amplan/robots/libra/libra.yaml");
+    assert_installed("share/amplan/robots/libra/models/premises.yaml");
+    assert_installed("share/amplan/robots/libra/models/reconstruction.yaml");
     assert_installed("share/amplan/robots/rover/rover.yaml");
     assert_installed("share/amplan/tasks/ladder.yaml");
     assert_installed("share/amplan/tasks/modified_ladder.yaml");
-    assert_installed("share/amplan/tasks/h_task_human.plan.yaml");
+    assert_installed("share/amplan/tasks/reconstruction/modified_ladder.yaml");
+    assert_installed("share/amplan/tasks/reconstruction/h_task_human.plan.yaml");
 
     char pc[1024];
     snprintf(pc, sizeof pc, "%s" PREFIX "/lib/pkgconfig/amplan.pc", stage);

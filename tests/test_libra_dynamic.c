@@ -34,11 +34,16 @@
 #include "../robots/libra/libra_statics.h"
 
 #define IN 0.0254
+/* The hand-built worlds are the reconstruction's (libra_fixture.h's round
+ * numbers) on its ladder, with its shortest ladder plan (bfs). */
+#define LADDER_R "tasks/reconstruction/ladder.yaml"
+#define PLAN_R "tests/fixtures/plans/reconstruction/ladder_bfs.plan.yaml"
+/* The default model's: the ladder's shortest plan, the default plan
+ * (`amplan -t modified_ladder.yaml`, seed 1, as planned on this branch) and
+ * the shortest plan of the modified ladder (bfs). */
 #define LADDER "tasks/ladder.yaml"
 #define PLAN "tests/fixtures/plans/ladder_bfs.plan.yaml"
 #define MODIFIED "tasks/modified_ladder.yaml"
-/* The default plan (`amplan -t modified_ladder.yaml`, seed 1, as planned on
- * this branch) and the shortest plan of the modified ladder (bfs). */
 #define DEFAULT_PLAN "tests/fixtures/plans/modified_ladder_ga1.plan.yaml"
 #define MODIFIED_BFS "tests/fixtures/plans/modified_ladder_bfs.plan.yaml"
 #define TOL 0.05 /* the 5 % */
@@ -64,8 +69,9 @@ static world *world_open_with(libra_dyn_controller c, double limit, double rate)
     assert_non_null(W);
     am_options o;
     memset(&o, 0, sizeof o);
-    o.task = LADDER;
+    o.task = LADDER_R;
     o.quiet = 1;
+    o.params[o.n_params++] = "libra.model=reconstruction";
     am_error err = {0};
     am_status st = am_session_open(&W->s, &o, &err);
     if (st != AM_OK) {
@@ -76,7 +82,7 @@ static world *world_open_with(libra_dyn_controller c, double limit, double rate)
     build_model(&W->model);
     for (int j = 0; limit > 0 && j < LIBRA_N_JOINTS; j++)
         W->model.actuator[j].torque_limit = limit;
-    /* tasks/ladder.yaml: peg 2r+1 at (-10, 6r) in, peg 2r+2 at (10, 6r) in. */
+    /* tasks/reconstruction/ladder.yaml: peg 2r+1 at (-10, 6r) in, peg 2r+2 at (10, 6r) in. */
     W->task.n_pegs = 18;
     for (int k = 0; k < 18; k++) {
         W->task.peg[k].id = k + 1;
@@ -500,7 +506,7 @@ static void test_ladder_plan_velocity(void **state)
     world *W = world_open(LIBRA_DYN_VELOCITY);
     double *qs;
     size_t n;
-    libra_state *s = plan_states(&W->s, PLAN, &qs, &n);
+    libra_state *s = plan_states(&W->s, PLAN_R, &qs, &n);
     assert_int_equal(n, 47);
     to_task_frame(&W->s, s, n);
     n = LADDER_STEPS + 1;
@@ -700,10 +706,10 @@ static void test_command(void **state)
     size_t rows = 0;
     for (const char *p = strchr(t + 1, '\n') + 1; (p = strchr(p, '\n')) && p[1] == ' '; p++)
         rows++;
-    assert_int_equal(rows, 47); /* states 0..46 */
+    assert_int_equal(rows, 42); /* states 0..41 */
     assert_non_null(strstr(t, "\n    0  start "));
-    assert_non_null(strstr(t, "\n   46  003  "));
-    const char *sum = strstr(t, "\ndynamic replay: 47 states, largest difference +");
+    assert_non_null(strstr(t, "\n   41  002  "));
+    const char *sum = strstr(t, "\ndynamic replay: 42 states, largest difference +");
     assert_non_null(sum);
     assert_non_null(strstr(sum, " %, 0 states not held\n"));
     const char *end = strchr(sum + 1, '\n');
@@ -718,8 +724,8 @@ static void test_command(void **state)
         held += strstr(line, "  dynamic: ") && strstr(line, ", held: true, why: [], ");
     }
     fclose(tf);
-    assert_int_equal(dyn, 47);
-    assert_int_equal(held, 47);
+    assert_int_equal(dyn, 42);
+    assert_int_equal(held, 42);
     assert_int_equal(unlink(out), 0);
 }
 

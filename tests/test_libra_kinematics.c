@@ -1,7 +1,7 @@
 /* LIBRA model loading (robots/libra/libra_model.c) and leg kinematics
  * (libra_kinematics.c): FK hand values, FK/IK round trips, every joint limit
  * of every leg at 1e-9 rad either side, IK failure
- * reasons and their number formatting, libra.yaml through the core's am_tree reader and its errors. */
+^ * reasons and their number formatting, the reconstruction model file through the core's am_tree reader and its errors. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -405,7 +405,7 @@ static void test_model_file_matches(void **state)
     am_error err;
     char buf[2048];
     memset(&err, 0, sizeof(err));
-    if (t->load(AM_SRC_DIR "/robots/libra/libra.yaml", &root, &err) != AM_OK)
+    if (t->load(AM_SRC_DIR "/robots/libra/models/reconstruction.yaml", &root, &err) != AM_OK)
         fail_msg("%s", am_error_format(&err, buf, sizeof(buf)));
     libra_model got, want;
     if (libra_model_load(t, root, &got, &err) != AM_OK)

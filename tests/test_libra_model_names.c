@@ -1,6 +1,6 @@
 /* LIBRA's geometry as a parameter (robots/libra/README.md, "Named models" and
  * "The geometry study"): a model name is robots/libra/models/NAME.yaml and
- * "reconstruction" is today's default; a geometry file changes the model (a
+ * "premises" is the default ("reconstruction" the first reconstruction); a geometry file changes the model (a
  * link split changes the reach and the complete search's shortest plan); bad
  * values are one-line errors, exit 2; and the study's script runs end to end
  * on a 2-sample grid. */
@@ -32,10 +32,10 @@ static void load_model(const char *path, libra_model *m)
     t->release(root);
 }
 
-/* A copy of libra.yaml with link 1 and link 2 of the given lengths. */
+/* A copy of the reconstruction model with link 1 and link 2 of the given lengths. */
 static void write_split(const char *path, double l1, double l2)
 {
-    char *text = am_test_slurp(AM_SRC_DIR "/robots/libra/libra.yaml");
+    char *text = am_test_slurp(AM_SRC_DIR "/robots/libra/models/reconstruction.yaml");
     assert_non_null(text);
     FILE *f = fopen(path, "w");
     assert_non_null(f);
@@ -58,8 +58,8 @@ static void test_model_names(void **state)
     assert_string_equal(libra_model_file("reconstruction", buf, sizeof buf, &err),
                         "robots/libra/models/reconstruction.yaml");
     /* Anything with a '/' or a '.' is a path, as before. */
-    assert_string_equal(libra_model_file("robots/libra/libra.yaml", buf, sizeof buf, &err),
-                        "robots/libra/libra.yaml");
+    assert_string_equal(libra_model_file("robots/libra/models/premises.yaml", buf, sizeof buf, &err),
+                        "robots/libra/models/premises.yaml");
     assert_string_equal(libra_model_file("mine.yaml", buf, sizeof buf, &err), "mine.yaml");
     assert_null(libra_model_file("", buf, sizeof buf, &err));
     assert_int_equal(err.code, AM_ERR_INPUT);
@@ -70,15 +70,29 @@ static void test_model_names(void **state)
     assert_non_null(strstr(err.msg, "at most 64 characters"));
 }
 
-/* Today's default and the named model "reconstruction" are the same robot,
- * number for number (until the default changes: then this names the new one). */
-static void test_reconstruction_is_the_default(void **state)
+/* The default (no libra.model) is the named model "premises": the complete
+ * search's whole plan file, outside its run: line, is the same. */
+static void test_premises_is_the_default(void **state)
 {
     (void)state;
-    libra_model a, b;
-    load_model(AM_SRC_DIR "/robots/libra/libra.yaml", &a);
-    load_model(AM_SRC_DIR "/robots/libra/models/reconstruction.yaml", &b);
-    assert_memory_equal(&a, &b, sizeof a);
+    char out_default[512], out_named[512];
+    am_test_tmp_path(out_default, sizeof out_default, "default.plan.yaml");
+    am_test_tmp_path(out_named, sizeof out_named, "premises.plan.yaml");
+    const char *def[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
+                         "--no-lcm", "--quiet", "--out", out_default, NULL};
+    const char *named[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
+                           "--param", "libra.model=premises", "--no-lcm", "--quiet", "--out",
+                           out_named, NULL};
+    int rc = am_test_amplan_run(def, &r);
+    assert_int_equal(am_test_amplan_run(named, &r), rc);
+    char *a = am_test_plan_body(out_default), *b = am_test_plan_body(out_named);
+    assert_non_null(a);
+    assert_non_null(b);
+    /* The robot's parameters are in the file: the default's name is written. */
+    assert_non_null(strstr(a, "model: \"premises\""));
+    assert_string_equal(a, b);
+    free(a);
+    free(b);
 }
 
 /* A link split changes the model (its reach) and the complete search's answer
@@ -96,12 +110,12 @@ static void test_link_split_changes_the_plan(void **state)
     assert_true(m.max_reach > 0.319 && m.max_reach < 0.321);
     char model[600], named_out[512];
     snprintf(model, sizeof model, "libra.model=%s", path);
-    const char *split[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
+    const char *split[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml", "--planner", "bfs",
                            "--param", model, "--no-lcm", "--quiet", "--out", out, NULL};
     assert_int_equal(am_test_amplan_run(split, &r), 0);
     char *a = am_test_plan_body(out);
     am_test_tmp_path(named_out, sizeof named_out, "named.plan.yaml");
-    const char *named[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
+    const char *named[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml", "--planner", "bfs",
                            "--param", "libra.model=reconstruction", "--no-lcm", "--quiet", "--out",
                            named_out, NULL};
     assert_int_equal(am_test_amplan_run(named, &r), 0);
@@ -191,7 +205,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_model_names),
-        cmocka_unit_test(test_reconstruction_is_the_default),
+        cmocka_unit_test(test_premises_is_the_default),
         cmocka_unit_test(test_link_split_changes_the_plan),
         cmocka_unit_test(test_bad_values),
         cmocka_unit_test(test_study_two_samples),

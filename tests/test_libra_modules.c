@@ -28,9 +28,11 @@ typedef struct fx {
     size_t size;
 } fx;
 
+/* The reconstruction model: the hand values here are its round numbers
+ * (tests/libra_fixture.h), and the libra_* fixtures are its layouts. */
 static void open_task(fx *f, const char *task)
 {
-    am_test_open_session(&f->s, task, 0);
+    am_test_open_session_param(&f->s, task, 0, "libra.model=reconstruction");
     f->d = f->s.robot_def;
     f->r = f->s.robot;
     f->size = f->d->state_size(f->r);
@@ -102,7 +104,7 @@ static void test_whole_turn_same_key(void **state)
 {
     (void)state;
     fx f;
-    open_task(&f, "tasks/modified_ladder.yaml");
+    open_task(&f, "tasks/reconstruction/modified_ladder.yaml");
     assert_int_equal(f.size, sizeof(libra_state));
     libra_state a, turned, b, b2;
     am_error err;
@@ -202,7 +204,7 @@ static void reason_holds(fx *f, const void *s, const char *reason)
                joint, &at, &lo, &hi) != 5)
         return; /* not a joint-limit reason */
     double range[AM_TEST_LEGS][2][2];
-    am_test_libra_ranges(range);
+    am_test_libra_ranges("reconstruction", range);
     assert_true(leg >= 1 && leg <= AM_TEST_LEGS);
     int j = strcmp(joint, "hip") == 0 ? 0 : 1;
     if (j == 1)

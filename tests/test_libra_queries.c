@@ -28,9 +28,11 @@ typedef struct fx {
     void *r;
 } fx;
 
+/* The reconstruction model: the hand values here are its round numbers
+ * (tests/libra_fixture.h), and the libra_* fixtures are its layouts. */
 static void open_task(fx *f, const char *task)
 {
-    am_test_open_session(&f->s, task, 0);
+    am_test_open_session_param(&f->s, task, 0, "libra.model=reconstruction");
     f->d = f->s.robot_def;
     f->r = f->s.robot;
     assert_non_null(f->d->module_action);
@@ -115,7 +117,7 @@ static void test_stages_and_describe(void **state)
     am_session_close(&f.s);
 
     /* Peg ids with gaps: peg 11 is the tenth peg of the modified ladder. */
-    open_task(&f, "tasks/modified_ladder.yaml");
+    open_task(&f, "tasks/reconstruction/modified_ladder.yaml");
     size_t m = 0;
     while (m < f.s.n_modules && strcmp(f.s.modules[m].id, "111") != 0)
         m++;
@@ -162,7 +164,7 @@ static void count_circle(void *ctx, const double c[2], double r, uint32_t colour
     (void)c;
     (void)colour;
     (void)filled;
-    assert_true(fabs(r - 0.00635) < 1e-6); /* libra.yaml's peg radius */
+    assert_true(fabs(r - 0.00635) < 1e-6); /* the reconstruction's peg radius */
     ((drawn *)ctx)->circles++;
 }
 
@@ -208,7 +210,7 @@ static void test_draw(void **state)
     am_session_close(&f.s);
 }
 
-/* libra.yaml's numbers: hips 0.10 m from the centroid; the knee bends
+/* The reconstruction's numbers: hips 0.10 m from the centroid; the knee bends
  * 10..120 deg, so the foot is 2 * 0.16 cos(60 deg) = 0.16 m to
  * 2 * 0.16 cos(5 deg) = 0.31878 m from the hip. */
 static void test_reach_values(void **state)
@@ -244,7 +246,7 @@ static void test_reach_is_necessary(void **state)
     const am_tree *t = am_tree_reader();
     const am_node *root = NULL;
     am_error err = {0};
-    assert_int_equal(t->load(AM_SRC_DIR "/robots/libra/libra.yaml", &root, &err), AM_OK);
+    assert_int_equal(t->load(AM_SRC_DIR "/robots/libra/models/reconstruction.yaml", &root, &err), AM_OK);
     libra_model m;
     assert_int_equal(libra_model_load(t, root, &m, &err), AM_OK);
     t->release(root);

@@ -348,8 +348,8 @@ static void assert_holds(const char *dir, const char *name, const char *text)
     free(got);
 }
 
-/* The page (about 50 KB) does not fit where the plan file and the pictures
- * (under 20 KB each) do: the earlier report stays whole, not new pictures
+/* The page (about 140 KB) does not fit where the plan file and the pictures
+ * (under 35 KB each) do: the earlier report stays whole, not new pictures
  * beside an old page, and the message says the plan file was written. */
 static void test_report_fails_as_a_unit(void **state)
 {
@@ -366,7 +366,7 @@ static void test_report_fails_as_a_unit(void **state)
     int null = open("/dev/null", O_WRONLY);
     assert_true(null >= 0);
     char err[4096];
-    assert_int_equal(run_limited(args, null, err, sizeof err, 20000), 2);
+    assert_int_equal(run_limited(args, null, err, sizeof err, 60000), 2);
     close(null);
     snprintf(want, sizeof want,
              "amplan: %s/index.html: cannot write the report: File too large; the plan file %s "

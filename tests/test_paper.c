@@ -23,10 +23,14 @@ static am_test_result r;
 /* One oz-in in N*m (an ounce-force of 4.4482216152605 / 16 N at an inch). */
 #define OZ_IN (4.4482216152605 / 16 * 0.0254)
 
+#define RECON "libra.model=reconstruction"
+
 #define RUN(...) am_test_amplan_run((const char *const[]){__VA_ARGS__, NULL}, &r)
 
 /* Finding 2: without 005/006 no plan climbs the modified ladder, and the
- * complete search (sound filters only) proves it. */
+ * complete search (sound filters only) proves it; on the default model
+ * ("premises") that is for the paper's reason, tested below: the plain ladder
+ * needs no rotation. */
 static void test_no_plan_without_rotation(void **state)
 {
     (void)state;
@@ -35,7 +39,7 @@ static void test_no_plan_without_rotation(void **state)
     assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--planner", "bfs", "--out", out,
                          "--quiet", "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "planner: no plan: 8 states explored, none reaches the goal\n"));
+    assert_non_null(strstr(r.out, "planner: no plan: 162 states explored, none reaches the goal\n"));
     /* The modules are gone from the inventory, not merely unused. */
     assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--list-modules"), 0);
     assert_non_null(strstr(r.out, "  005    rotate body +                    removed by filter "
@@ -43,9 +47,64 @@ static void test_no_plan_without_rotation(void **state)
     unlink(out);
 }
 
+/* The legs of plan file path's grabs (a module "N.." other than "N00"), a
+ * leg's consecutive re-grips counted once, into legs (at most max). */
+static size_t grab_legs(const char *path, int *legs, size_t max)
+{
+    char *text = am_test_slurp(path);
+    assert_non_null(text);
+    char *p = strstr(text, "\nmodules: [");
+    assert_non_null(p);
+    char *end = strchr(p, ']');
+    assert_non_null(end);
+    size_t n = 0;
+    for (p = strchr(p, '"'); p && p < end; p = strchr(strchr(p + 1, '"') + 1, '"')) {
+        int leg = p[1] - '0';
+        if (leg < 1 || leg > 3 || strncmp(p + 2, "00\"", 3) == 0)
+            continue;
+        if (n == 0 || legs[n - 1] != leg) {
+            assert_true(n < max);
+            legs[n++] = leg;
+        }
+    }
+    free(text);
+    return n;
+}
+
+/* The premise the default model was chosen by (robots/libra/README.md, "The
+ * geometry study"): the plain ladder is climbable without rotation, with a
+ * periodic gait, which is why the paper needed rotation only once four pegs
+ * were removed. The informed search's proven-shortest plan without 005/006
+ * (the geometry study's check) repeats one cyclic order of the three legs. */
+static void test_ladder_without_rotation(void **state)
+{
+    (void)state;
+    char out[256];
+    am_test_tmp_path(out, sizeof out, "ladder_norot.plan.yaml");
+    assert_int_equal(RUN("-t", "tasks/ladder_norot.yaml", "--planner", "astar", "--out", out,
+                         "--quiet", "--no-lcm"),
+                     0);
+    assert_non_null(strstr(r.out, "planner: a shortest plan: 41 modules (proved by the search at "
+                                  "w = 1); 461 states\n"));
+    int legs[64];
+    size_t n = grab_legs(out, legs, 64);
+    /* Whatever its length: every leg re-grips at least twice, and the grabs
+     * keep one cyclic order (each the same as three grabs before). */
+    assert_true(n >= 6);
+    for (size_t i = 3; i < n; i++)
+        assert_int_equal(legs[i], legs[i - 3]);
+    assert_true(legs[0] != legs[1] && legs[1] != legs[2] && legs[0] != legs[2]);
+    am_test_plan_facts pf;
+    am_test_plan_facts_of(out, 0, &pf);
+    assert_true(pf.reached);
+    assert_int_equal(pf.repeated, 0);
+    assert_int_equal(pf.outside_limits, 0);
+    unlink(out);
+}
+
 /* Finding 4: with 6-in body steps the complete search proves there is no
- * plan; with 3-in steps (the largest that works, see `make paper`) there is
- * one. */
+ * plan; with 2-in steps (the largest that works on the default model, see
+ * `make paper`; 3 in on the first reconstruction) there is one. */
 static void test_body_step(void **state)
 {
     (void)state;
@@ -54,11 +113,11 @@ static void test_body_step(void **state)
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step6.yaml", "--planner",
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "planner: no plan: 43 states explored, none reaches the goal\n"));
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner",
+    assert_non_null(strstr(r.out, "planner: no plan: 1075 states explored, none reaches the goal\n"));
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step2.yaml", "--planner",
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 53 modules\n"));
+    assert_non_null(strstr(r.out, "plan reaches the goal: 52 modules\n"));
     /* Whatever its length: a shortest plan visits no state twice, keeps
      * every joint within the model's ranges, and replays to the goal. */
     am_test_plan_facts pf, rf;
@@ -70,7 +129,7 @@ static void test_body_step(void **state)
     assert_int_equal(pf.steps, (size_t)pf.length);
     char again[256];
     am_test_tmp_path(again, sizeof again, "step.replay.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--replay", out,
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step2.yaml", "--replay", out,
                          "--out", again, "--quiet", "--no-lcm"),
                      0);
     am_test_plan_facts_of(again, 0, &rf);
@@ -80,23 +139,25 @@ static void test_body_step(void **state)
     unlink(out);
 }
 
-/* Finding 6, the comparison plan's side: the H task's comparison plan
- * (tasks/h_task_human.plan.yaml, hand-written to SG1, a torque-blind re-grip
- * search after it) replays to B with the peak torque `make paper` reports,
- * measured against the actuators' saturation, and fails the task's own
- * 1500 oz-in limit at the first state that needs more. */
+/* Finding 6, the comparison plan's side, on the first reconstruction (the
+ * model it was written for): the H task's comparison plan
+ * (tasks/reconstruction/h_task_human.plan.yaml, hand-written to SG1, a
+ * torque-blind re-grip search after it) replays to B with the peak torque
+ * `make paper` reports, measured against the actuators' saturation, and
+ * fails the task's own 1500 oz-in limit at the first state that needs more. */
 static void test_h_task_human_plan(void **state)
 {
     (void)state;
     char out[256];
     am_test_tmp_path(out, sizeof out, "human.replay.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
-                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param", RECON,
+                         "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
                      0);
     assert_non_null(strstr(r.out, "plan reaches the goal: 273 modules, 3 of 3 stages reached\n"));
     assert_non_null(strstr(r.out, "peak joint torque: 2338 oz-in (16.509 N*m)"));
-    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
-                         "--out", out, "--quiet", "--no-lcm"),
+    assert_int_equal(RUN("-t", "tasks/reconstruction/h_task.yaml", "--param", RECON, "--replay",
+                         "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet",
+                         "--no-lcm"),
                      1);
     assert_non_null(strstr(r.out, "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque "
                                   "16.51 N*m exceeds the limit 10.59 N*m\n"));
@@ -113,10 +174,10 @@ static void test_h_task_human_plan(void **state)
                &tau, &limit) != 4)
         fail_msg("the failure '%s' names no joint torque", low.failure);
     assert_true(tau > limit);
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
-                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param", RECON,
+                         "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
                      0);
-    /* The task's limit (tasks/h_task.yaml: 1500 oz-in), which the message
+    /* The task's limit (tasks/reconstruction/h_task.yaml: 1500 oz-in), which the message
      * prints to 0.01 N*m. */
     assert_true(fabs(limit - 1500 * OZ_IN) < 0.005);
     am_test_plan_facts_of(out, 1500 * OZ_IN, &high);
@@ -141,8 +202,8 @@ static void test_h_task_ga_subgoals(void **state)
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
                          "--no-lcm"),
                      0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 243 modules, 3 of 3 stages reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 924 oz-in (6.524 N*m)"));
+    assert_non_null(strstr(r.out, "plan reaches the goal: 239 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 1180 oz-in (8.329 N*m)"));
     /* Whatever the GA finds: its plan keeps every joint within its range
      * and every torque within the task's 1500 oz-in, and replays to the
      * same end. */
@@ -169,6 +230,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_no_plan_without_rotation),
+        cmocka_unit_test(test_ladder_without_rotation),
         cmocka_unit_test(test_body_step),
         cmocka_unit_test(test_h_task_human_plan),
         cmocka_unit_test(test_h_task_ga_subgoals),

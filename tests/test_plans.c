@@ -128,7 +128,7 @@ static void test_ladder_seeds_and_replay(void **state)
     assert_true(bf.reached);
     assert_int_equal(bf.repeated, 0); /* a shortest plan never comes back to a state */
     assert_int_equal(bf.outside_limits, 0);
-    assert_non_null(strstr(r.out, "planner: a shortest plan: 46 modules; "));
+    assert_non_null(strstr(r.out, "planner: a shortest plan: 41 modules; "));
     assert_non_null(strstr(tb, "planner: {name: \"bfs\""));
     free(tb);
     unlink(b);
@@ -216,8 +216,9 @@ static void test_default_plan_file(void **state)
 {
     (void)state;
     unlink(AM_SRC_DIR "/ladder12.plan.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_ladder12.yaml", "--planner", "bfs",
-                         "--quiet"),
+    /* The fixture is the first reconstruction's 12-in ladder. */
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/libra_ladder12.yaml", "--param",
+                         "libra.model=reconstruction", "--planner", "bfs", "--quiet"),
                      1);
     assert_non_null(strstr(r.out, "plan file: ladder12.plan.yaml\n"));
     assert_non_null(strstr(r.out, "planner: no plan: 975 states explored, none reaches the goal"));
@@ -528,14 +529,14 @@ static void test_learn_nothing_reads_back(void **state)
     am_test_tmp_path(out, sizeof out, "nothing.plan.yaml");
     am_test_tmp_path(lib, sizeof lib, "nothing.lib.yaml");
     unlink(lib);
-    int st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--learn", lib,
+    int st = RUN("-t", "tasks/ladder.yaml", "--seed", "6", "--out", out, "--quiet", "--learn", lib,
                  "--param", "ga.generations=6", "--param", "ga.population=12");
     assert_int_equal(st, 1);
     assert_non_null(strstr(r.out, "learned: 0 macro modules appended"));
     char *text = slurp(lib);
     assert_non_null(strstr(text, "\nmodules: []\n"));
     free(text);
-    st = RUN("-t", "tasks/ladder.yaml", "--seed", "2", "--out", out, "--quiet", "--modules", lib,
+    st = RUN("-t", "tasks/ladder.yaml", "--seed", "6", "--out", out, "--quiet", "--modules", lib,
              "--learn", lib, "--param", "ga.generations=6", "--param", "ga.population=12");
     assert_int_equal(st, 1);
     unlink(out);

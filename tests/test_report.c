@@ -124,8 +124,8 @@ static void test_planning_run_report(void **state)
         "id=\"fitness\"", "id=\"torque\"",
         /* axes say their units */
         ">x (in)<", ">y (in)<", "peak joint torque (oz-in)", "the task's limit, 3000 oz-in",
-        /* the slider spans the plan's 46 modules; the summary says it reaches */
-        "max=\"46\"", "reaches the goal</b>, 46 modules",
+        /* the slider spans the plan's 41 modules; the summary says it reaches */
+        "max=\"41\"", "reaches the goal</b>, 41 modules",
         /* the inventory and filter table */
         "<td>workspace</td><td>task filter (once)</td>",
     };
@@ -188,9 +188,10 @@ static void test_compare_draws_the_failing_step(void **state)
     char dir[256], out[256];
     am_test_tmp_path(dir, sizeof dir, "report_compare_fails");
     am_test_tmp_path(out, sizeof out, "report_compare_fails.plan.yaml");
-    int st = RUN("-t", "tasks/h_task.yaml", "--planner", "bfs", "--param", "bfs.max_states=300",
-                 "--no-lcm", "--quiet", "--out", out, "--report", dir, "--compare",
-                 "tasks/h_task_human.plan.yaml");
+    /* The comparison plan the first reconstruction has, on its model. */
+    int st = RUN("-t", "tasks/reconstruction/h_task.yaml", "--param", "libra.model=reconstruction",
+                 "--planner", "bfs", "--param", "bfs.max_states=300", "--no-lcm", "--quiet", "--out",
+                 out, "--report", dir, "--compare", "tasks/reconstruction/h_task_human.plan.yaml");
     assert_int_equal(st, 1);
     char *tq = slurp(dir, "torque.svg");
     assert_non_null(strstr(tq, ">h_task_human.plan.yaml (fails at step 88)<"));
@@ -365,7 +366,7 @@ static void test_page_in_chromium(void **state)
     assert_true(count(g0, "<path") >= 7);
     assert_true(count(g20, "<path") >= 7);
     assert_true(strcmp(g0, g20) != 0);
-    assert_non_null(strstr(dom20, "id=\"stepno\">step 20 of 46<"));
+    assert_non_null(strstr(dom20, "id=\"stepno\">step 20 of 41<"));
     assert_non_null(strstr(dom20, "module "));
     free(g0);
     free(g20);

@@ -23,10 +23,10 @@
 
 /* The shortest ladder plan (tests/fixtures/plans/ladder_bfs.plan.yaml). */
 static const char *const ladder_bfs[] = {
-    "005", "005", "005", "005", "005", "003", "200", "001", "003", "003", "003", "003",
-    "003", "005", "005", "293", "300", "391", "200", "003", "003", "003", "003", "003",
-    "001", "003", "005", "003", "003", "005", "003", "003", "214", "100", "002", "003",
-    "193", "392", "200", "003", "003", "003", "003", "003", "003", "003", NULL};
+    "003", "001", "003", "001", "003", "003", "003", "005", "391", "200", "003", "003",
+    "003", "005", "003", "005", "003", "212", "391", "100", "003", "003", "003", "003",
+    "003", "003", "192", "391", "200", "003", "003", "003", "003", "003", "003", "216",
+    "391", "100", "003", "002", "002", NULL};
 
 typedef struct fx {
     am_session ses;
@@ -164,15 +164,16 @@ static void test_shortest_plan_keeps_its_length(void **state)
     uint32_t plan[MAX_PLAN];
     size_t n = plan_of(&f, ladder_bfs, plan);
     am_simplify_result r = simplify(&f, plan, &n, 1);
-    assert_int_equal(r.from, 46);
-    assert_int_equal(n, 46);
+    assert_int_equal(r.from, 41);
+    assert_int_equal(n, 41);
     assert_int_equal(r.loops, 0);
     assert_int_equal(r.shortcuts, 0);
     close_fx(&f);
 }
 
 /* Returns to a state already visited: a release and a grab of the same peg
- * (200 208), an inverse pair of moves and of turns. One stretch from the
+ * (200 208), an inverse pair of moves and of turns (at the start, +y before
+ * -y and + before -: the other orders leave the reach or the hip's range). One stretch from the
  * start back to it goes; the rest is the shortest plan. */
 static void test_libra_loops(void **state)
 {
@@ -180,35 +181,36 @@ static void test_libra_loops(void **state)
     fx f;
     open_fx(&f, "tasks/ladder.yaml", NULL);
     uint32_t plan[MAX_PLAN];
-    static const char *const detour[] = {"200", "208", "004", "003", "006", "005", NULL};
+    static const char *const detour[] = {"200", "208", "003", "004", "005", "006", NULL};
     size_t n = detour_plan(&f, detour, 0, plan);
-    assert_int_equal(n, 52);
+    assert_int_equal(n, 47);
     am_simplify_result r = simplify(&f, plan, &n, 0);
-    assert_int_equal(r.from, 52);
+    assert_int_equal(r.from, 47);
     assert_int_equal(r.loops, 1);
     assert_int_equal(r.loop_modules, 6);
-    assert_int_equal(n, 46);
+    assert_int_equal(n, 41);
     am_module_info mi;
     for (size_t k = 0; k < n; k++)
         assert_string_equal(id_of(&f, plan[k], &mi), ladder_bfs[k]);
     close_fx(&f);
 }
 
-/* A detour that never comes back to a plan state: -y, turn, +y where the
- * turn alone would do. No loop to cut; a shortcut takes it out. */
+/* A detour that never comes back to a plan state: turn, +y, turn back where
+ * +y alone would do. No loop to cut; a shortcut takes it out. */
 static void test_libra_shortcut(void **state)
 {
     (void)state;
     fx f;
     open_fx(&f, "tasks/ladder.yaml", NULL);
     uint32_t plan[MAX_PLAN];
-    size_t n = detour_plan(&f, (const char *const[]){"004", "005", "003", NULL}, 1, plan);
-    assert_int_equal(n, 48);
+    assert_string_equal(ladder_bfs[0], "003");
+    size_t n = detour_plan(&f, (const char *const[]){"005", "003", "006", NULL}, 1, plan);
+    assert_int_equal(n, 43);
     am_simplify_result r = simplify(&f, plan, &n, 0);
     assert_int_equal(r.loops, 0);
     assert_true(r.shortcuts >= 1);
     assert_int_equal(r.shortcut_modules, 2);
-    assert_int_equal(n, 46);
+    assert_int_equal(n, 41);
     close_fx(&f);
 }
 
@@ -227,7 +229,7 @@ static void test_libra_canonical_grabs(void **state)
     unsigned char *st = malloc(ss), *next = malloc(ss);
     am_error err = {0};
     assert_int_equal(f.api->start(f.s, st, &err), AM_OK);
-    size_t renamed = 0, at[8];
+    size_t renamed = 0, at[16];
     for (size_t k = 0; k < n; k++) {
         int ok, goal;
         assert_int_equal(f.api->step(f.s, st, plan[k], next, &ok, &goal, &err), AM_OK);
@@ -242,7 +244,7 @@ static void test_libra_canonical_grabs(void **state)
             char nid[8];
             snprintf(nid, sizeof nid, "%d%02d", leg + 1, d.limb[leg].contact_id % 100);
             named[k] = slot_of(&f, nid);
-            if (renamed < 8)
+            if (renamed < 16)
                 at[renamed] = k;
             renamed++;
         }
@@ -250,7 +252,7 @@ static void test_libra_canonical_grabs(void **state)
     }
     free(st);
     free(next);
-    assert_int_equal(renamed, 4); /* 293, 391, 193, 392 */
+    assert_int_equal(renamed, 5); /* 391, 391, 192, 391, 391 */
     uint32_t keep[MAX_PLAN];
     memcpy(keep, named, n * sizeof *named);
     size_t m = n;
@@ -259,10 +261,10 @@ static void test_libra_canonical_grabs(void **state)
     assert_memory_equal(keep, named, n * sizeof *named);
     m = n;
     am_simplify_result on = simplify(&f, named, &m, 1);
-    assert_int_equal(m, 46);
-    assert_true(on.canonical >= 4);
+    assert_int_equal(m, 41);
+    assert_true(on.canonical >= 5);
     am_module_info mi;
-    for (size_t k = 0; k < 4; k++)
+    for (size_t k = 0; k < 5; k++)
         assert_string_equal(id_of(&f, named[at[k]], &mi), ladder_bfs[at[k]]);
     close_fx(&f);
 }

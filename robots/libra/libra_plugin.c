@@ -62,7 +62,7 @@ typedef struct libra {
 enum { PARAM_MODEL, PARAM_SWING_SAMPLES, PARAM_FEEDFORWARD, PARAM_REPLAY_RATE, N_PARAMS };
 
 static const am_param_spec libra_params[N_PARAMS] = {
-    {"model", AM_PARAM_STRING, 0, "robots/libra/libra.yaml", 0, 0, "",
+    {"model", AM_PARAM_STRING, 0, "premises", 0, 0, "",
      "the robot model: a file, or a name (robots/libra/models/NAME.yaml)"},
     {"swing_samples", AM_PARAM_INT, 8, NULL, 1, 64, "",
      "configurations checked for interference along a leg's swing to a peg"},

@@ -1,6 +1,6 @@
 #!/bin/sh
 # Write tasks/ladder.yaml made K times taller to stdout: the same two columns
-# 20 in apart, rows every 6 in from y = 0 to 48*K in (2*(8K+1) pegs, ids 1..,
+# 22 in apart, rows every 6 in from y = 0 to 48*K in (2*(8K+1) pegs, ids 1..,
 # odd left, even right, bottom up), the same start, the goal 24*K in above it
 # (K times the ladder's climb). tasks/ladder_k2.yaml, _k4 and _k8 are its
 # output for K = 2, 4, 8 (tasks/README.md); the planner comparison of
@@ -22,8 +22,8 @@ HEAD
 i=0
 while [ "$i" -lt "$rows" ]; do
     y=$((6 * i))
-    echo "    - {id: $((2 * i + 1)), at: [-10, $y]}"
-    echo "    - {id: $((2 * i + 2)), at: [10, $y]}"
+    echo "    - {id: $((2 * i + 1)), at: [-11, $y]}"
+    echo "    - {id: $((2 * i + 2)), at: [11, $y]}"
     i=$((i + 1))
 done
 cat <<TAIL

@@ -13,10 +13,18 @@
 
 void am_test_open_session(am_session *s, const char *task, int with_planner)
 {
+    am_test_open_session_param(s, task, with_planner, NULL);
+}
+
+void am_test_open_session_param(am_session *s, const char *task, int with_planner,
+                                const char *param)
+{
     am_options o;
     memset(&o, 0, sizeof o);
     o.task = task;
     o.quiet = 1;
+    if (param)
+        o.params[o.n_params++] = param;
     am_error err = {0};
     am_status st = am_session_open(s, &o, &err);
     if (st == AM_OK && with_planner)

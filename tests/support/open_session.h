@@ -11,6 +11,12 @@
  * with am_session_close. */
 void am_test_open_session(am_session *s, const char *task, int with_planner);
 
+/* The same with one --param PLUGIN.NAME=VALUE (param, kept by the caller
+ * until the session closes), e.g. "libra.model=reconstruction": the LIBRA
+ * unit tests' hand values are the reconstruction's (tests/libra_fixture.h). */
+void am_test_open_session_param(am_session *s, const char *task, int with_planner,
+                                const char *param);
+
 /* A search on ses with jobs threads and seed 1; fails the calling test if
  * it cannot start. Free with am_search_free. */
 am_search *am_test_new_search(am_session *ses, unsigned jobs);

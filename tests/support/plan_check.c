@@ -28,11 +28,21 @@ static double num(const am_tree *t, const am_node *n)
     return v;
 }
 
-void am_test_libra_ranges(double range[AM_TEST_LEGS][2][2])
+void am_test_libra_ranges(const char *model, double range[AM_TEST_LEGS][2][2])
 {
+    /* A name is robots/libra/models/NAME.yaml, as libra_model_file says. */
+    char path[1024];
+    if (!model)
+        model = AM_TEST_LIBRA_DEFAULT_MODEL;
+    if (strpbrk(model, "/."))
+        snprintf(path, sizeof path, "%s%s%s", model[0] == '/' ? "" : AM_SRC_DIR,
+                 model[0] == '/' ? "" : "/", model);
+    else
+        snprintf(path, sizeof path, AM_SRC_DIR "/robots/libra/models/%s.yaml", model);
     am_doc *doc = NULL;
     am_error err = {0};
-    assert_int_equal(am_doc_load(AM_SRC_DIR "/robots/libra/libra.yaml", &doc, &err), AM_OK);
+    if (am_doc_load(path, &doc, &err) != AM_OK)
+        fail_msg("%s: %s", path, err.msg);
     const am_tree *t = am_tree_reader();
     const am_node *legs = t->get(am_doc_root(doc), "legs");
     assert_non_null(legs);
@@ -58,14 +68,17 @@ void am_test_plan_facts_of(const char *path, double torque_limit, am_test_plan_f
 {
     memset(out, 0, sizeof *out);
     out->over_step = -1;
-    double range[AM_TEST_LEGS][2][2];
-    am_test_libra_ranges(range);
     am_doc *doc = NULL;
     am_error err = {0};
     if (am_doc_load(path, &doc, &err) != AM_OK)
         fail_msg("%s: %s", path, err.msg);
     const am_tree *t = am_tree_reader();
     const am_node *root = am_doc_root(doc);
+    /* The ranges of the model the plan was made with (its robot_params). */
+    const am_node *rp = t->get(root, "robot_params");
+    const am_node *model = rp ? t->get(rp, "model") : NULL;
+    double range[AM_TEST_LEGS][2][2];
+    am_test_libra_ranges(model ? t->text(model) : NULL, range);
     assert_string_equal(t->text(t->get(root, "format")), "amplan-plan/1");
     assert_string_equal(t->text(t->get(root, "robot")), "libra");
     const am_node *res = t->get(root, "result");

@@ -19,7 +19,7 @@ typedef struct am_test_plan_facts {
     size_t modules;        /* ids in modules: [...] */
     size_t repeated;       /* states equal to an earlier one (pegs, body pose within 1e-6) */
     int held_last;         /* legs holding a peg in the trace's last state */
-    size_t outside_limits; /* joint angles outside robots/libra/libra.yaml's ranges */
+    size_t outside_limits; /* joint angles outside the plan's model's ranges */
     double peak_torque;    /* N*m: the largest |torque| of any joint in any state */
     double result_peak;    /* N*m: result: peak_torque */
     /* The first state (trace step) where some |torque| exceeds the limit
@@ -34,8 +34,13 @@ typedef struct am_test_plan_facts {
  * the calling cmocka test if the file cannot be read or is malformed. */
 void am_test_plan_facts_of(const char *path, double torque_limit, am_test_plan_facts *out);
 
-/* The joint ranges robots/libra/libra.yaml gives, deg:
+/* The LIBRA plugin's default libra.model. */
+#define AM_TEST_LIBRA_DEFAULT_MODEL "premises"
+
+/* The joint ranges the LIBRA model file gives, deg: model is a libra.model
+ * value (a name, robots/libra/models/NAME.yaml, or a path, relative to the
+ * source tree unless absolute), NULL for the default;
  * range[leg][joint][0 lo, 1 hi], joint 0 the hip, 1 the knee. */
-void am_test_libra_ranges(double range[AM_TEST_LEGS][2][2]);
+void am_test_libra_ranges(const char *model, double range[AM_TEST_LEGS][2][2]);
 
 #endif

@@ -1,7 +1,9 @@
 # Named model "reconstruction" (--param libra.model=reconstruction): the first
-# reconstruction of LIBRA, today also the default robots/libra/libra.yaml (the
-# two are checked to load to the same model by tests/test_libra_model_names.c).
-# robots/libra/README.md gives every number's source.
+# reconstruction of LIBRA, the default until the geometry study chose
+# "premises" (robots/libra/README.md, "Named models"). Its layouts are
+# tasks/reconstruction/*.yaml (the ladder's columns 20 in apart).
+# robots/libra/README.md, "Every number", gives each number's source
+# (paper / reconstructed / assumed) and why.
 #
 # Frames and angles (robots/libra/README.md, "Conventions"): the world is a vertical pegboard,
 # x to the right, y up, gravity along -y. The body frame has its origin at the

@@ -1,9 +1,8 @@
-# The geometry study's layout for the model "premises" (robots/libra/models/premises.yaml;
-# run with --param libra.model=premises): tasks/h_task.yaml's layout with the
-# ladder's columns 22 in apart (tools/geometry_study/generate.py wrote it for sample 99).
-# Only the sound filters, so the complete search's "no plan" is a proof.
-task: premises_h_task
-description: the premises model's h_task (geometry study sample 99)
+# The H task's cross bar alone: tasks/h_task.yaml from SG1 to SG2.
+# The start is a stance at SG1 (-23, 27) in: legs 1 and 2 on the left bar's pegs at
+# y = 36 in, leg 3 on its inner rail at y = 18 in. The goal is SG2 (23, 27) in.
+task: h_crossbar
+description: across the H's cross bar, SG1 to SG2
 robot: libra
 units: {length: in, angle: deg, torque: oz-in}
 world:
@@ -51,13 +50,10 @@ world:
     - {id: 78, at: [34, 48]}
     - {id: 79, at: [34, 54]}
 start:
-  body: {at: [-23, 7], theta: 0}
-  legs: {1: 13, 2: 23, 3: 20}
-subgoals:
-  - body: {at: [-23, 27], tolerance: 1}
-  - body: {at: [23, 27], tolerance: 1}
+  body: {at: [-23, 27], theta: 0}
+  legs: {1: 16, 2: 26, 3: 23}
 goal:
-  body: {at: [23, 7], tolerance: 1}
+  body: {at: [23, 27], tolerance: 1}
 inventory:
   body_step: 1
   rotate_step: 5

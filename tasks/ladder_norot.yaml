@@ -1,9 +1,11 @@
-# The geometry study's layout for the model "premises" (robots/libra/models/premises.yaml;
-# run with --param libra.model=premises): tasks/modified_ladder.yaml's layout with the
-# ladder's columns 22 in apart (tools/geometry_study/generate.py wrote it for sample 99).
-# Only the sound filters, so the complete search's "no plan" is a proof.
-task: premises_modified_ladder_norot
-description: the premises model's modified_ladder_norot (geometry study sample 99)
+# The ladder without the rotation modules 005 and 006: the premise the
+# default model was chosen by (robots/libra/README.md, "The geometry study"):
+# the plain ladder is climbable without rotation, with a periodic gait (paper,
+# section 3.2's logic: rotation was needed because four pegs were removed).
+# tasks/ladder.yaml's layout; only the sound filters, so that the complete
+# search's answer is a proof.
+task: ladder_norot
+description: Climb a two-column ladder of pegs without body rotation
 robot: libra
 units: {length: in, angle: deg, torque: oz-in}
 world:
@@ -17,16 +19,20 @@ world:
     - {id: 7, at: [-11, 18]}
     - {id: 8, at: [11, 18]}
     - {id: 9, at: [-11, 24]}
+    - {id: 10, at: [11, 24]}
     - {id: 11, at: [-11, 30]}
+    - {id: 12, at: [11, 30]}
     - {id: 13, at: [-11, 36]}
+    - {id: 14, at: [11, 36]}
     - {id: 15, at: [-11, 42]}
+    - {id: 16, at: [11, 42]}
     - {id: 17, at: [-11, 48]}
     - {id: 18, at: [11, 48]}
 start:
   body: {at: [0, 7], theta: 0}
   legs: {1: 7, 2: 8, 3: 2}
 goal:
-  body: {at: [0, 43], tolerance: 1}
+  body: {at: [0, 31], tolerance: 1}
 inventory:
   body_step: 1
   rotate_step: 5
