@@ -16,7 +16,7 @@ int am_paths_installed(void);
  * amplan, else the source tree. A static string. */
 const char *am_paths_data_dir(void);
 
-/* A data file named relative to the data folder ("robots/libra/libra.yaml"):
+/* A data file named relative to the data folder ("robots/libra/models/premises.yaml"):
  * path itself if it is absolute or names a file from the current folder, else
  * the data folder's file of that name if there is one, else path. Writes
  * into buf (size bytes) when it returns anything but path; returns the name

@@ -1,4 +1,4 @@
-/* The LIBRA model numbers: loading libra.yaml and checking a model. */
+/* The LIBRA model numbers: loading a model file (robots/libra/models/) and checking a model. */
 #include "libra_model.h"
 
 #include <math.h>
@@ -117,7 +117,7 @@ am_status libra_model_finish(libra_model *m, am_error *err)
     return AM_OK;
 }
 
-/* ---- loading libra.yaml ------------------------------------------------------ */
+/* ---- loading a model file ---------------------------------------------------- */
 
 typedef enum check {
     ANY,

@@ -1,4 +1,4 @@
-/* The LIBRA robot model: every number of robots/libra/libra.yaml, in SI.
+/* The LIBRA robot model: every number of a model file (robots/libra/models/NAME.yaml), in SI.
  *
  * Frames (robots/libra/README.md, "Conventions"): world x right, y up, gravity along -y; the
  * body frame's origin is the body's centroid. Leg i's hip sits at
@@ -68,7 +68,7 @@ typedef struct libra_model {
  * a position-less message in err naming the bad field. */
 am_status libra_model_finish(libra_model *m, am_error *err);
 
-/* Read a libra.yaml tree (root is its top-level map) through the reader t
+/* Read a model file's tree (root is its top-level map) through the reader t
  * into *m and finish it. Numbers are converted by t->number(), so the file's
  * own `units:` map applies when root came from t->load(). gravity,
  * torque_constant (N*m/A), gear_ratio, winding_resistance (ohm) and com are

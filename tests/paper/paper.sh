@@ -29,38 +29,43 @@ for st in $steps; do
     step_tasks="$step_tasks${step_tasks:+, }$t"
 done
 
-# Finding 6 compares the GA with the human plan, which must be finished, and
-# kept as written, before any GA run on the H task (the issue's rule): the
-# sweep has the H task only once the human plan reaches the goal.
-have_h=no
-rh=false
-if [ -f tasks/h_task.yaml ] && [ -f tasks/h_task_human.plan.yaml ]; then
-    have_h=yes
-    run -t tests/fixtures/tasks/h_task_3000.yaml --replay tasks/h_task_human.plan.yaml \
-        --out "$out/h_task_human.replay.yaml" > "$out/h_task_human.txt" || true
+# Finding 6 compares the GA with a plan made without looking at torques (the
+# paper's "human" plan). The default model's is tasks/h_task_human.plan.yaml
+# when one exists; the first reconstruction's comparison plan
+# (tasks/reconstruction/h_task_human.plan.yaml) is replayed on its own model
+# beside it. Both are measured against the actuators' saturation.
+human_replay() { # NAME MODEL TASK3000 PLAN
+    run --param "libra.model=$2" -t "$3" --replay "$4" --out "$out/$1.replay.yaml" > "$out/$1.txt" || true
+}
+rh=false rhr=false
+if [ -f tasks/h_task_human.plan.yaml ]; then
+    human_replay h_task_human premises tests/fixtures/tasks/h_task_3000.yaml tasks/h_task_human.plan.yaml
     ph=$(result "$out/h_task_human.replay.yaml" peak_torque)
     rh=$(result "$out/h_task_human.replay.yaml" reached)
-    sh=$(result "$out/h_task_human.replay.yaml" stages_reached)
 fi
-h_tasks="" h_planners=""
-if [ "$rh" = true ]; then
-    h_tasks=", tasks/h_task.yaml, tasks/h_task_nosub.yaml"
-    # Beside the GA's: the least-peak plan (planner astar, objective peak),
-    # certified least over this inventory and discretisation.
-    h_planners="  - {name: ga, seeds: {from: 1, to: 5}, tasks: [tasks/h_task.yaml]}
+if [ -f tasks/reconstruction/h_task_human.plan.yaml ]; then
+    human_replay h_task_human_reconstruction reconstruction tests/fixtures/tasks/reconstruction/h_task_3000.yaml \
+        tasks/reconstruction/h_task_human.plan.yaml
+    phr=$(result "$out/h_task_human_reconstruction.replay.yaml" peak_torque)
+    rhr=$(result "$out/h_task_human_reconstruction.replay.yaml" reached)
+fi
+h_tasks=", tasks/h_task.yaml, tasks/h_task_nosub.yaml"
+# Beside the GA's: the least-peak plan (planner astar, objective peak),
+# certified least over this inventory and discretisation.
+h_planners="  - {name: ga, seeds: {from: 1, to: 5}, tasks: [tasks/h_task.yaml]}
   - {name: ga, seeds: [1], tasks: [tasks/h_task_nosub.yaml]}
   - {name: astar, seeds: [1], time_limit: 900, params: {astar.objective: peak, astar.max_states: 6000000}, tasks: [tasks/h_task.yaml]}"
-fi
 
 cat > "$out/paper_sweep.yaml" <<EOF
 # make paper's runs (tests/paper/paper.sh writes this file).
 sweep: paper
 robot: libra
 jobs: 1
-tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml, $step_tasks$h_tasks]
+tasks: [tasks/ladder.yaml, tasks/ladder_norot.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml, $step_tasks$h_tasks]
 planners:
   - {name: ga, seeds: [1], tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml]}
   - {name: bfs, tasks: [tasks/ladder.yaml, tasks/modified_ladder_norot.yaml, tasks/modified_ladder.yaml]}
+  - {name: astar, seeds: [1], tasks: [tasks/ladder_norot.yaml]}
   - {name: bfs, params: {bfs.max_states: 4000000}, tasks: [$step_tasks]}
 $h_planners
 EOF
@@ -103,13 +108,26 @@ fi
 add "1 ladder: a nominal periodic gait" "a gait (Figure 6)" \
     "GA seed 1 reaches the goal: $r1, $l1 modules after the simplifier ($raw1 before; shortest: $lb, bfs); $m1 repeated sequences learned, the one covering most of the plan [$top], of the shortest plan [$topb]; $what" "$h1"
 
-# 2. Modified ladder without 005/006: no plan.
+# 2. Modified ladder without 005/006: no plan; and the paper's reason for it,
+# that the plain ladder needs no rotation (astar's proven-shortest plan
+# without 005/006, and whether its grabs keep one cyclic order of the legs,
+# a leg's consecutive re-grips counted once: the geometry study's check).
 proof=$(said modified_ladder_norot-bfs-s1)
 r2=$(field modified_ladder_norot-ga-s1 reached)
+rl=$(field ladder_norot-astar-s1 reached)
+ll=$(field ladder_norot-astar-s1 length)
+legs=$(sed -n 's/^modules: \[\(.*\)\]/\1/p' "$S/runs/ladder_norot-astar-s1.plan.yaml" | tr -d '" ' | tr ',' '\n' |
+       awk '/^[123]/ && !/^[123]00$/ { l = substr($0, 1, 1); if (l != last) printf "%s", l; last = l }')
+per=no
+case "$legs" in
+???*) per=$(echo "$legs" | awk '{ p = substr($0, 1, 3); if (p ~ /1/ && p ~ /2/ && p ~ /3/) { ok = "yes"; for (i = 4; i <= length($0); i++) if (substr($0, i, 1) != substr($0, i - 3, 1)) ok = "no" } else ok = "no"; print ok }') ;;
+esac
 h2=no
-case "$proof" in "no plan: "*" states explored, none reaches the goal") [ "$r2" = false ] && h2=yes ;; esac
+case "$proof" in "no plan: "*" states explored, none reaches the goal")
+    [ "$r2" = false ] && { h2=partly; [ "$rl" = true ] && [ "$per" = yes ] && h2=yes; } ;;
+esac
 add "2 modified ladder, no 005/006: no plan" "no plan found" \
-    "bfs: $proof; GA seed 1 (2000 generations): reached $r2. Trivially: the plain ladder needs 005/006 too (tasks/README.md)" "$h2"
+    "bfs: $proof; GA seed 1 (2000 generations): reached $r2. The paper's reason: the plain ladder without 005/006 is climbed: $rl, astar's proven shortest $ll modules, legs re-gripping in the order $legs (periodic: $per)" "$h2"
 
 # 3. Modified ladder with 005/006: a plan (the paper's has 60 steps).
 r3=$(field modified_ladder-ga-s1 reached)
@@ -158,44 +176,42 @@ shape=$(awk -F, 'NR == 2 { first = $3 } NR > 1 { g[NR] = $1; b[NR] = $3; n = NR;
         printf "best %.2f to %.2f over %d generations; longest flat stretch generations %d-%d (%d); largest jump +%.1f at generation %d (the goal first reached at %d)", first, b[n], g[n], bs, be, best, j, jg, reach }' "$csv")
 add "5 fitness curve: long flat, then large jumps" "Figure 9" "$shape; CSV: $csv" "partly"
 
-# 6. The H task.
-if [ "$have_h" = yes ] && [ "$rh" = true ]; then
-    # The GA with sub-goals on seeds 1..5, then without sub-goals on seed 1.
-    reached=0; best=""
-    for seed in 1 2 3 4 5; do
-        [ "$(field h_task-ga-s$seed reached)" = true ] && reached=$((reached + 1))
-        best="$best; seed $seed: $(field h_task-ga-s$seed stages_reached) of 3 stages, peak $(ozin "$(field h_task-ga-s$seed peak_torque)") oz-in"
-    done
-    best=${best#; }
-    rn=$(field h_task_nosub-ga-s1 reached)
-    sn=$(field h_task_nosub-ga-s1 stages_reached)
-    h6=no
-    if [ "$reached" -gt 0 ]; then
-        if [ "$(ozin "$ph")" -gt 1500 ]; then h6=yes; else h6=partly; fi
-    elif [ "$(ozin "$ph")" -gt 1500 ]; then
-        h6=partly
-    fi
-    add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-        "comparison plan (hand-written to SG1, torque-blind search after; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
-    rp=$(field h_task-astar-s1 reached)
-    pp=$(ozin "$(field h_task-astar-s1 peak_torque)")
-    lp=$(field h_task-astar-s1 length)
-    case "$(said h_task-astar-s1)" in
-    *", certified:"*) cp="certified least over this inventory and discretisation (sound filters only)" ;;
-    *) cp="not certified (the search stopped first)" ;;
-    esac
-    fp="the fewest at that peak not proved"
-    said h_task-astar-s1 | grep -q '(proved)' && fp="the fewest at that peak"
-    h6p=no
-    [ "$rp" = true ] && [ "$pp" -lt 1500 ] && h6p=yes
-    add "6 H task: the least-peak plan, next to the GA's" "GA < 1500" \
-        "astar, objective peak (1500 oz-in limit): reaches B: $rp, peak $pp oz-in, $cp; $lp modules, $fp" "$h6p"
-elif [ "$have_h" = yes ]; then
-    add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
-        "not measured: the human plan is unfinished (reaches $sh of 3 stages, peak $(ozin "$ph") oz-in so far), so the GA is not run on the H task yet" "not yet"
+# 6. The H task. The GA with sub-goals on seeds 1..5, then without
+# sub-goals on seed 1, against the comparison plans.
+reached=0; best=""
+for seed in 1 2 3 4 5; do
+    [ "$(field h_task-ga-s$seed reached)" = true ] && reached=$((reached + 1))
+    best="$best; seed $seed: $(field h_task-ga-s$seed stages_reached) of 3 stages, peak $(ozin "$(field h_task-ga-s$seed peak_torque)") oz-in"
+done
+best=${best#; }
+rn=$(field h_task_nosub-ga-s1 reached)
+sn=$(field h_task_nosub-ga-s1 stages_reached)
+if [ "$rh" = true ]; then
+    cmp="comparison plan (hand-written; 3000 oz-in limit): reaches B, peak $(ozin "$ph") oz-in"
 else
-    add "6 H task" "human ~1900, GA < 1500" "not run: tasks/h_task.yaml or the human plan is missing" "no"
+    cmp="no hand-written comparison plan on this model (tests/paper/human_plan/README.md)"
 fi
+[ "$rhr" = true ] && cmp="$cmp; the first reconstruction's (hand-written to SG1, torque-blind search after; on its own model): reaches B, peak $(ozin "$phr") oz-in"
+h6=no
+if [ "$reached" -gt 0 ]; then
+    h6=partly
+    [ "$rh" = true ] && [ "$(ozin "$ph")" -gt 1500 ] && h6=yes
+fi
+add "6 H task: human ~1900 oz-in, GA with sub-goals < 1500" "human ~1900, GA < 1500" \
+    "$cmp; GA with sub-goals (1500 oz-in limit) reaches B on $reached of 5 seeds ($best); without sub-goals, seed 1: reached $rn, $sn of 1 stage" "$h6"
+rp=$(field h_task-astar-s1 reached)
+pp=$(ozin "$(field h_task-astar-s1 peak_torque)")
+lp=$(field h_task-astar-s1 length)
+case "$(said h_task-astar-s1)" in
+*", certified:"*) cp="certified least over this inventory and discretisation (sound filters only)" ;;
+*) cp="not certified (the search stopped first)" ;;
+esac
+fp="the fewest at that peak not proved"
+said h_task-astar-s1 | grep -q '(proved)' && fp="the fewest at that peak"
+h6p=no
+[ "$rp" = true ] && [ "$pp" -lt 1500 ] && h6p=yes
+add "6 H task: the least-peak plan, next to the GA's" "GA < 1500" \
+    "astar, objective peak (1500 oz-in limit): reaches B: $rp, peak $pp oz-in, $cp; $lp modules, $fp" "$h6p"
 
 # The robustness column: the share of plausible sampled geometries in which
 # each finding holds, from the committed geometry study
@@ -232,4 +248,4 @@ printf '%s' "$rows" | while IFS= read -r row; do
     esac
 done
 echo
-echo "machine: $(uname -m), $(nproc) cores; $("$amplan" --version); files under $out/"
+echo "model: the default, premises (robots/libra/README.md, \"Named models\"); machine: $(uname -m), $(nproc) cores; $("$amplan" --version); files under $out/"

@@ -6,8 +6,9 @@ generate.py AMPLAN N OUT [BUDGET H_BUDGET]
 Writes OUT/models/gNNN.yaml (one LIBRA model per sample), OUT/tasks/gNNN_*.yaml
 (the paper's layouts scaled to the sample's ladder), OUT/samples.tsv (every
 parameter of every sample, and whether it could be posed) and OUT/study_sweep.yaml,
-the sweep that asks every question (amplan --sweep). Sample 0 is today's model and
-layout (robots/libra/libra.yaml, tasks/*.yaml); samples 1..N-1 are a scrambled
+the sweep that asks every question (amplan --sweep). Sample 0 is the first
+reconstruction and its layout (robots/libra/models/reconstruction.yaml,
+tasks/reconstruction/*.yaml); samples 1..N-1 are a scrambled
 Halton sequence over the ranges. The start stance of each layout is the first of a
 fixed list of candidates that amplan itself accepts (--list-modules). Deterministic:
 the same N gives the same files.

@@ -1,13 +1,13 @@
 """A kinematic sketch of LIBRA on the H task's pegboard, in inches and degrees.
 
-It mirrors what robots/libra checks for a state (libra.yaml's numbers): each held
+It mirrors what robots/libra checks for a state (the first reconstruction's numbers, robots/libra/models/reconstruction.yaml): each held
 leg's inverse kinematics within its joint ranges, no link or body within the
 peg clearance of another peg, a free leg tucked at its stowed angles, and a
 leg's joint-linear swing from the tuck to a peg (the knots between, as
 libra_plugin.c's check_swing). It knows nothing of torques, power or stability
 and ignores link-to-link contact: amplan --replay is the judge of every plan.
 
-Used to write the H task's comparison plan (tasks/h_task_human.plan.yaml);
+Used to write the H task's comparison plan (tasks/reconstruction/h_task_human.plan.yaml);
 see README.md here.
 """
 import math
