@@ -181,7 +181,8 @@ int main(int argc, char **argv)
     libra_model m;
     const am_tree *t = am_tree_reader();
     const am_node *root;
-    if (t->load(AM_SRC_DIR "/robots/libra/libra.yaml", &root, &err) != AM_OK ||
+    /* The default model's file: the session above loaded the same. */
+    if (t->load(AM_SRC_DIR "/robots/libra/models/premises.yaml", &root, &err) != AM_OK ||
         libra_model_load(t, root, &m, &err) != AM_OK)
         return 3;
     t->release(root);
