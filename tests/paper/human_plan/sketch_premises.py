@@ -1,0 +1,257 @@
+"""A kinematic sketch of LIBRA's `premises` model (robots/libra/models/premises.yaml)
+on a task's pegboard, in inches and degrees.
+
+sketch.py's idea with premises' numbers, and closer to what robots/libra checks,
+since the crossing written with it (tasks/premises_h_crossbar_human.plan.yaml) grabs
+straight from peg to peg: each held leg's inverse kinematics within its joint ranges;
+no link or body within clearance of a peg (the held foot's own peg excepted); no
+link within clearance of another leg's link or of the body (Box2D checks every pair
+of bodies that no joint joins); a released leg tucked at its stowed angles; and a
+leg's joint-linear swing from where it is (on a peg or tucked) to its new peg,
+checked at the knots between (libra_plugin.c's check_swing, 8 samples). It knows
+nothing of torques or stability: `amplan --replay` is the judge of every plan.
+
+Run as a script it prints the analysis of the README's section "The crossing on
+premises": the tucked legs' extents against the rails for every body turn.
+"""
+import math
+import os
+import sys
+from collections import deque
+
+import yaml
+
+IN = 0.0254
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.normpath(os.path.join(HERE, '..', '..', '..'))
+
+with open(os.path.join(ROOT, 'robots/libra/models/premises.yaml')) as f:
+    _M = yaml.safe_load(f)
+L1 = _M['links']['link1']['length'] / IN      # 7.638 in
+L2 = _M['links']['link2']['length'] / IN      # 4.961 in
+R = _M['body']['circumradius'] / IN           # 3.740 in
+RL = _M['links']['radius'] / IN               # link radius 0.252 in
+RP = _M['peg']['radius'] / IN                 # peg radius 0.441 in
+CLR = RP + RL                                 # link to peg centre: 0.693 in
+LEGS = (1, 2, 3)
+HIP = {i + 1: g['hip_direction'] for i, g in enumerate(_M['legs'])}          # 145, 35, 270
+HIP_RANGE = {i + 1: tuple(g['hip_range']) for i, g in enumerate(_M['legs'])}
+KNEE_RANGE = {i + 1: tuple(g['knee_range']) for i, g in enumerate(_M['legs'])}
+BEND = {i + 1: (-1 if g['knee_bend'] == 'cw' else 1) for i, g in enumerate(_M['legs'])}
+TUCK = {i + 1: tuple(g['stowed']) for i, g in enumerate(_M['legs'])}
+SWING_SAMPLES = 8
+MOVES = {'001': (1, 0, 0), '002': (-1, 0, 0), '003': (0, 1, 0), '004': (0, -1, 0),
+         '005': (0, 0, 5), '006': (0, 0, -5)}
+
+
+def load_pegs(task):
+    with open(os.path.join(ROOT, task)) as f:
+        t = yaml.safe_load(f)
+    return {p['id']: tuple(p['at']) for p in t['world']['pegs']}, t
+
+
+def wrap(a):
+    return (a + 180) % 360 - 180
+
+
+def hip(pose, leg):
+    a = math.radians(pose[2] + HIP[leg])
+    return pose[0] + R * math.cos(a), pose[1] + R * math.sin(a)
+
+
+def ik(pose, leg, at):
+    """(q1, q2) in degrees for leg's foot at `at`, or None out of reach or range"""
+    hx, hy = hip(pose, leg)
+    dx, dy = at[0] - hx, at[1] - hy
+    d = math.hypot(dx, dy)
+    if d > L1 + L2 or d < abs(L1 - L2):
+        return None
+    c = max(-1.0, min(1.0, (d * d - L1 * L1 - L2 * L2) / (2 * L1 * L2)))
+    q2 = BEND[leg] * math.acos(c)
+    q1 = math.degrees(math.atan2(dy, dx) - math.atan2(L2 * math.sin(q2), L1 + L2 * math.cos(q2)))
+    q1 = wrap(q1 - pose[2] - HIP[leg])
+    q2 = math.degrees(q2)
+    k, h = KNEE_RANGE[leg], HIP_RANGE[leg]
+    if not (k[0] <= q2 <= k[1] and h[0] <= q1 <= h[1]):
+        return None
+    return q1, q2
+
+
+def points(pose, leg, q):
+    """hip, knee, foot"""
+    h = hip(pose, leg)
+    a1 = math.radians(pose[2] + HIP[leg] + q[0])
+    a2 = a1 + math.radians(q[1])
+    k = (h[0] + L1 * math.cos(a1), h[1] + L1 * math.sin(a1))
+    return h, k, (k[0] + L2 * math.cos(a2), k[1] + L2 * math.sin(a2))
+
+
+def seg_pt(p, a, b):
+    vx, vy = b[0] - a[0], b[1] - a[1]
+    t = max(0.0, min(1.0, ((p[0] - a[0]) * vx + (p[1] - a[1]) * vy) / (vx * vx + vy * vy)))
+    return math.hypot(p[0] - a[0] - t * vx, p[1] - a[1] - t * vy)
+
+
+def _cross(a, b, c):
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+
+def seg_seg(a, b, c, d):
+    if (_cross(a, b, c) > 0) != (_cross(a, b, d) > 0) and (_cross(c, d, a) > 0) != (_cross(c, d, b) > 0):
+        return 0.0
+    return min(seg_pt(a, c, d), seg_pt(b, c, d), seg_pt(c, a, b), seg_pt(d, a, b))
+
+
+def tri(pose):
+    return [hip(pose, l) for l in LEGS]
+
+
+def in_tri(p, v):
+    s = [_cross(v[i], v[(i + 1) % 3], p) for i in range(3)]
+    return all(x > 0 for x in s) or all(x < 0 for x in s)
+
+
+def seg_tri(a, b, v):
+    if in_tri(a, v) or in_tri(b, v):
+        return 0.0
+    return min(seg_seg(a, b, v[i], v[(i + 1) % 3]) for i in range(3))
+
+
+class Board:
+    def __init__(self, task):
+        self.P, self.task = load_pegs(task)
+
+    def hits(self, pose, q, held, swing=None):
+        """What touches what at (pose, q {leg: (q1, q2)}) with pegs held {leg: peg or None};
+        swing = (leg, pegs near its foot) as check_swing's ignore list. [] if nothing."""
+        out = []
+        v = tri(pose)
+        pts = {l: points(pose, l, q[l]) for l in LEGS}
+        for pid, pp in self.P.items():
+            if math.hypot(pp[0] - pose[0], pp[1] - pose[1]) > R + L1 + L2 + 2:
+                continue
+            if in_tri(pp, v) or min(seg_pt(pp, v[i], v[(i + 1) % 3]) for i in range(3)) < RP:
+                out.append(('body', pid))
+            for l in LEGS:
+                h, k, f = pts[l]
+                if seg_pt(pp, h, k) < CLR:
+                    out.append(('%d.1' % l, pid))
+                if seg_pt(pp, k, f) < CLR and held.get(l) != pid:
+                    if swing and swing[0] == l and pid in swing[1] and math.hypot(f[0] - pp[0], f[1] - pp[1]) <= CLR:
+                        continue
+                    out.append(('%d.2' % l, pid))
+        for l in LEGS:
+            h, k, f = pts[l]
+            if seg_tri(k, f, v) < RL:
+                out.append(('%d.2' % l, 'body'))
+            for m in LEGS:
+                if m <= l:
+                    continue
+                for i, (a, b) in enumerate(((h, k), (k, f))):
+                    for j, (c, d) in enumerate(((pts[m][0], pts[m][1]), (pts[m][1], pts[m][2]))):
+                        if seg_seg(a, b, c, d) < 2 * RL:
+                            out.append(('%d.%d' % (l, i + 1), '%d.%d' % (m, j + 1)))
+        return out
+
+    def angles(self, pose, held):
+        q = {}
+        for l in LEGS:
+            if held[l] is None:
+                q[l] = TUCK[l]
+            else:
+                q[l] = ik(pose, l, self.P[held[l]])
+                if q[l] is None:
+                    return None
+        return q
+
+    def ok(self, pose, held, why=False):
+        """valid state: held legs reach, nothing touches, two legs or more hold"""
+        if sum(v is not None for v in held.values()) < 2:
+            return 'fewer than two legs hold' if why else False
+        q = self.angles(pose, held)
+        if q is None:
+            return 'a held leg is out of reach or range' if why else False
+        h = self.hits(pose, q, held)
+        return (h or None) if why else not h
+
+    def swing(self, pose, held, qnow, leg, peg, why=False):
+        """leg's joint-linear swing from qnow[leg] to peg, the others as held"""
+        qt = ik(pose, leg, self.P[peg])
+        if qt is None:
+            return 'out of reach or range' if why else False
+        near = {peg} | ({held[leg]} if held[leg] is not None else set())
+        h2 = dict(held); h2[leg] = None
+        q = dict(qnow)
+        q0 = qnow[leg]
+        for i in range(1, SWING_SAMPLES):
+            s = i / SWING_SAMPLES
+            q[leg] = (q0[0] + s * (qt[0] - q0[0]), q0[1] + s * (qt[1] - q0[1]))
+            h = self.hits(pose, q, h2, swing=(leg, near))
+            if h:
+                return ('knot %d: %s' % (i, h)) if why else False
+        return None if why else True
+
+    def run(self, pose, held, modules, verbose=False):
+        """Apply modules as libra_plugin.c does (no statics): (pose, held, None) or
+        (pose, held, (step, module, why)) at the first failure."""
+        pose = tuple(pose); held = dict(held)
+        q = self.angles(pose, held)
+        for n, m in enumerate(modules, 1):
+            if m in MOVES:
+                d = MOVES[m]
+                pose = (pose[0] + d[0], pose[1] + d[1], wrap(pose[2] + d[2]))
+                q = self.angles(pose, held)
+                if q is None:
+                    return pose, held, (n, m, 'a held leg cannot follow')
+            elif m[1:] == '00':
+                leg = int(m[0]); held[leg] = None; q[leg] = TUCK[leg]
+            else:
+                leg, peg = int(m[0]), int(m[1:])
+                if peg in held.values():
+                    return pose, held, (n, m, 'peg held')
+                w = self.swing(pose, held, q, leg, peg, why=True)
+                if w:
+                    return pose, held, (n, m, 'swing: %s' % (w,))
+                held[leg] = peg; q[leg] = ik(pose, leg, self.P[peg])
+            w = self.ok(pose, held, why=True)
+            if w:
+                return pose, held, (n, m, w)
+            if verbose:
+                print(n, m, pose, held)
+        return pose, held, None
+
+    def poses(self, held, xs, ys, ths=range(-180, 180, 5)):
+        return {(x, y, t) for t in ths for x in xs for y in ys if self.ok((x, y, t), held)}
+
+    def path(self, start, goal, held, box=None):
+        """shortest body moves holding `held` from pose start to pose goal: modules or None"""
+        start, goal = tuple(start), tuple(goal)
+        prev = {start: None}; todo = deque([start])
+        while todo:
+            p = todo.popleft()
+            if p == goal:
+                mods = []
+                while prev[p]:
+                    p, m = prev[p]; mods.append(m)
+                return mods[::-1]
+            for m, d in MOVES.items():
+                n = (p[0] + d[0], p[1] + d[1], wrap(p[2] + d[2]))
+                if n in prev or (box and not box(n)) or not self.ok(n, held):
+                    continue
+                prev[n] = (p, m); todo.append(n)
+        return None
+
+
+def tucked_extent(th, leg):
+    """lowest and highest y of leg's tucked links about the centroid, body turned th"""
+    ys = [p[1] for p in points((0, 0, th), leg, TUCK[leg])]
+    return min(ys), max(ys)
+
+
+if __name__ == '__main__':
+    print('l1 %.3f in, l2 %.3f in, R %.3f in, clearance %.3f in' % (L1, L2, R, CLR))
+    print('theta  tucked y extent about the centroid (in): leg 1, leg 2, leg 3')
+    for th in range(-90, 95, 5):
+        e = [tucked_extent(th, l) for l in LEGS]
+        print('%4d  ' % th + '  '.join('[%6.2f, %6.2f]' % x for x in e))
+    sys.exit(0)
