@@ -120,6 +120,7 @@ def seg_tri(a, b, v):
 class Board:
     def __init__(self, task):
         self.P, self.task = load_pegs(task)
+        self._reach, self._stance = {}, {}
 
     def hits(self, pose, q, held, swing=None):
         """What touches what at (pose, q {leg: (q1, q2)}) with pegs held {leg: peg or None};
@@ -242,16 +243,139 @@ class Board:
         return None
 
 
+    # ---- stances: the valid body poses holding given pegs, and one re-grip between them ----
+
+    def reach(self, leg, peg):
+        """body poses (1-in, 5-deg lattice) from which leg reaches peg within its ranges"""
+        key = (leg, peg)
+        if key not in self._reach:
+            px, py = self.P[peg]
+            self._reach[key] = {(x, y, th) for x in range(int(px) - 17, int(px) + 18)
+                                for y in range(int(py) - 17, int(py) + 18)
+                                for th in range(-180, 180, 5) if ik((x, y, th), leg, (px, py))}
+        return self._reach[key]
+
+    def stance(self, held):
+        """every valid body pose holding `held` {leg: peg or None}"""
+        key = tuple(sorted(held.items()))
+        if key not in self._stance:
+            s = None
+            for leg, peg in held.items():
+                if peg is not None:
+                    s = self.reach(leg, peg) if s is None else s & self.reach(leg, peg)
+            self._stance[key] = {p for p in s if self.ok(p, held)}
+        return self._stance[key]
+
+    def regrip(self, pose, held, leg, peg):
+        """Every way to move `leg` to `peg` from pose: body moves holding every grip, release,
+        body moves with the leg tucked, grab. One shortest module list per connected region
+        of the new stance it can end in: [(end pose, modules, region size)]."""
+        free = dict(held); free[leg] = None
+        new = dict(held); new[leg] = peg
+        SA, SF, SN = self.stance(held), self.stance(free), self.stance(new)
+        regions = components(SN)
+        start = (tuple(pose), 0); prev = {start: None}; todo = deque([start]); found = {}
+        while todo:
+            s = todo.popleft(); p, phase = s
+            if phase == 1 and p in SN and self.swing(p, free, self.angles(p, free), leg, peg):
+                ci = next(i for i, c in enumerate(regions) if p in c)
+                if ci not in found:
+                    mods = ['%d%02d' % (leg, peg)]; x = s
+                    while prev[x]:
+                        x, m = prev[x]; mods.append(m)
+                    found[ci] = (p, mods[::-1], len(regions[ci]))
+            nxt = [((p, 1), '%d00' % leg)] if phase == 0 and p in SF else []
+            for m, d in MOVES.items():
+                n = (p[0] + d[0], p[1] + d[1], wrap(p[2] + d[2]))
+                if n in (SA if phase == 0 else SF):
+                    nxt.append(((n, phase), m))
+            for x, m in nxt:
+                if x not in prev:
+                    prev[x] = (s, m); todo.append(x)
+        return list(found.values())
+
+    def chain(self, pose, held, gait, log=None):
+        """The re-grips `gait` [(leg, peg)] in order from pose, each by regrip(); where a
+        re-grip can end in several regions of its stance, the largest first, then the
+        others (back-tracking within the given gait only). (modules, end pose, held) or None."""
+        if not gait:
+            return [], tuple(pose), dict(held)
+        leg, peg = gait[0]
+        ends = sorted(self.regrip(pose, held, leg, peg), key=lambda e: -e[2])
+        if log is not None:
+            log.append((dict(held), tuple(pose), leg, peg, [(e, len(m), n) for e, m, n in ends]))
+        for end, mods, _ in ends:
+            new = dict(held); new[leg] = peg
+            rest = self.chain(end, new, gait[1:], log)
+            if rest:
+                return mods + rest[0], rest[1], rest[2]
+        return None
+
+    def to_goal(self, pose, held, goal, tol=1.0):
+        """fewest body moves holding `held` to within tol of goal (x, y): modules or None"""
+        targets = [p for p in self.stance(held) if math.hypot(p[0] - goal[0], p[1] - goal[1]) <= tol + 1e-9]
+        best = None
+        for t in sorted(targets):
+            m = self.path(pose, t, held)
+            if m is not None and (best is None or len(m) < len(best)):
+                best = m
+        return best
+
+
+def components(poses):
+    """the connected regions of a set of body poses under the body moves 001-006"""
+    left = set(poses); out = []
+    while left:
+        s = left.pop(); c = {s}; todo = [s]
+        while todo:
+            p = todo.pop()
+            for d in MOVES.values():
+                n = (p[0] + d[0], p[1] + d[1], wrap(p[2] + d[2]))
+                if n in left:
+                    left.remove(n); c.add(n); todo.append(n)
+        out.append(c)
+    return out
+
+
 def tucked_extent(th, leg):
     """lowest and highest y of leg's tucked links about the centroid, body turned th"""
     ys = [p[1] for p in points((0, 0, th), leg, TUCK[leg])]
     return min(ys), max(ys)
 
 
+def rails_clear(th, legs, rails=(18, 36), step=0.25):
+    """body heights (in, on a `step` grid between the rails) at which the body and the
+    tucked `legs` clear both rails' lines by the clearance whatever x is: [(lo, hi)]"""
+    bad = []
+    v = [points((0, 0, th), l, (0, 0))[0] for l in LEGS]
+    lo, hi = min(p[1] for p in v), max(p[1] for p in v)
+    for r in rails:
+        bad.append((r - hi - RP, r - lo + RP))        # the body (no skin) and a peg
+    for l in legs:
+        lo, hi = tucked_extent(th, l)
+        for r in rails:
+            bad.append((r - hi - CLR, r - lo + CLR))  # a tucked link and a peg
+    out = []
+    y = rails[0]
+    while y <= rails[1] + 1e-9:
+        if all(not (a < y < b) for a, b in bad):
+            if out and abs(y - out[-1][1] - step) < 1e-9:
+                out[-1][1] = y
+            else:
+                out.append([y, y])
+        y += step
+    return [tuple(x) for x in out]
+
+
 if __name__ == '__main__':
-    print('l1 %.3f in, l2 %.3f in, R %.3f in, clearance %.3f in' % (L1, L2, R, CLR))
-    print('theta  tucked y extent about the centroid (in): leg 1, leg 2, leg 3')
-    for th in range(-90, 95, 5):
+    print('l1 %.3f in, l2 %.3f in, R %.3f in, clearance link-peg %.3f in, body-peg %.3f in'
+          % (L1, L2, R, CLR, RP))
+    print('rails at y = 18 and 36 in. Body heights clearing both rails for every x:')
+    print('theta  tucked y extent about the centroid (in): leg 1, leg 2, leg 3;'
+          ' with leg 1 / 2 / 3 tucked; all three')
+    for th in range(-180, 180, 5):
         e = [tucked_extent(th, l) for l in LEGS]
-        print('%4d  ' % th + '  '.join('[%6.2f, %6.2f]' % x for x in e))
+        bands = [rails_clear(th, (l,)) for l in LEGS] + [rails_clear(th, LEGS)]
+        print('%4d  ' % th + '  '.join('[%6.2f, %6.2f]' % x for x in e) + '  ' +
+              ' / '.join(' '.join('%g-%g' % b for b in bs) or '-' for bs in bands))
     sys.exit(0)
