@@ -21,6 +21,9 @@ from collections import deque
 
 import yaml
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from sketch import seg_d as seg_pt  # noqa: E402  (a point's distance to a segment)
+
 IN = 0.0254
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..', '..', '..'))
@@ -84,12 +87,6 @@ def points(pose, leg, q):
     a2 = a1 + math.radians(q[1])
     k = (h[0] + L1 * math.cos(a1), h[1] + L1 * math.sin(a1))
     return h, k, (k[0] + L2 * math.cos(a2), k[1] + L2 * math.sin(a2))
-
-
-def seg_pt(p, a, b):
-    vx, vy = b[0] - a[0], b[1] - a[1]
-    t = max(0.0, min(1.0, ((p[0] - a[0]) * vx + (p[1] - a[1]) * vy) / (vx * vx + vy * vy)))
-    return math.hypot(p[0] - a[0] - t * vx, p[1] - a[1] - t * vy)
 
 
 def _cross(a, b, c):
