@@ -16,10 +16,9 @@ premises": the tucked legs' extents against the rails for every body turn.
 """
 import math
 import os
+import re
 import sys
 from collections import deque
-
-import yaml
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sketch import seg_d as seg_pt  # noqa: E402  (a point's distance to a segment)
@@ -27,30 +26,50 @@ from sketch import seg_d as seg_pt  # noqa: E402  (a point's distance to a segme
 IN = 0.0254
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, '..', '..', '..'))
+NUM = r'(-?[0-9.]+)'
 
+
+def _find(pattern, text, what):
+    m = re.search(pattern, text)
+    if not m:
+        sys.exit('sketch_premises: no %s in the model file' % what)
+    return m.groups()
+
+
+# The model's numbers, read from its file with the standard library only (the file's
+# own layout; a model written another way needs this reader changed).
 with open(os.path.join(ROOT, 'robots/libra/models/premises.yaml')) as f:
-    _M = yaml.safe_load(f)
-L1 = _M['links']['link1']['length'] / IN      # 7.638 in
-L2 = _M['links']['link2']['length'] / IN      # 4.961 in
-R = _M['body']['circumradius'] / IN           # 3.740 in
-RL = _M['links']['radius'] / IN               # link radius 0.252 in
-RP = _M['peg']['radius'] / IN                 # peg radius 0.441 in
+    _M = f.read()
+L1 = float(_find(r'link1: \{length: ' + NUM, _M, 'link1 length')[0]) / IN   # 7.638 in
+L2 = float(_find(r'link2: \{length: ' + NUM, _M, 'link2 length')[0]) / IN   # 4.961 in
+R = float(_find(r'circumradius: ' + NUM, _M, 'circumradius')[0]) / IN       # 3.740 in
+RL = float(_find(r'links:\s*radius: ' + NUM, _M, 'link radius')[0]) / IN    # 0.252 in
+RP = float(_find(r'peg: \{radius: ' + NUM, _M, 'peg radius')[0]) / IN      # 0.441 in
 CLR = RP + RL                                 # link to peg centre: 0.693 in
 LEGS = (1, 2, 3)
-HIP = {i + 1: g['hip_direction'] for i, g in enumerate(_M['legs'])}          # 145, 35, 270
-HIP_RANGE = {i + 1: tuple(g['hip_range']) for i, g in enumerate(_M['legs'])}
-KNEE_RANGE = {i + 1: tuple(g['knee_range']) for i, g in enumerate(_M['legs'])}
-BEND = {i + 1: (-1 if g['knee_bend'] == 'cw' else 1) for i, g in enumerate(_M['legs'])}
-TUCK = {i + 1: tuple(g['stowed']) for i, g in enumerate(_M['legs'])}
+_LEG = re.findall(r'hip_direction: ' + NUM + r', hip_range: \[' + NUM + ', ' + NUM +
+                  r'\], knee_bend: (cw|ccw), knee_range: \[' + NUM + ', ' + NUM +
+                  r'\], stowed: \[' + NUM + ', ' + NUM + r'\]', _M)
+if len(_LEG) != 3:
+    sys.exit('sketch_premises: the model file does not give three legs as expected')
+HIP = {i + 1: float(g[0]) for i, g in enumerate(_LEG)}                       # 145, 35, 270
+HIP_RANGE = {i + 1: (float(g[1]), float(g[2])) for i, g in enumerate(_LEG)}
+KNEE_RANGE = {i + 1: (float(g[4]), float(g[5])) for i, g in enumerate(_LEG)}
+BEND = {i + 1: (-1 if g[3] == 'cw' else 1) for i, g in enumerate(_LEG)}
+TUCK = {i + 1: (float(g[6]), float(g[7])) for i, g in enumerate(_LEG)}
 SWING_SAMPLES = 8
 MOVES = {'001': (1, 0, 0), '002': (-1, 0, 0), '003': (0, 1, 0), '004': (0, -1, 0),
          '005': (0, 0, 5), '006': (0, 0, -5)}
 
 
 def load_pegs(task):
+    """{peg id: (x, y)} of a task file written in inches, as tasks/premises_*.yaml are"""
     with open(os.path.join(ROOT, task)) as f:
-        t = yaml.safe_load(f)
-    return {p['id']: tuple(p['at']) for p in t['world']['pegs']}, t
+        t = f.read()
+    if not re.search(r'units: \{length: in\b', t):
+        sys.exit('sketch_premises: %s is not written in inches' % task)
+    pegs = re.findall(r'\{id: (\d+), at: \[' + NUM + ', ' + NUM + r'\]\}', t)
+    return {int(i): (float(x), float(y)) for i, x, y in pegs}, t
 
 
 def wrap(a):
