@@ -5,19 +5,21 @@
 #
 # Why the body turns. No crossing exists without 005/006 (the complete search with them
 # excluded: 307 states, all explored). A tucked leg (link 1 radial, knee bent 118 deg)
-# spans 7 to 8 in of height; with the rails 18 in apart and 0.69 in of clearance, no body
-# height and turn keeps every tucked leg clear of both rails for every x, so each
-# re-grip has to be placed between pegs, and which re-grips exist depends on the turn.
-# The sketch (tests/paper/human_plan/sketch_premises.py) counts the valid body poses
-# of each stance: the level gait (legs 1 and 2 on the upper rail, leg 3 on the lower)
-# has 40 to 130 of them per stance but no way onto the right bar; with the body turned
-# -65 to -90 deg (legs 1 and 2 ahead, one on each rail, leg 3 behind on the lower
-# rail) the period leg 1, leg 2, leg 3 one peg on holds 64 to 159 poses per stance.
-# The right bar's outer rail can only be reached first by leg 3 from below the cross
-# bar (peg 62) with legs 1 and 2 on the upper rail (56, 66), the body turned +40 to
-# +60 deg: so the crossing turns to -70 deg for the bar and back through level at the
+# spans 5 to 8 in of height. For each turn there is a band of body heights in which
+# one tucked leg and the body clear both rails whatever x is
+# (tests/paper/human_plan/sketch_premises.py prints them): level, 22.25-26.5 in for
+# leg 1 or 2 but 30.25-33.25 for leg 3, so a level gait must move the body 4 in up or
+# down between the re-grips of an upper and the lower leg; turned -65 deg, 20.5-24
+# (leg 1), 24.5-31.75 (leg 2), 26.5-31.75 (leg 3), next to each other at the heights
+# the legs' reach allows there (mostly 24-27 in). There the period "leg 1, leg 2, leg 3 one peg
+# on" (legs 1 and 2 ahead, one on each rail, leg 3 behind on the lower rail) has 64 to
+# 159 valid poses per stance. The first grab onto the right bar's outer rail exists
+# only for leg 3 from the right bar's inner rail (62 below the cross bar, or 63 in a
+# stance of 4 poses) with legs 1 and 2 on
+# the upper rail (56 and 66 or 67), the jump at +40 to +60 deg, or with the robot
+# turned over (+125 to +180 deg): so the crossing turns back through level at the
 # end. Gait and reasons: tests/paper/human_plan/crossing_premises.py (CROSS) and
-# README.md there, "The crossing on premises".
+# README.md there, "The crossing on premises" (numbers: analysis_premises.py).
 #
 # Written by hand: the gait (which leg to which peg, in which order, in which
 # posture). The body moves of each re-grip are the fewest moves the kinematic
