@@ -112,15 +112,15 @@ one tucked leg and the body clear both rails whatever x is
 leg 1 or 2 but 30.25-33.25 for leg 3, so a level gait must move the body 4 in up or
 down between the re-grips of an upper and the lower leg; turned -65 deg, 20.5-24
 (leg 1), 24.5-31.75 (leg 2), 26.5-31.75 (leg 3), next to each other at the heights
-the legs' reach allows there (mostly 24-27 in). There the period "leg 1, leg 2, leg 3 one peg
-on" (legs 1 and 2 ahead, one on each rail, leg 3 behind on the lower rail) has 64 to
-159 valid poses per stance. The first grab onto the right bar's outer rail exists
-only for leg 3 from the right bar's inner rail (62 below the cross bar, or 63 in a
-stance of 4 poses) with legs 1 and 2 on
-the upper rail (56 and 66 or 67), the jump at +40 to +60 deg, or with the robot
-turned over (+125 to +180 deg): so the crossing turns back through level at the
-end. Gait and reasons: tests/paper/human_plan/crossing_premises.py (CROSS) and
-README.md there, "The crossing on premises" (numbers: analysis_premises.py).
+the legs' reach allows there (mostly 24-27 in). There the period "leg 1, leg 2,
+leg 3 one peg on" (legs 1 and 2 ahead, one on each rail, leg 3 behind on the lower
+rail) has 64 to 159 valid poses per stance. The first grab onto the right bar's
+outer rail exists only for leg 3 from the right bar's inner rail (62 below the
+cross bar, or 63 in a stance of 4 poses) with legs 1 and 2 on the upper rail (56
+and 66 or 67), the jump at +40 to +60 deg, or with the robot turned over (+125 to
++180 deg): so the crossing turns back through level at the end. Gait and reasons:
+tests/paper/human_plan/crossing_premises.py (CROSS) and README.md there, "The
+crossing on premises" (numbers: analysis_premises.py).
 
 Written by hand: the gait (which leg to which peg, in which order, in which
 posture). The body moves of each re-grip are the fewest moves the kinematic
