@@ -1,9 +1,9 @@
 /* LIBRA's geometry as a parameter (robots/libra/README.md, "Named models" and
  * "The geometry study"): a model name is robots/libra/models/NAME.yaml and
- * "premises" is the default ("reconstruction" the first reconstruction); a geometry file changes the model (a
- * link split changes the reach and the complete search's shortest plan); bad
- * values are one-line errors, exit 2; and the study's script runs end to end
- * on a 2-sample grid. */
+ * "premises" is the default ("reconstruction" the first reconstruction); a
+ * geometry file changes the model (a link split changes the reach and the
+ * complete search's shortest plan); bad values are one-line errors, exit 2;
+ * and the study's script runs end to end on a 2-sample grid. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -58,8 +58,9 @@ static void test_model_names(void **state)
     assert_string_equal(libra_model_file("reconstruction", buf, sizeof buf, &err),
                         "robots/libra/models/reconstruction.yaml");
     /* Anything with a '/' or a '.' is a path, as before. */
-    assert_string_equal(libra_model_file("robots/libra/models/premises.yaml", buf, sizeof buf, &err),
-                        "robots/libra/models/premises.yaml");
+    assert_string_equal(
+        libra_model_file("robots/libra/models/premises.yaml", buf, sizeof buf, &err),
+        "robots/libra/models/premises.yaml");
     assert_string_equal(libra_model_file("mine.yaml", buf, sizeof buf, &err), "mine.yaml");
     assert_null(libra_model_file("", buf, sizeof buf, &err));
     assert_int_equal(err.code, AM_ERR_INPUT);
@@ -78,10 +79,10 @@ static void test_premises_is_the_default(void **state)
     char out_default[512], out_named[512];
     am_test_tmp_path(out_default, sizeof out_default, "default.plan.yaml");
     am_test_tmp_path(out_named, sizeof out_named, "premises.plan.yaml");
-    const char *def[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
-                         "--no-lcm", "--quiet", "--out", out_default, NULL};
-    const char *named[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner", "bfs",
-                           "--param", "libra.model=premises", "--no-lcm", "--quiet", "--out",
+    const char *def[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner",
+                         "bfs", "--no-lcm", "--quiet", "--out", out_default, NULL};
+    const char *named[] = {"-t", "tests/fixtures/tasks/modified_ladder_step3.yaml", "--planner",
+                           "bfs", "--param", "libra.model=premises", "--no-lcm", "--quiet", "--out",
                            out_named, NULL};
     int rc = am_test_amplan_run(def, &r);
     assert_int_equal(am_test_amplan_run(named, &r), rc);
@@ -110,14 +111,15 @@ static void test_link_split_changes_the_plan(void **state)
     assert_true(m.max_reach > 0.319 && m.max_reach < 0.321);
     char model[600], named_out[512];
     snprintf(model, sizeof model, "libra.model=%s", path);
-    const char *split[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml", "--planner", "bfs",
-                           "--param", model, "--no-lcm", "--quiet", "--out", out, NULL};
+    const char *split[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml",
+                           "--planner", "bfs", "--param", model, "--no-lcm", "--quiet", "--out",
+                           out, NULL};
     assert_int_equal(am_test_amplan_run(split, &r), 0);
     char *a = am_test_plan_body(out);
     am_test_tmp_path(named_out, sizeof named_out, "named.plan.yaml");
-    const char *named[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml", "--planner", "bfs",
-                           "--param", "libra.model=reconstruction", "--no-lcm", "--quiet", "--out",
-                           named_out, NULL};
+    const char *named[] = {"-t", "tests/fixtures/tasks/reconstruction/modified_ladder_step3.yaml",
+                           "--planner", "bfs", "--param", "libra.model=reconstruction",
+                           "--no-lcm", "--quiet", "--out", named_out, NULL};
     assert_int_equal(am_test_amplan_run(named, &r), 0);
     char *b = am_test_plan_body(named_out);
     assert_non_null(a);

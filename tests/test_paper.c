@@ -39,7 +39,8 @@ static void test_no_plan_without_rotation(void **state)
     assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--planner", "bfs", "--out", out,
                          "--quiet", "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "planner: no plan: 162 states explored, none reaches the goal\n"));
+    assert_non_null(
+        strstr(r.out, "planner: no plan: 162 states explored, none reaches the goal\n"));
     /* The modules are gone from the inventory, not merely unused. */
     assert_int_equal(RUN("-t", "tasks/modified_ladder_norot.yaml", "--list-modules"), 0);
     assert_non_null(strstr(r.out, "  005    rotate body +                    removed by filter "
@@ -113,7 +114,8 @@ static void test_body_step(void **state)
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step6.yaml", "--planner",
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      1);
-    assert_non_null(strstr(r.out, "planner: no plan: 1075 states explored, none reaches the goal\n"));
+    assert_non_null(
+        strstr(r.out, "planner: no plan: 1075 states explored, none reaches the goal\n"));
     assert_int_equal(RUN("-t", "tests/fixtures/tasks/modified_ladder_step2.yaml", "--planner",
                          "bfs", "--out", out, "--quiet", "--no-lcm"),
                      0);
@@ -139,6 +141,77 @@ static void test_body_step(void **state)
     unlink(out);
 }
 
+/* The facts both comparison plans are checked for: replayed on task_low
+ * (the task's own 1500 oz-in) the plan fails at the first state whose
+ * torque passes the limit, the failure naming that joint; replayed on
+ * task_high (the 3000 oz-in saturation) it reaches B within every joint
+ * range, and its first state over 1500 oz-in is that state. param: the
+ * --param naming the plan's model. */
+static void check_comparison_plan(const char *param, const char *task_low, const char *task_high,
+                                  const char *plan)
+{
+    char out[256];
+    am_test_tmp_path(out, sizeof out, "comparison.replay.yaml");
+    assert_int_equal(RUN("-t", task_low, "--param", param, "--replay", plan, "--out", out,
+                         "--quiet", "--no-lcm"),
+                     1);
+    am_test_plan_facts low, high;
+    am_test_plan_facts_of(out, 0, &low);
+    assert_false(low.reached);
+    int leg;
+    char joint[16];
+    double tau, limit;
+    if (sscanf(low.failure, "leg %d %15s torque %lf N*m exceeds the limit %lf N*m", &leg, joint,
+               &tau, &limit) != 4)
+        fail_msg("the failure '%s' names no joint torque", low.failure);
+    assert_true(tau > limit);
+    /* The task's limit (1500 oz-in), which the message prints to 0.01 N*m. */
+    assert_true(fabs(limit - 1500 * OZ_IN) < 0.005);
+    assert_int_equal(RUN("-t", task_high, "--param", param, "--replay", plan, "--out", out,
+                         "--quiet", "--no-lcm"),
+                     0);
+    am_test_plan_facts_of(out, 1500 * OZ_IN, &high);
+    assert_true(high.reached);
+    assert_int_equal(high.outside_limits, 0);
+    assert_int_equal(high.over_step, low.failed_step);
+    assert_int_equal(high.over_leg, leg);
+    assert_string_equal(high.over_joint, joint);
+    unlink(out);
+}
+
+/* Finding 6, the comparison plan's side, on the default model: the
+ * hand-written H plan (tasks/h_task_human.plan.yaml, written re-grip by
+ * re-grip without looking at torques; tests/paper/human_plan/README.md)
+ * reaches B under the actuators' saturation with the peak `make paper`
+ * reports, over the task's 1500 oz-in as the paper's human plan (about
+ * 1900) is; its cross bar alone (tasks/h_crossbar_human.plan.yaml) too. */
+static void test_h_task_hand_written_plan(void **state)
+{
+    (void)state;
+    char out[256];
+    am_test_tmp_path(out, sizeof out, "hand.replay.yaml");
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
+                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+                     0);
+    assert_non_null(strstr(r.out, "plan reaches the goal: 314 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "peak joint torque: 2001 oz-in (14.130 N*m)"));
+    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
+                         "--out", out, "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, "1 of 3 stages reached; step 250 (001) fails: leg 2 hip torque "
+                                  "11.82 N*m exceeds the limit 10.59 N*m\n"));
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_crossbar_3000.yaml", "--replay",
+                         "tasks/h_crossbar_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+                     0);
+    assert_non_null(strstr(r.out, "plan reaches the goal: 172 modules\n"));
+    unlink(out);
+    check_comparison_plan("libra.model=premises", "tasks/h_task.yaml",
+                          "tests/fixtures/tasks/h_task_3000.yaml", "tasks/h_task_human.plan.yaml");
+    check_comparison_plan("libra.model=premises", "tasks/h_crossbar.yaml",
+                          "tests/fixtures/tasks/h_crossbar_3000.yaml",
+                          "tasks/h_crossbar_human.plan.yaml");
+}
+
 /* Finding 6, the comparison plan's side, on the first reconstruction (the
  * model it was written for): the H task's comparison plan
  * (tasks/reconstruction/h_task_human.plan.yaml, hand-written to SG1, a
@@ -150,8 +223,9 @@ static void test_h_task_human_plan(void **state)
     (void)state;
     char out[256];
     am_test_tmp_path(out, sizeof out, "human.replay.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param", RECON,
-                         "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
+    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param",
+                         RECON, "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out",
+                         out, "--quiet", "--no-lcm"),
                      0);
     assert_non_null(strstr(r.out, "plan reaches the goal: 273 modules, 3 of 3 stages reached\n"));
     assert_non_null(strstr(r.out, "peak joint torque: 2338 oz-in (16.509 N*m)"));
@@ -161,32 +235,11 @@ static void test_h_task_human_plan(void **state)
                      1);
     assert_non_null(strstr(r.out, "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque "
                                   "16.51 N*m exceeds the limit 10.59 N*m\n"));
-    /* Whatever the numbers: the failure names the first state of the plan
-     * (replayed under the higher limit) where a joint's torque passes the
-     * task's limit, and that joint. */
-    am_test_plan_facts low, high;
-    am_test_plan_facts_of(out, 0, &low);
-    assert_false(low.reached);
-    int leg;
-    char joint[16];
-    double tau, limit;
-    if (sscanf(low.failure, "leg %d %15s torque %lf N*m exceeds the limit %lf N*m", &leg, joint,
-               &tau, &limit) != 4)
-        fail_msg("the failure '%s' names no joint torque", low.failure);
-    assert_true(tau > limit);
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param", RECON,
-                         "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
-                     0);
-    /* The task's limit (tasks/reconstruction/h_task.yaml: 1500 oz-in), which the message
-     * prints to 0.01 N*m. */
-    assert_true(fabs(limit - 1500 * OZ_IN) < 0.005);
-    am_test_plan_facts_of(out, 1500 * OZ_IN, &high);
-    assert_true(high.reached);
-    assert_int_equal(high.outside_limits, 0);
-    assert_int_equal(high.over_step, low.failed_step);
-    assert_int_equal(high.over_leg, leg);
-    assert_string_equal(high.over_joint, joint);
     unlink(out);
+    /* Whatever the numbers: check_comparison_plan's facts. */
+    check_comparison_plan(RECON, "tasks/reconstruction/h_task.yaml",
+                          "tests/fixtures/tasks/reconstruction/h_task_3000.yaml",
+                          "tasks/reconstruction/h_task_human.plan.yaml");
 }
 
 /* Finding 6, the GA's side, as measured: with sub-goals and the 1500 oz-in
@@ -232,6 +285,7 @@ int main(void)
         cmocka_unit_test(test_no_plan_without_rotation),
         cmocka_unit_test(test_ladder_without_rotation),
         cmocka_unit_test(test_body_step),
+        cmocka_unit_test(test_h_task_hand_written_plan),
         cmocka_unit_test(test_h_task_human_plan),
         cmocka_unit_test(test_h_task_ga_subgoals),
     };
