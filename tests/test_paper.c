@@ -179,6 +179,29 @@ static void check_comparison_plan(const char *param, const char *task_low, const
     unlink(out);
 }
 
+/* A comparison plan's pinned replays: on task_high (the saturation) it
+ * prints reached and peak; on task_low (the task's 1500 oz-in) it exits 1
+ * printing fails. Then check_comparison_plan's facts, whatever the numbers.
+ * param: the --param naming the plan's model. */
+static void check_pinned_replays(const char *param, const char *task_high, const char *task_low,
+                                 const char *plan, const char *reached, const char *peak,
+                                 const char *fails)
+{
+    char out[256];
+    am_test_tmp_path(out, sizeof out, "pinned.replay.yaml");
+    assert_int_equal(RUN("-t", task_high, "--param", param, "--replay", plan, "--out", out,
+                         "--quiet", "--no-lcm"),
+                     0);
+    assert_non_null(strstr(r.out, reached));
+    assert_non_null(strstr(r.out, peak));
+    assert_int_equal(RUN("-t", task_low, "--param", param, "--replay", plan, "--out", out,
+                         "--quiet", "--no-lcm"),
+                     1);
+    assert_non_null(strstr(r.out, fails));
+    unlink(out);
+    check_comparison_plan(param, task_low, task_high, plan);
+}
+
 /* Finding 6, the comparison plan's side, on the default model: the
  * hand-written H plan (tasks/h_task_human.plan.yaml, written re-grip by
  * re-grip without looking at torques; tests/paper/human_plan/README.md)
@@ -188,28 +211,18 @@ static void check_comparison_plan(const char *param, const char *task_low, const
 static void test_h_task_hand_written_plan(void **state)
 {
     (void)state;
-    char out[256];
-    am_test_tmp_path(out, sizeof out, "hand.replay.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_task_3000.yaml", "--replay",
-                         "tasks/h_task_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
-                     0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 314 modules, 3 of 3 stages reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 2001 oz-in (14.130 N*m)"));
-    assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--replay", "tasks/h_task_human.plan.yaml",
-                         "--out", out, "--quiet", "--no-lcm"),
-                     1);
-    assert_non_null(strstr(r.out, "1 of 3 stages reached; step 250 (001) fails: leg 2 hip torque "
-                                  "11.82 N*m exceeds the limit 10.59 N*m\n"));
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/h_crossbar_3000.yaml", "--replay",
-                         "tasks/h_crossbar_human.plan.yaml", "--out", out, "--quiet", "--no-lcm"),
-                     0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 172 modules\n"));
-    unlink(out);
-    check_comparison_plan("libra.model=premises", "tasks/h_task.yaml",
-                          "tests/fixtures/tasks/h_task_3000.yaml", "tasks/h_task_human.plan.yaml");
-    check_comparison_plan("libra.model=premises", "tasks/h_crossbar.yaml",
-                          "tests/fixtures/tasks/h_crossbar_3000.yaml",
-                          "tasks/h_crossbar_human.plan.yaml");
+    check_pinned_replays("libra.model=premises", "tests/fixtures/tasks/h_task_3000.yaml",
+                         "tasks/h_task.yaml", "tasks/h_task_human.plan.yaml",
+                         "plan reaches the goal: 314 modules, 3 of 3 stages reached\n",
+                         "peak joint torque: 2001 oz-in (14.130 N*m)",
+                         "1 of 3 stages reached; step 250 (001) fails: leg 2 hip torque 11.82 N*m "
+                         "exceeds the limit 10.59 N*m\n");
+    check_pinned_replays("libra.model=premises", "tests/fixtures/tasks/h_crossbar_3000.yaml",
+                         "tasks/h_crossbar.yaml", "tasks/h_crossbar_human.plan.yaml",
+                         "plan reaches the goal: 172 modules\n",
+                         "peak joint torque: 2001 oz-in (14.130 N*m)",
+                         "step 154 (001) fails: leg 2 hip torque 11.82 N*m exceeds the limit "
+                         "10.59 N*m\n");
 }
 
 /* Finding 6, the comparison plan's side, on the first reconstruction (the
@@ -221,25 +234,13 @@ static void test_h_task_hand_written_plan(void **state)
 static void test_h_task_human_plan(void **state)
 {
     (void)state;
-    char out[256];
-    am_test_tmp_path(out, sizeof out, "human.replay.yaml");
-    assert_int_equal(RUN("-t", "tests/fixtures/tasks/reconstruction/h_task_3000.yaml", "--param",
-                         RECON, "--replay", "tasks/reconstruction/h_task_human.plan.yaml", "--out",
-                         out, "--quiet", "--no-lcm"),
-                     0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 273 modules, 3 of 3 stages reached\n"));
-    assert_non_null(strstr(r.out, "peak joint torque: 2338 oz-in (16.509 N*m)"));
-    assert_int_equal(RUN("-t", "tasks/reconstruction/h_task.yaml", "--param", RECON, "--replay",
-                         "tasks/reconstruction/h_task_human.plan.yaml", "--out", out, "--quiet",
-                         "--no-lcm"),
-                     1);
-    assert_non_null(strstr(r.out, "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque "
-                                  "16.51 N*m exceeds the limit 10.59 N*m\n"));
-    unlink(out);
-    /* Whatever the numbers: check_comparison_plan's facts. */
-    check_comparison_plan(RECON, "tasks/reconstruction/h_task.yaml",
-                          "tests/fixtures/tasks/reconstruction/h_task_3000.yaml",
-                          "tasks/reconstruction/h_task_human.plan.yaml");
+    check_pinned_replays(RECON, "tests/fixtures/tasks/reconstruction/h_task_3000.yaml",
+                         "tasks/reconstruction/h_task.yaml",
+                         "tasks/reconstruction/h_task_human.plan.yaml",
+                         "plan reaches the goal: 273 modules, 3 of 3 stages reached\n",
+                         "peak joint torque: 2338 oz-in (16.509 N*m)",
+                         "1 of 3 stages reached; step 88 (300) fails: leg 1 hip torque 16.51 N*m "
+                         "exceeds the limit 10.59 N*m\n");
 }
 
 /* Finding 6, the GA's side, as measured: with sub-goals and the 1500 oz-in
