@@ -256,7 +256,7 @@ static void test_h_task_ga_subgoals(void **state)
     assert_int_equal(RUN("-t", "tasks/h_task.yaml", "--seed", "1", "--out", out, "--quiet",
                          "--no-lcm"),
                      0);
-    assert_non_null(strstr(r.out, "plan reaches the goal: 239 modules, 3 of 3 stages reached\n"));
+    assert_non_null(strstr(r.out, "plan reaches the goal: 209 modules, 3 of 3 stages reached\n"));
     assert_non_null(strstr(r.out, "peak joint torque: 1180 oz-in (8.329 N*m)"));
     /* Whatever the GA finds: its plan keeps every joint within its range
      * and every torque within the task's 1500 oz-in, and replays to the

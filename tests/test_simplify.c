@@ -135,11 +135,16 @@ static size_t detour_plan(fx *f, const char *const *prefix, size_t skip, uint32_
     return plan_of(f, ids, plan);
 }
 
-static am_simplify_result simplify(fx *f, uint32_t *plan, size_t *n, int canonical)
+/* am_simplify on plan[0..*n) with the defaults but canonical and budget
+ * (robot steps; 0: the default's), checked never to be worse. */
+static am_simplify_result simplify_with(fx *f, uint32_t *plan, size_t *n, int canonical,
+                                        uint64_t budget)
 {
     am_simplify_config c;
     am_simplify_defaults(&c);
     c.canonical = canonical;
+    if (budget)
+        c.budget = budget;
     am_simplify_result r;
     am_error err = {0};
     am_status st = am_simplify(f->s, &c, plan, n, MAX_PLAN, &r, &err);
@@ -153,6 +158,11 @@ static am_simplify_result simplify(fx *f, uint32_t *plan, size_t *n, int canonic
     assert_true(r.power_to <= r.power_from);
     check_replays_without_repeats(f, plan, *n);
     return r;
+}
+
+static am_simplify_result simplify(fx *f, uint32_t *plan, size_t *n, int canonical)
+{
+    return simplify_with(f, plan, n, canonical, 0);
 }
 
 /* A shortest plan keeps its length (bfs plans go through the simplifier). */
@@ -210,6 +220,39 @@ static void test_libra_shortcut(void **state)
     assert_int_equal(r.loops, 0);
     assert_true(r.shortcuts >= 1);
     assert_int_equal(r.shortcut_modules, 2);
+    assert_int_equal(n, 41);
+    close_fx(&f);
+}
+
+/* The budget is spread along the plan: a detour near the end (turn, +y,
+ * turn back for the plan's +y at entry 38 of 41) is found on a budget of
+ * 5000 robot steps, a small fraction of what detours around the whole plan
+ * cost. Spent breadth-first from the start, the same budget (or 20 000)
+ * went to the plan's first part and this detour stayed. */
+static void test_libra_late_shortcut_small_budget(void **state)
+{
+    (void)state;
+    fx f;
+    open_fx(&f, "tasks/ladder.yaml", NULL);
+    const char *ids[64];
+    size_t k = 0;
+    for (size_t i = 0; ladder_bfs[i]; i++) {
+        if (i == 38) {
+            assert_string_equal(ladder_bfs[i], "003");
+            ids[k++] = "005";
+            ids[k++] = "003";
+            ids[k++] = "006";
+        } else {
+            ids[k++] = ladder_bfs[i];
+        }
+    }
+    ids[k] = NULL;
+    uint32_t plan[MAX_PLAN];
+    size_t n = plan_of(&f, ids, plan);
+    assert_int_equal(n, 43);
+    am_simplify_result r = simplify_with(&f, plan, &n, 0, 5000);
+    assert_int_equal(r.loops, 0);
+    assert_true(r.shortcuts >= 1);
     assert_int_equal(n, 41);
     close_fx(&f);
 }
@@ -346,6 +389,7 @@ int main(void)
         cmocka_unit_test(test_shortest_plan_keeps_its_length),
         cmocka_unit_test(test_libra_loops),
         cmocka_unit_test(test_libra_shortcut),
+        cmocka_unit_test(test_libra_late_shortcut_small_budget),
         cmocka_unit_test(test_libra_canonical_grabs),
         cmocka_unit_test(test_shortcut_raising_the_peak_is_refused),
         cmocka_unit_test(test_rover_loop_and_peak),

@@ -276,10 +276,10 @@ static void test_sweep_ompl_database(void **state)
     print_message("%s", out);
     assert_true(!strncmp(out, "7\n", 2));
     /* The runs in order with their fields: ga seeds 1..3 with 8 and 12
-     * generations (seed 3 reaches the goal in 12, with 44 modules), the bfs
+     * generations (seed 3 reaches the goal in 12, with 45 modules), the bfs
      * run not reaching the goal on its budget. */
     assert_non_null(strstr(out, "\nga[generations=8] 1 0 "));
-    assert_non_null(strstr(out, "\nga[generations=12] 3 1 44 12 "));
+    assert_non_null(strstr(out, "\nga[generations=12] 3 1 45 12 "));
     assert_non_null(strstr(out, "\nbfs 1 0 "));
     assert_non_null(strstr(out, " 8 "));
     assert_non_null(strstr(out, "\n7\n('ladder', 'ladder.yaml', 'tiny')"));

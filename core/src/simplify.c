@@ -144,6 +144,23 @@ static int over_budget(const simp *p)
     return p->cfg->budget && spent(p) >= p->cfg->budget;
 }
 
+/* Within a corridor search that started with `from` steps spent, may the
+ * layer of cost g (of the plan's total) still expand detours? The search
+ * goes breadth-first from the start, so with the whole budget open to every
+ * layer the plan's first part would take it all and the rest would go home
+ * untried; each layer may spend up to its share of what was left, the
+ * shares growing with g, and what a layer leaves passes on. */
+static int layer_over_budget(const simp *p, uint64_t from, size_t g, size_t total)
+{
+    if (!p->cfg->budget)
+        return 0;
+    if (over_budget(p))
+        return 1;
+    const uint64_t left = p->cfg->budget - from;
+    const uint64_t share = (uint64_t)((double)left * (double)(g + 1) / (double)(total + 1));
+    return spent(p) >= from + share;
+}
+
 /* Step plan[0..n) from the start into p's states, keys and costs. *ok: each
  * entry was feasible; the plan is cut after the entry that reaches the goal
  * (*goal). */
@@ -451,6 +468,8 @@ static am_status corridor_search(simp *p, corridor *c, layer *l, size_t *m, am_e
     int room = 1;
     long goal = -1;
     am_status st = AM_OK;
+    const uint64_t from = spent(p);
+    const size_t total = p->pc[p->n];
     while (c->nh && goal < 0) {
         /* The layer: every live entry of the least g, in pop order. */
         const size_t g = c->heap[0].g;
@@ -474,7 +493,7 @@ static am_status corridor_search(simp *p, corridor *c, layer *l, size_t *m, am_e
         /* The admitted modules of the nodes that may expand (none once the
          * budget is spent: it only grows). */
         l->n_item = 0;
-        if (room && !over_budget(p))
+        if (room && !layer_over_budget(p, from, g, total))
             for (size_t i = 0; i < l->n; i++) {
                 if (c->node[l->node[i]].h + 1 > p->cfg->window)
                     continue;
@@ -507,7 +526,7 @@ static am_status corridor_search(simp *p, corridor *c, layer *l, size_t *m, am_e
                 it->slot = p->plan[x->plan_j];
                 p->steps += slot_cost(p->s, it->slot);
             }
-            if (l->expands[i] < 0 || over_budget(p)) {
+            if (l->expands[i] < 0 || layer_over_budget(p, from, g, total)) {
                 l->expands[i] = 0;
                 continue;
             }

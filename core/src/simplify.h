@@ -12,7 +12,10 @@
  *      plan state at once for any later plan state or the goal, so it finds
  *      the shortest plan made of the input and detours of up to `window`
  *      modules; a step above the input's peak torque is not taken; repeated on
- *      the shorter plan until it finds nothing or the budget is spent;
+ *      the shorter plan until it finds nothing or the budget is spent. The
+ *      budget is spread along the plan: the layer of cost g may spend up to
+ *      (g + 1) / (total + 1) of what was left when the pass began, so detours
+ *      are tried along the whole plan, not only around its first part;
  *   3. canonical grasps: a grasp of a named contact is written as the first
  *      robot-chosen grasp module of the same limb (LIBRA: N91, N92, N93, N99
  *      in that order) that leads to the same state.
