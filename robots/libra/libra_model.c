@@ -10,24 +10,6 @@
  * at a joint limit lands a few ulps either side of it. */
 #define RANGE_EPS 1e-12
 
-const char *libra_model_file(const char *value, char *buf, size_t size, am_error *err)
-{
-    size_t n = strlen(value);
-    if (n == 0) {
-        snprintf(err->msg, sizeof err->msg, "libra.model is empty: give a model name or a file");
-        err->code = AM_ERR_INPUT;
-        return NULL;
-    }
-    if (strspn(value, "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") < n)
-        return value; /* a path: a '/' or a '.' (or anything else) is not a name */
-    if (n > 64 || snprintf(buf, size, "robots/libra/models/%s.yaml", value) >= (int)size) {
-        snprintf(err->msg, sizeof err->msg, "libra.model: a model name has at most 64 characters");
-        err->code = AM_ERR_INPUT;
-        return NULL;
-    }
-    return buf;
-}
-
 double libra_wrap(double a)
 {
     double r = remainder(a, 2.0 * M_PI); /* [-pi, pi] */

@@ -15,6 +15,8 @@
 
 #include <amplan/plugin.h>
 
+#include "libra_model_file.h"
+
 #define LIBRA_N_LEGS 3
 #define LIBRA_N_JOINTS 2 /* per leg: 0 hip, 1 knee */
 #define LIBRA_HIP 0
@@ -80,14 +82,6 @@ am_status libra_model_finish(libra_model *m, am_error *err);
  * root are borrowed. */
 am_status libra_model_load(const am_tree *t, const am_node *root, libra_model *m,
                            am_error *err);
-
-/* The file a `libra.model` value names. A name (1 to 64 letters, digits, '_'
- * or '-': no '/', no '.') is a named geometry, robots/libra/models/NAME.yaml
- * (the data folder's, README.md beside this file, "Named models"); anything
- * else is a path, returned as it is. Writes into buf (size bytes) for a name;
- * returns the path to load, or NULL when value is empty or a name too long
- * for buf, with a one-line message in err (AM_ERR_INPUT). */
-const char *libra_model_file(const char *value, char *buf, size_t size, am_error *err);
 
 /* Wrap an angle to (-pi, pi]. */
 double libra_wrap(double a);

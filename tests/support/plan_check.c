@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "support/plan_check.h"
+#include "../robots/libra/libra_model_file.h"
 #include "tree.h"
 
 #define POSE_EPS 1e-6  /* m and deg: moves are whole steps of at least 1 mm or 1 deg */
@@ -30,17 +31,15 @@ static double num(const am_tree *t, const am_node *n)
 
 void am_test_libra_ranges(const char *model, double range[AM_TEST_LEGS][2][2])
 {
-    /* A name is robots/libra/models/NAME.yaml, as libra_model_file says. */
-    char path[1024];
-    if (!model)
-        model = AM_TEST_LIBRA_DEFAULT_MODEL;
-    if (strpbrk(model, "/."))
-        snprintf(path, sizeof path, "%s%s%s", model[0] == '/' ? "" : AM_SRC_DIR,
-                 model[0] == '/' ? "" : "/", model);
-    else
-        snprintf(path, sizeof path, AM_SRC_DIR "/robots/libra/models/%s.yaml", model);
-    am_doc *doc = NULL;
+    /* The plugin's rule for what a value names, from the source tree. */
+    char named[128], path[1024];
     am_error err = {0};
+    const char *file = libra_model_file(model ? model : AM_TEST_LIBRA_DEFAULT_MODEL, named,
+                                        sizeof named, &err);
+    if (!file)
+        fail_msg("%s", err.msg);
+    snprintf(path, sizeof path, "%s%s", file[0] == '/' ? "" : AM_SRC_DIR "/", file);
+    am_doc *doc = NULL;
     if (am_doc_load(path, &doc, &err) != AM_OK)
         fail_msg("%s: %s", path, err.msg);
     const am_tree *t = am_tree_reader();
