@@ -402,9 +402,7 @@ install: all
 	install -m 644 $(SDK_HEADERS) $(DESTDIR)$(includedir)/amplan/sdk/
 	for so in $(PLUGINS); do install -m 755 $$so $(DESTDIR)$(PLUGIN_INSTALL_DIR)/; done
 	install -m 644 $(LCM_TYPES) $(DESTDIR)$(LCM_INSTALL_DIR)/
-	for f in $(MODEL_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
-	    install -m 644 $$f $(DESTDIR)$(DATA_INSTALL_DIR)/$$f || exit 1; done
-	for f in $(TASK_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
+	for f in $(MODEL_FILES) $(TASK_FILES); do install -d $(DESTDIR)$(DATA_INSTALL_DIR)/$$(dirname $$f) && \
 	    install -m 644 $$f $(DESTDIR)$(DATA_INSTALL_DIR)/$$f || exit 1; done
 	install -m 644 $(EXAMPLE_FILES) $(DESTDIR)$(DATA_INSTALL_DIR)/examples/cart/
 	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@PLUGIN_DIR@|$(call pc_dir,$(PLUGIN_INSTALL_DIR))|' \
